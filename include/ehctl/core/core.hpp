@@ -1,0 +1,5 @@
+#pragma once
+/// @file Umbrella header for ehctl/core.
+#include "ehctl/core/integrators.hpp"
+#include "ehctl/core/math.hpp"
+#include "ehctl/core/status.hpp"

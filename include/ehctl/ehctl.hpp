@@ -1,0 +1,5 @@
+#pragma once
+/// @file Umbrella header: the whole ehctl library.
+#include "ehctl/core/core.hpp"
+#include "ehctl/friction/friction.hpp"
+#include "ehctl/version.hpp"

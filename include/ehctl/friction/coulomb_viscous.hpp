@@ -1,0 +1,65 @@
+#pragma once
+/// @file
+/// Coulomb + viscous friction, separate branches for v > 0 and v < 0:
+/// `F(v) = sgn(v)·f_c + f_v·v`, with (f_c, f_v) of the branch of sgn(v); F(0) = 0.
+
+#include "ehctl/core/math.hpp"
+#include "ehctl/core/status.hpp"
+#include "ehctl/friction/friction_model.hpp"
+
+namespace ehctl::friction {
+
+template <typename T>
+class CoulombViscous {
+ public:
+  using Scalar = T;
+  using State = NoState;
+
+  struct Branch {
+    T f_c = T(163.152);  ///< Coulomb level [N or N·m], magnitude >= 0 (default: paper B Table 2, v > 0)
+    T f_v = T(175.202);  ///< viscous coefficient [N·s/m or N·m·s/rad], >= 0 (paper B σ2, v > 0)
+
+    /// @param is_positive names the fields "positive.*" or "negative.*"
+    Status validate(bool is_positive = true) const {
+      EHCTL_RETURN_IF_ERROR(check::non_negative(f_c, EHCTL_BRANCH_FIELD(is_positive, "f_c")));
+      return check::non_negative(f_v, EHCTL_BRANCH_FIELD(is_positive, "f_v"));
+    }
+  };
+
+  struct Params {
+    Branch positive{};                               ///< used for v > 0
+    Branch negative{T(194.730), T(145.923)};         ///< used for v < 0 (paper B Table 2)
+
+    Status validate() const {
+      EHCTL_RETURN_IF_ERROR(positive.validate(true));
+      return negative.validate(false);
+    }
+  };
+
+  explicit CoulombViscous(const Params& params = Params{})
+      : params_(params), status_(params.validate()) {}
+
+  const Params& params() const { return params_; }
+  Status status() const { return status_; }
+  State initial_state() const { return {}; }
+
+  T force(const State& /*state*/, T v) const {
+    const Branch& b = v >= T(0) ? params_.positive : params_.negative;
+    return sgn(v) * b.f_c + b.f_v * v;
+  }
+
+  void step(State& /*state*/, T /*v*/, T /*dt*/) const {}
+
+  T breakaway_force(T direction) const {
+    return direction >= T(0) ? params_.positive.f_c : params_.negative.f_c;
+  }
+
+ private:
+  Params params_;
+  Status status_;
+};
+
+using CoulombViscousd = CoulombViscous<double>;
+using CoulombViscousf = CoulombViscous<float>;
+
+}  // namespace ehctl::friction

@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One binary for the library suites; folders mirror include/ehctl/. New *_test.cpp
+# files are picked up by the glob (re-run cmake after adding one).
+file(GLOB EHCTL_LIBRARY_TESTS CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/*_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/friction/*_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/identification/*_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/estimation/*_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/control/*_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/plant/*_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/reference/*_test.cpp)
+add_executable(ehctl_tests ${EHCTL_LIBRARY_TESTS} support/malloc_counter.cpp)
+target_include_directories(ehctl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(ehctl_tests PRIVATE ehctl::ehctl GTest::gtest GTest::gtest_main)
+target_compile_options(ehctl_tests PRIVATE ${EHCTL_WARNINGS})
+gtest_discover_tests(ehctl_tests DISCOVERY_TIMEOUT 60)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
+  add_subdirectory(cli)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/install/CMakeLists.txt)
+  add_subdirectory(install)
+endif()
