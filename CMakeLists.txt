@@ -21,6 +21,10 @@ endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
+# Before the target: its INSTALL_INTERFACE uses CMAKE_INSTALL_INCLUDEDIR.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
 # ---- the header-only library -------------------------------------------------
 add_library(ehctl INTERFACE)
 add_library(ehctl::ehctl ALIAS ehctl)
@@ -30,8 +34,6 @@ target_include_directories(ehctl INTERFACE
 target_compile_features(ehctl INTERFACE cxx_std_17)
 target_link_libraries(ehctl INTERFACE Eigen3::Eigen)
 
-include(GNUInstallDirs)
-include(CMakePackageConfigHelpers)
 install(TARGETS ehctl EXPORT ehctlTargets)
 install(DIRECTORY include/ehctl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT ehctlTargets NAMESPACE ehctl:: DESTINATION ${CMAKE_INSTALL_DATADIR}/ehctl/cmake)
