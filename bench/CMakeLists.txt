@@ -1,1 +1,8 @@
+# Google Benchmark programs. Performance is measured here, never in the test suites;
+# the programs are built by every build (so they keep compiling) and run by hand:
+#   build/bench/friction_bench
+find_package(benchmark REQUIRED)
 
+add_executable(friction_bench friction_bench.cpp)
+target_link_libraries(friction_bench PRIVATE ehctl::ehctl benchmark::benchmark)
+target_compile_options(friction_bench PRIVATE ${EHCTL_WARNINGS})
