@@ -1,0 +1,116 @@
+#!/usr/bin/env bash
+# Install what is missing, configure (Release, Ninja), build everything (library
+# tests, tool, examples, benchmarks: built, not run), then run ctest and every pytest
+# suite. Prints totals; exits non-zero if anything failed.
+#
+# Environment: EHCTL_BUILD_DIR (default <repo>/build), EHCTL_JOBS (default 2),
+# EHCTL_SKIP_DEPS=1 to skip scripts/install-deps.sh, EHCTL_CMAKE_ARGS (extra
+# configure arguments, word-split).
+set -uo pipefail
+
+repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$repo_root"
+build_dir="${EHCTL_BUILD_DIR:-$repo_root/build}"
+jobs="${EHCTL_JOBS:-2}"
+venv="${EHCTL_VENV:-$repo_root/.venv}"
+start_s=$SECONDS
+
+log() { printf '\n[tests] %s\n' "$*"; }
+die() { printf '\n[tests] FAILED: %s\n' "$*" >&2; exit 1; }
+
+if [ "${EHCTL_SKIP_DEPS:-0}" != 1 ]; then
+  log "dependencies"
+  bash scripts/install-deps.sh || die "scripts/install-deps.sh"
+fi
+
+# A build dir made by another generator cannot be reused; start it afresh.
+if [ -f "$build_dir/CMakeCache.txt" ] &&
+   ! grep -q '^CMAKE_GENERATOR:INTERNAL=Ninja$' "$build_dir/CMakeCache.txt"; then
+  log "$build_dir was configured with another generator: clearing its CMake cache"
+  rm -rf "$build_dir/CMakeCache.txt" "$build_dir/CMakeFiles"
+fi
+
+log "configure $build_dir (Release, Ninja)"
+# shellcheck disable=SC2086
+cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DEHCTL_BUILD_TESTS=ON -DEHCTL_BUILD_TOOLS=ON -DEHCTL_BUILD_BENCH=ON \
+  -DEHCTL_BUILD_EXAMPLES=ON ${EHCTL_CMAKE_ARGS:-} || die "cmake configure"
+
+log "build (-j$jobs)"
+cmake --build "$build_dir" -j "$jobs" || die "build"
+build_s=$((SECONDS - start_s))
+
+# ---- ctest ------------------------------------------------------------------
+log "ctest"
+ctest_log="$build_dir/ctest-output.txt"
+(cd "$build_dir" && ctest --output-on-failure -j "$jobs") 2>&1 | tee "$ctest_log"
+ctest_rc=${PIPESTATUS[0]}
+ctest_summary="$(grep -E '[0-9]+% tests passed' "$ctest_log" | tail -n1)"
+[ -n "$ctest_summary" ] || ctest_summary="no summary (ctest exit $ctest_rc)"
+
+# ---- pytest suites ------------------------------------------------------------
+# A suite is a directory holding test_*.py / *_test.py files: each top-level folder
+# under test/ that has any, and bridge/python. A suite directory without test files
+# is reported and skipped; with test files, "no tests collected" (exit 5) is a failure.
+ehctl_bin="$build_dir/src/ehctl"
+export EHCTL_BIN="${EHCTL_BIN:-$ehctl_bin}"
+export EHCTL_BUILD_DIR="$build_dir"
+export EHCTL_REPO_ROOT="$repo_root"
+export MPLBACKEND=Agg
+
+has_tests() { [ -n "$(find "$1" \( -name 'test_*.py' -o -name '*_test.py' \) -print -quit 2>/dev/null)" ]; }
+
+suites=()
+for dir in test/*/ bridge/python/; do
+  dir="${dir%/}"
+  [ -d "$dir" ] || continue
+  if has_tests "$dir"; then
+    suites+=("$dir")
+  elif [ "$dir" = test/cli ] || [ "$dir" = bridge/python ]; then
+    printf '[tests] %s: no test files yet, skipped\n' "$dir"
+  fi
+done
+
+pytest_failed=0
+pytest_lines=()
+for suite in "${suites[@]}"; do
+  name="${suite//\//_}"
+  xml="$build_dir/pytest-$name.xml"
+  log "pytest $suite (EHCTL_BIN=$EHCTL_BIN)"
+  rm -f "$xml"
+  "$venv/bin/python" -m pytest "$suite" -q -rfE --junitxml="$xml" -p no:cacheprovider
+  rc=$?
+  counts="$("$venv/bin/python" - "$xml" <<'PY' 2>/dev/null
+import sys, xml.etree.ElementTree as ET
+root = ET.parse(sys.argv[1]).getroot()
+suites = [root] if root.tag == "testsuite" else root.findall("testsuite")
+tot = {k: sum(int(s.get(k, 0)) for s in suites) for k in ("tests", "failures", "errors", "skipped")}
+passed = tot["tests"] - tot["failures"] - tot["errors"] - tot["skipped"]
+print(f'{passed} passed, {tot["failures"]} failed, {tot["errors"]} errors, {tot["skipped"]} skipped')
+PY
+)"
+  [ -n "$counts" ] || counts="no report"
+  if [ "$rc" -eq 0 ]; then
+    status=ok
+  else
+    status="FAILED (pytest exit $rc$([ "$rc" -eq 5 ] && echo ': no tests collected'))"
+    pytest_failed=1
+  fi
+  pytest_lines+=("$(printf '  %-24s %-48s %s' "pytest $suite" "$counts" "$status")")
+done
+
+# ---- totals -------------------------------------------------------------------
+total_s=$((SECONDS - start_s))
+printf '\n==================== ehctl test totals ====================\n'
+printf '  %-24s %-48s %s\n' "ctest" "$ctest_summary" "$([ "$ctest_rc" -eq 0 ] && echo ok || echo "FAILED (exit $ctest_rc)")"
+if [ "$ctest_rc" -ne 0 ]; then
+  sed -n '/The following tests FAILED:/,$p' "$ctest_log" | sed -n '2,$p' | grep -E '^\s+[0-9]+ - ' | sed 's/^/      /'
+fi
+for line in "${pytest_lines[@]+"${pytest_lines[@]}"}"; do printf '%s\n' "$line"; done
+[ "${#suites[@]}" -gt 0 ] || printf '  %-24s %s\n' "pytest" "no suites with test files"
+printf '  build %ds, total %ds\n' "$build_s" "$total_s"
+if [ "$ctest_rc" -ne 0 ] || [ "$pytest_failed" -ne 0 ]; then
+  printf '  RESULT: FAILED\n'
+  exit 1
+fi
+printf '  RESULT: all passed\n'
