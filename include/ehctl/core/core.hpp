@@ -3,3 +3,4 @@
 #include "ehctl/core/integrators.hpp"
 #include "ehctl/core/math.hpp"
 #include "ehctl/core/status.hpp"
+#include "ehctl/core/random.hpp"

@@ -1,0 +1,154 @@
+#pragma once
+/// @file
+/// Parameters of the electro-hydraulic brake (paper A, §2–3): BLDC motor and ball
+/// screw pushing the master-cylinder piston, laminar pipelines, wheel cylinders with
+/// pad/caliper stiffness.
+///
+/// Paper A's Table 1 was lost with the text. Every number below is chosen for a
+/// mid-size passenger car and says where it comes from; they are consistent with
+/// each other (checked in test/plant/ehb_plant_test.cpp): 10 MPa needs about 1.37 N·m
+/// of screw torque and 12 mm of piston travel (2.8 mm idle + 3.6 cm³ of caliper
+/// volume), which a 3 N·m BLDC covers in well under paper A's 200 ms.
+/// Do not tune these to make a controller look good; tune the controller.
+
+#include <array>
+#include <cmath>
+
+#include "ehctl/core/status.hpp"
+
+namespace ehctl::plant {
+
+/// One pipeline + wheel-cylinder circuit fed by the master cylinder.
+template <typename T>
+struct EhbCircuit {
+  /// Pipeline inner diameter d_p [m]: 3/16" brake line, 3.2 mm bore (SAE J1047 tube).
+  T pipe_diameter = T(3.2e-3);
+  /// Pipeline length L_p [m]: 2.5 m, between a front (≈1.2 m) and a rear (≈4 m) run.
+  T pipe_length = T(2.5);
+  /// Identical pipes in parallel that this circuit lumps [-]: 4 = the whole car.
+  T parallel_pipes = T(4);
+  /// Wheel-cylinder piston area A_w [m²]: lumped 2 × (Ø54 mm front + Ø38 mm rear)
+  /// caliper pistons = 6.849e-3 m².
+  T wheel_area = T(6.8487e-3);
+  /// Pad/caliper stiffness k_w [N/m] of the lumped piston: chosen so the four calipers
+  /// take 3.6 cm³ at 10 MPa (1.2 cm³ per front, 0.6 cm³ per rear caliper, typical
+  /// catalogue figures): k_w = A_w²/C, C = 3.6e-13 m³/Pa.
+  T wheel_stiffness = T(1.3029e8);
+
+  Status validate() const {
+    EHCTL_RETURN_IF_ERROR(check::positive(pipe_diameter, "circuit.pipe_diameter"));
+    EHCTL_RETURN_IF_ERROR(check::positive(pipe_length, "circuit.pipe_length"));
+    EHCTL_RETURN_IF_ERROR(check::positive(parallel_pipes, "circuit.parallel_pipes"));
+    EHCTL_RETURN_IF_ERROR(check::positive(wheel_area, "circuit.wheel_area"));
+    return check::positive(wheel_stiffness, "circuit.wheel_stiffness");
+  }
+};
+
+template <typename T>
+struct EhbParams {
+  static constexpr int kMaxCircuits = 4;
+  static constexpr T kPi = T(3.14159265358979323846);
+
+  // --- actuator: BLDC motor + ball screw (paper A §3.1.1) ---------------------
+  /// J_e [kg·m²]: rotor of a 400 W automotive BLDC (≈1.2e-4) + screw and nut (≈0.6e-4);
+  /// the piston's 0.2 kg reflects through (P_h/2π)² as 2e-8, negligible.
+  T inertia = T(1.8e-4);
+  /// B_m [N·m·s/rad]: bearing and winding losses, 0.05 N·m at 500 rad/s.
+  T motor_damping = T(1e-4);
+  /// P_h [m/rev]: 2 mm lead, miniature ball screw (8×2 class); keeps 10 MPa under 1.4 N·m.
+  T screw_lead = T(2e-3);
+  /// η_h [-]: ball-screw efficiency, catalogue 0.9.
+  T screw_efficiency = T(0.9);
+  /// Peak motor torque [N·m]: 400 W BLDC with a 12 V, ≈80 A inverter.
+  T torque_limit = T(3.0);
+  /// No-load speed [rad/s] (≈7200 rpm at 12 V): the torque available in the direction of
+  /// motion falls linearly to 0 there (back-EMF), an envelope a real drive has.
+  T no_load_speed = T(750);
+
+  // --- master cylinder (paper A §3.1.2) ---------------------------------------
+  /// A_m [m²]: Ø22.22 mm (7/8") tandem master-cylinder bore = 3.878e-4 m².
+  T piston_area = T(3.8777e-4);
+  /// L_m [m]: maximum piston stroke, 36 mm (typical tandem master cylinder).
+  T max_stroke = T(0.036);
+  /// Idle stroke [m]: compensation port still open, no pressure builds. Paper A §4.2
+  /// gives 2.8 mm for the brake's idle stroke; we place it in the master cylinder.
+  T idle_stroke = T(2.8e-3);
+  /// V_dead [m³]: ports, fittings and the sensor bore, 2 cm³.
+  T dead_volume = T(2e-6);
+  /// β [Pa]: effective bulk modulus of DOT 4 fluid with the hose compliance, 1.2 GPa
+  /// (pure fluid ≈1.5–1.7 GPa at 20 °C).
+  T bulk_modulus = T(1.2e9);
+  /// μ_p [Pa·s]: DOT 4 at 20 °C, ν ≈ 10 mm²/s, ρ = 1050 kg/m³.
+  T fluid_viscosity = T(0.0105);
+
+  // --- circuits (HCU + lines + wheels) -----------------------------------------
+  /// Circuits in use (1..4). The paper lumps both high-pressure chambers and four
+  /// wheels into one; per-wheel studies set 4 and give each its line and caliper.
+  int circuit_count = 1;
+  std::array<EhbCircuit<T>, kMaxCircuits> circuits{};
+
+  // --- backup braking (pedal cylinder → low-pressure chamber) ------------------
+  /// Piston travel per push-rod travel in backup mode [-]: pedal-cylinder area over the
+  /// low-pressure chamber area, volume transfer with incompressible fluid. 1 means the
+  /// driver moves the piston as a conventional master cylinder.
+  T backup_ratio = T(1.0);
+
+  // --- integration --------------------------------------------------------------
+  /// RK4 sub-steps per tick [-]: the master chamber's time constant
+  /// C_m/ΣK_mw ≈ 34 µs needs h ≲ 40 µs; 50 sub-steps of a 1 ms tick give 20 µs.
+  int substeps = 50;
+
+  /// Laminar coefficient of one circuit [m³/(s·Pa)]: K_mw = n·π·d⁴/(128·μ·L).
+  T laminar_coefficient(int i) const {
+    const auto& c = circuits[static_cast<std::size_t>(i)];
+    const T d2 = c.pipe_diameter * c.pipe_diameter;
+    return c.parallel_pipes * kPi * d2 * d2 / (T(128) * fluid_viscosity * c.pipe_length);
+  }
+  /// Wheel compliance of one circuit [m³/Pa]: A_w²/k_w.
+  T wheel_compliance(int i) const {
+    const auto& c = circuits[static_cast<std::size_t>(i)];
+    return c.wheel_area * c.wheel_area / c.wheel_stiffness;
+  }
+  /// Piston stroke per motor angle [m/rad]: P_h/(2π).
+  T stroke_per_rad() const { return screw_lead / (T(2) * kPi); }
+  /// Load torque of master pressure p [N·m]: T_p = P_h·p·A_m/(2π·η_h).
+  T load_torque(T pressure) const {
+    return stroke_per_rad() * pressure * piston_area / screw_efficiency;
+  }
+  /// Lumped hydraulic gain K_h = dp/dθ [Pa/rad] of the control-oriented model:
+  /// (A_m·P_h/2π) / (V_m/β + Σ A_w²/k_w), evaluated with the piston at the idle stroke.
+  T hydraulic_gain() const {
+    T compliance = ((max_stroke - idle_stroke) * piston_area + dead_volume) / bulk_modulus;
+    for (int i = 0; i < circuit_count; ++i) compliance += wheel_compliance(i);
+    return piston_area * stroke_per_rad() / compliance;
+  }
+
+  Status validate() const {
+    EHCTL_RETURN_IF_ERROR(check::positive(inertia, "inertia"));
+    EHCTL_RETURN_IF_ERROR(check::non_negative(motor_damping, "motor_damping"));
+    EHCTL_RETURN_IF_ERROR(check::positive(screw_lead, "screw_lead"));
+    EHCTL_RETURN_IF_ERROR(check::positive(screw_efficiency, "screw_efficiency"));
+    if (screw_efficiency > T(1))
+      return Status::error(StatusCode::kOutOfRange, "screw_efficiency", "must be <= 1");
+    EHCTL_RETURN_IF_ERROR(check::positive(torque_limit, "torque_limit"));
+    EHCTL_RETURN_IF_ERROR(check::positive(no_load_speed, "no_load_speed"));
+    EHCTL_RETURN_IF_ERROR(check::positive(piston_area, "piston_area"));
+    EHCTL_RETURN_IF_ERROR(check::positive(max_stroke, "max_stroke"));
+    EHCTL_RETURN_IF_ERROR(check::non_negative(idle_stroke, "idle_stroke"));
+    if (!(idle_stroke < max_stroke))
+      return Status::error(StatusCode::kOrdering, "idle_stroke", "must be < max_stroke");
+    EHCTL_RETURN_IF_ERROR(check::non_negative(dead_volume, "dead_volume"));
+    EHCTL_RETURN_IF_ERROR(check::positive(bulk_modulus, "bulk_modulus"));
+    EHCTL_RETURN_IF_ERROR(check::positive(fluid_viscosity, "fluid_viscosity"));
+    if (circuit_count < 1 || circuit_count > kMaxCircuits)
+      return Status::error(StatusCode::kOutOfRange, "circuit_count", "must be in 1..4");
+    for (int i = 0; i < circuit_count; ++i)
+      EHCTL_RETURN_IF_ERROR(circuits[static_cast<std::size_t>(i)].validate());
+    EHCTL_RETURN_IF_ERROR(check::positive(backup_ratio, "backup_ratio"));
+    if (substeps < 1)
+      return Status::error(StatusCode::kOutOfRange, "substeps", "must be >= 1");
+    return Status::ok();
+  }
+};
+
+}  // namespace ehctl::plant
