@@ -1,0 +1,163 @@
+#pragma once
+/// @file
+/// Least-squares fit of paper A's four-line friction (§5.2, Fig. 5) to (v, F) samples.
+///
+/// Per direction, on speeds s = |v| > 0 and magnitudes y = sgn(v)·F, a continuous
+/// two-segment line (hinge) with knot k:
+///   `y = c0 + c1·s + c2·max(s − k, 0)`
+/// giving `f_zero = c0` [N], `v_min = k` [m/s], `f_min = c0 + c1·k` [N],
+/// `v_max` = the largest measured speed [m/s] and `f_max` = the hinge there [N]
+/// (units: N and m/s for a piston, N·m and rad/s for a shaft).
+///
+/// The fit is exact, not a grid search: for a fixed knot the model is linear, and
+/// (Hudson 1966, segmented regression) the optimal knot either lies on a measured
+/// speed, or strictly between two neighbouring ones, where it is the crossing of the
+/// two lines fitted separately to the samples on each side. Both kinds of candidate
+/// are tried for every gap, each by QR least squares, and the lowest SSE wins. The
+/// knot is searched from the second to the second-to-last distinct speed, so that
+/// each line is pinned by at least two speeds. Samples with v = 0 are ignored.
+///
+/// Setup-time code: allocates (std::vector, dynamic Eigen); not for the control loop.
+///
+/// @code
+///   const auto fit = ehctl::identification::fit_four_line(v.data(), f.data(), v.size());
+///   if (!fit.status) { report(fit.status.field(), fit.status.rule()); return; }
+///   const ehctl::friction::FourLined compensator(fit.params);
+/// @endcode
+
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+#include "ehctl/core/status.hpp"
+#include "ehctl/friction/four_line.hpp"
+#include "ehctl/identification/internal/direction_samples.hpp"
+#include "ehctl/identification/least_squares.hpp"
+
+namespace ehctl::identification {
+
+template <typename T>
+struct FourLineFit {
+  Status status;                                  ///< ok, or the field and rule that failed
+  typename friction::FourLine<T>::Params params;  ///< fitted lines, both directions
+  T rms_residual_positive = T(0);                 ///< RMS of fit − data for v > 0 [N or N·m]
+  T rms_residual_negative = T(0);                 ///< same for v < 0
+};
+
+/// Fewest distinct speeds per direction: two per line, so that neither line is
+/// pinned by a single speed and the fit has residual degrees of freedom.
+inline constexpr std::size_t kFourLineMinDistinctSpeeds = 4;
+
+namespace internal {
+
+template <typename T>
+struct HingeFit {
+  T c0 = T(0), c1 = T(0), c2 = T(0), knot = T(0);
+  T sse = std::numeric_limits<T>::infinity();
+};
+
+/// Straight line y = intercept + slope·s through samples [begin, end).
+template <typename T>
+LeastSquaresSolution<T> fit_line(const DirectionSamples<T>& d, std::size_t begin, std::size_t end) {
+  const auto rows = static_cast<Eigen::Index>(end - begin);
+  Matrix<T> a(rows, 2);
+  Vector<T> b(rows);
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    const std::size_t k = begin + static_cast<std::size_t>(i);
+    a(i, 0) = T(1);
+    a(i, 1) = d.speed[k];
+    b(i) = d.magnitude[k];
+  }
+  return solve_least_squares(a, b);
+}
+
+template <typename T>
+LeastSquaresSolution<T> fit_hinge_at(const DirectionSamples<T>& d, T knot) {
+  const auto rows = static_cast<Eigen::Index>(d.size());
+  Matrix<T> a(rows, 3);
+  Vector<T> b(rows);
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    const T s = d.speed[static_cast<std::size_t>(i)];
+    a(i, 0) = T(1);
+    a(i, 1) = s;
+    a(i, 2) = s > knot ? s - knot : T(0);
+    b(i) = d.magnitude[static_cast<std::size_t>(i)];
+  }
+  return solve_least_squares(a, b);
+}
+
+template <typename T>
+HingeFit<T> fit_hinge(const DirectionSamples<T>& d) {
+  // first[j]: index of the first sample at the j-th distinct speed; first[m] = size.
+  std::vector<std::size_t> first;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    if (i == 0 || d.speed[i] != d.speed[i - 1]) first.push_back(i);
+  }
+  const std::size_t m = first.size();
+  first.push_back(d.size());
+  auto distinct = [&](std::size_t j) { return d.speed[first[j]]; };
+
+  HingeFit<T> best;
+  for (std::size_t j = 1; j + 1 < m; ++j) {
+    // Knot on the measured speed u_j.
+    const auto at_sample = fit_hinge_at(d, distinct(j));
+    if (at_sample.status && at_sample.sse < best.sse) {
+      best = {at_sample.x(0), at_sample.x(1), at_sample.x(2), distinct(j), at_sample.sse};
+    }
+    // Knot strictly inside (u_j, u_j+1): separate lines, kept if they cross there.
+    if (j + 2 < m) {
+      const auto low = fit_line(d, 0, first[j + 1]);
+      const auto high = fit_line(d, first[j + 1], d.size());
+      if (!low.status || !high.status) continue;
+      const T slope_change = high.x(1) - low.x(1);
+      if (slope_change == T(0)) continue;
+      const T knot = (low.x(0) - high.x(0)) / slope_change;
+      const T sse = low.sse + high.sse;
+      if (knot > distinct(j) && knot < distinct(j + 1) && sse < best.sse) {
+        best = {low.x(0), low.x(1), slope_change, knot, sse};
+      }
+    }
+  }
+  return best;
+}
+
+template <typename T>
+Status fit_four_line_branch(const DirectionSamples<T>& d, bool is_positive,
+                            typename friction::FourLine<T>::Branch& branch, T& rms) {
+  if (d.distinct_speeds() < kFourLineMinDistinctSpeeds) {
+    return Status::error(StatusCode::kInvalidInput, EHCTL_BRANCH_FIELD(is_positive, "v"),
+                         "needs samples at >= 4 distinct speeds in this direction");
+  }
+  const HingeFit<T> hinge = fit_hinge(d);
+  if (!std::isfinite(hinge.sse)) {
+    return Status::error(StatusCode::kInvalidInput, EHCTL_BRANCH_FIELD(is_positive, "v"),
+                         "no knot gives a well-posed line fit (speeds too clustered)");
+  }
+  branch.f_zero = hinge.c0;
+  branch.v_min = hinge.knot;
+  branch.f_min = hinge.c0 + hinge.c1 * hinge.knot;
+  branch.v_max = d.speed.back();
+  branch.f_max = branch.f_min + (hinge.c1 + hinge.c2) * (branch.v_max - hinge.knot);
+  rms = std::sqrt(hinge.sse / static_cast<T>(d.size()));
+  return branch.validate(is_positive);
+}
+
+}  // namespace internal
+
+/// Fit both directions; see the file comment. `v` [m/s or rad/s], `f` [N or N·m], n rows.
+template <typename T>
+FourLineFit<T> fit_four_line(const T* v, const T* f, std::size_t n) {
+  FourLineFit<T> out;
+  internal::DirectionSamples<T> positive, negative;
+  out.status = internal::split_by_direction(v, f, n, positive, negative);
+  if (!out.status) return out;
+  out.status = internal::fit_four_line_branch(positive, true, out.params.positive,
+                                              out.rms_residual_positive);
+  if (!out.status) return out;
+  out.status = internal::fit_four_line_branch(negative, false, out.params.negative,
+                                              out.rms_residual_negative);
+  return out;
+}
+
+}  // namespace ehctl::identification

@@ -1,0 +1,5 @@
+#pragma once
+/// @file Umbrella header for ehctl/identification: offline friction fits.
+/// Setup-time code: these functions allocate; call them before the control loop.
+#include "ehctl/identification/four_line_fit.hpp"
+#include "ehctl/identification/least_squares.hpp"
