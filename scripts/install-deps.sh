@@ -36,7 +36,7 @@ python_packages=(
 install_apt() {
   local missing=() pkg
   for pkg in "${apt_packages[@]}"; do
-    if ! dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q '^install ok installed$'; then
+    if [ "$(dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null || true)" != "install ok installed" ]; then
       missing+=("$pkg")
     fi
   done

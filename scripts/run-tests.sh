@@ -22,6 +22,7 @@ if [ "${EHCTL_SKIP_DEPS:-0}" != 1 ]; then
   log "dependencies"
   bash scripts/install-deps.sh || die "scripts/install-deps.sh"
 fi
+deps_s=$((SECONDS - start_s))
 
 # A build dir made by another generator cannot be reused; start it afresh.
 if [ -f "$build_dir/CMakeCache.txt" ] &&
@@ -38,7 +39,7 @@ cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release \
 
 log "build (-j$jobs)"
 cmake --build "$build_dir" -j "$jobs" || die "build"
-build_s=$((SECONDS - start_s))
+build_s=$((SECONDS - start_s - deps_s))
 
 # ---- ctest ------------------------------------------------------------------
 log "ctest"
@@ -104,11 +105,11 @@ total_s=$((SECONDS - start_s))
 printf '\n==================== ehctl test totals ====================\n'
 printf '  %-24s %-48s %s\n' "ctest" "$ctest_summary" "$([ "$ctest_rc" -eq 0 ] && echo ok || echo "FAILED (exit $ctest_rc)")"
 if [ "$ctest_rc" -ne 0 ]; then
-  sed -n '/The following tests FAILED:/,$p' "$ctest_log" | sed -n '2,$p' | grep -E '^\s+[0-9]+ - ' | sed 's/^/      /'
+  sed -n '/The following tests FAILED:/,$p' "$ctest_log" | sed -n '2,$p' | grep -E '^\s+[0-9]+ - ' | sed -E 's/^\s+/      /'
 fi
 for line in "${pytest_lines[@]+"${pytest_lines[@]}"}"; do printf '%s\n' "$line"; done
 [ "${#suites[@]}" -gt 0 ] || printf '  %-24s %s\n' "pytest" "no suites with test files"
-printf '  build %ds, total %ds\n' "$build_s" "$total_s"
+printf '  time: deps %ds, configure+build %ds, total %ds\n' "$deps_s" "$build_s" "$total_s"
 if [ "$ctest_rc" -ne 0 ] || [ "$pytest_failed" -ne 0 ]; then
   printf '  RESULT: FAILED\n'
   exit 1
