@@ -1,1 +1,32 @@
-# filled in by the tool commit
+# The ehctl command-line tool (host code: heap, exceptions and files allowed).
+find_package(CLI11 CONFIG REQUIRED)
+find_package(yaml-cpp REQUIRED)
+
+# yaml-cpp 0.7 (Debian 12) exports `yaml-cpp`; 0.8 adds `yaml-cpp::yaml-cpp`.
+if(TARGET yaml-cpp::yaml-cpp)
+  set(EHCTL_YAML_TARGET yaml-cpp::yaml-cpp)
+else()
+  set(EHCTL_YAML_TARGET yaml-cpp)
+endif()
+
+# Everything but main() in a library, so that later commands (sim, hil, reproduce,
+# fuzzy) and any C++ tests of the tool link the same code.
+add_library(ehctl_cli_core STATIC
+  csv.cpp
+  number_format.cpp
+  param_schema.cpp
+  parameters.cpp
+  friction_params_yaml.cpp
+  commands/params.cpp
+  commands/friction.cpp
+  commands/identify.cpp)
+target_include_directories(ehctl_cli_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ehctl_cli_core PUBLIC ehctl::ehctl CLI11::CLI11 ${EHCTL_YAML_TARGET})
+target_compile_options(ehctl_cli_core PRIVATE ${EHCTL_WARNINGS})
+
+add_executable(ehctl_cli main.cpp)
+set_target_properties(ehctl_cli PROPERTIES OUTPUT_NAME ehctl)
+target_link_libraries(ehctl_cli PRIVATE ehctl_cli_core)
+target_compile_options(ehctl_cli PRIVATE ${EHCTL_WARNINGS})
+
+install(TARGETS ehctl_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

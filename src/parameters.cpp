@@ -1,0 +1,52 @@
+#include "parameters.hpp"
+
+#include <CLI/CLI.hpp>
+
+namespace ehctl::cli {
+
+ParameterStore::ParameterStore() { register_friction_parameters(schema_, values_.friction); }
+
+void add_param_options(CLI::App& command, ParamOptions& options) {
+  command
+      .add_option("--params", options.file,
+                  "YAML parameter file (format: `ehctl params friction`); any subset of keys, "
+                  "the rest keep their defaults")
+      ->type_name("FILE");
+  command
+      .add_option("--set", options.sets,
+                  "override one parameter after --params, e.g. "
+                  "--set friction.lugre.positive.f_c=170 (repeatable)")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);  // one value per --set; every occurrence is kept
+}
+
+std::unique_ptr<ParameterStore> load_parameters(const ParamOptions& options) {
+  auto store = std::make_unique<ParameterStore>();
+  if (!options.file.empty()) store->schema().load_yaml_file(options.file);
+  for (const auto& assignment : options.sets) store->schema().apply_set(assignment);
+  store->schema().validate();
+  return store;
+}
+
+const std::vector<ParameterSetInfo>& parameter_sets() {
+  static const std::vector<ParameterSetInfo> sets = {
+      {"friction", "friction", true,
+       "friction models: coulomb_viscous, tustin, four_line, lugre (paper B Table 2)",
+       &friction_parameter_header},
+      {"ehb", "ehb", false, "EHB plant (paper A) - not available yet", nullptr},
+      {"ehs", "ehs", false, "EHS plant (paper B) - not available yet", nullptr},
+  };
+  return sets;
+}
+
+std::string available_parameter_sets() {
+  std::string out;
+  for (const auto& set : parameter_sets()) {
+    if (!set.available) continue;
+    if (!out.empty()) out += ", ";
+    out += set.name;
+  }
+  return out;
+}
+
+}  // namespace ehctl::cli
