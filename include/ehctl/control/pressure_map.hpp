@@ -1,0 +1,189 @@
+#pragma once
+/// @file
+/// Desired master-cylinder pressure from the driver's pedal (paper A §4.2, eq. 28):
+///
+///   `x_pr = s_pedal / i_pedal`,  `d = x_pr − x_idle`,
+///   `p_des = 0` for d <= 0,  `p_des = min(a·d + b·d², p_max)` for d > 0,
+///
+/// with x_pr the push-rod stroke [m], i_pedal = 3.4 the pedal ratio, x_idle = 2.8 mm
+/// the idle stroke (master-cylinder idle stroke plus pad air gap: no pressure while
+/// the compensation port is open), p in Pa. Once the curve reaches p_max it stays
+/// there, so the map is monotone non-decreasing even when b < 0 (validate() demands
+/// that a b < 0 curve reach p_max before its vertex).
+///
+/// Defaults. The paper's fitted coefficients (eq. 28, Fig. 7) are lost; these are
+/// chosen for a passenger-car pedal feel, not fitted:
+/// - a = 1e8 Pa/m (0.1 MPa per mm of push rod): gentle initial bite, ~0.03 MPa per
+///   mm of pedal, so light decelerations can be modulated;
+/// - b = 8e9 Pa/m² (progressive): 10 MPa (≈ 0.8–1 g for a typical passenger car)
+///   at d = 29.7 mm, i.e. 32.5 mm push rod and 110 mm pedal travel, within the
+///   100–130 mm a driver expects for a full stop;
+/// - p_max = 15 MPa: a usual upper limit of passenger-car brake circuits; reached
+///   exactly at d = 37.5 mm (8e9·d² + 1e8·d = 1.5e7), 137 mm pedal.
+/// Users with a measured P–S curve fit a, b with fit_pressure_map().
+///
+/// Non-finite strokes give NaN, on purpose: the controller's non-finite guard then
+/// holds a safe output and flags the fault, instead of a silent 0 releasing the brake.
+///
+/// @code
+///   const ehctl::control::PressureMapd map;          // defaults above
+///   const double p_des = map.pressure(pedal_stroke);  // [Pa] from pedal stroke [m]
+/// @endcode
+
+#include <cmath>
+#include <cstddef>
+
+#include "ehctl/core/status.hpp"
+
+namespace ehctl::control {
+
+template <typename T>
+struct PressureMapParams {
+  T pedal_ratio = T(3.4);     ///< pedal stroke / push-rod stroke [-], > 0 (paper A §4)
+  T idle_stroke = T(2.8e-3);  ///< push-rod idle stroke x_idle [m], >= 0 (paper A §4.2)
+  T a = T(1e8);               ///< linear coefficient [Pa/m], >= 0
+  T b = T(8e9);               ///< quadratic coefficient [Pa/m²]; < 0 only if p_max comes first
+  T p_max = T(15e6);          ///< clamp [Pa], > 0
+
+  Status validate() const {
+    EHCTL_RETURN_IF_ERROR(check::positive(pedal_ratio, "pedal_ratio"));
+    EHCTL_RETURN_IF_ERROR(check::non_negative(idle_stroke, "idle_stroke"));
+    EHCTL_RETURN_IF_ERROR(check::non_negative(a, "a"));
+    EHCTL_RETURN_IF_ERROR(check::finite(b, "b"));
+    EHCTL_RETURN_IF_ERROR(check::positive(p_max, "p_max"));
+    if (a == T(0) && b <= T(0)) {
+      return Status::error(StatusCode::kNotPositive, "b",
+                           "must be > 0 when a = 0 (the map would never rise)");
+    }
+    // Vertex of a·d + b·d² (b < 0) at d* = −a/(2b) with value −a²/(4b): it must not
+    // lie below p_max, or the curve would turn down before the clamp.
+    if (b < T(0) && a * a < -T(4) * b * p_max) {
+      return Status::error(StatusCode::kOutOfRange, "b",
+                           "a·d + b·d² must reach p_max before it turns down (a² >= −4·b·p_max)");
+    }
+    return Status::ok();
+  }
+};
+
+template <typename T>
+class PressureMap {
+ public:
+  using Scalar = T;
+  using Params = PressureMapParams<T>;
+
+  explicit PressureMap(const Params& params = Params{})
+      : params_(params), status_(params.validate()) {
+    // Smaller root of b·d² + a·d − p_max = 0 in the cancellation-free form
+    // 2·p_max / (a + sqrt(a² + 4·b·p_max)); valid for b of either sign.
+    const T disc = params_.a * params_.a + T(4) * params_.b * params_.p_max;
+    saturation_offset_ = disc >= T(0) ? T(2) * params_.p_max / (params_.a + std::sqrt(disc)) : T(0);
+  }
+
+  const Params& params() const { return params_; }
+  Status status() const { return status_; }
+
+  /// Push-rod stroke [m] from pedal stroke [m].
+  T push_rod_stroke(T pedal_stroke) const { return pedal_stroke / params_.pedal_ratio; }
+
+  /// Desired pressure [Pa] from push-rod stroke [m].
+  T pressure_from_push_rod(T push_rod_stroke_m) const {
+    const T d = push_rod_stroke_m - params_.idle_stroke;
+    if (d <= T(0)) return T(0);
+    if (d >= saturation_offset_) return params_.p_max;
+    return d * (params_.a + params_.b * d);  // NaN stays NaN (see file comment)
+  }
+
+  /// Desired pressure [Pa] from pedal stroke [m].
+  T pressure(T pedal_stroke) const { return pressure_from_push_rod(push_rod_stroke(pedal_stroke)); }
+
+  /// Push-rod stroke [m] at which p_max is reached.
+  T saturation_push_rod_stroke() const { return params_.idle_stroke + saturation_offset_; }
+
+ private:
+  Params params_;
+  Status status_;
+  T saturation_offset_ = T(0);
+};
+
+/// Result of fit_pressure_map().
+template <typename T>
+struct PressureMapFit {
+  Status status;             ///< ok, bad input, or the fitted params' validation error
+  PressureMapParams<T> params;  ///< `base` with a, b replaced by the fit
+  T rms_residual = T(0);     ///< RMS of p − (a·d + b·d²) over the points used [Pa]
+  std::size_t points_used = 0;  ///< samples beyond the idle stroke
+};
+
+/// Least-squares fit of a, b to a measured P–S characteristic (setup time, no
+/// allocation). `push_rod_stroke` [m] and `pressure` [Pa] have `n` samples; only
+/// those beyond `base.idle_stroke` enter (inside it the model is 0 by definition),
+/// and at least two distinct ones are needed. Minimises Σ(p − a·d − b·d²)² through
+/// the 2×2 normal equations in double, with d scaled by its maximum so that the
+/// system stays well conditioned (d ~ 1e-2 m would otherwise put d⁴ ~ 1e-8 beside
+/// d² ~ 1e-4). The fitted curve is not clamped: samples above p_max still count.
+template <typename T>
+PressureMapFit<T> fit_pressure_map(const T* push_rod_stroke, const T* pressure, std::size_t n,
+                                   const PressureMapParams<T>& base = PressureMapParams<T>{}) {
+  PressureMapFit<T> fit;
+  fit.params = base;
+  if (push_rod_stroke == nullptr || pressure == nullptr) {
+    fit.status = Status::error(StatusCode::kInvalidInput, "push_rod_stroke", "null data pointer");
+    return fit;
+  }
+  const double idle = double(base.idle_stroke);
+  double d_max = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(push_rod_stroke[i])) {
+      fit.status = Status::error(StatusCode::kNotFinite, "push_rod_stroke", "every sample must be finite");
+      return fit;
+    }
+    if (!std::isfinite(pressure[i])) {
+      fit.status = Status::error(StatusCode::kNotFinite, "pressure", "every sample must be finite");
+      return fit;
+    }
+    const double d = double(push_rod_stroke[i]) - idle;
+    if (d > d_max) d_max = d;
+  }
+  // Normal equations in the scaled variable s = d/d_max: [S2 S3; S3 S4]·c = [Sp1; Sp2].
+  double s2 = 0, s3 = 0, s4 = 0, sp1 = 0, sp2 = 0;
+  std::size_t used = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d = double(push_rod_stroke[i]) - idle;
+    if (d <= 0.0) continue;
+    const double s = d / d_max, p = double(pressure[i]);
+    s2 += s * s;
+    s3 += s * s * s;
+    s4 += s * s * s * s;
+    sp1 += p * s;
+    sp2 += p * s * s;
+    ++used;
+  }
+  fit.points_used = used;
+  const double det = s2 * s4 - s3 * s3;
+  // Cauchy–Schwarz: det >= 0, = 0 iff all s are equal; relative test for round-off.
+  if (used < 2 || !(det > 1e-12 * s2 * s4)) {
+    fit.status = Status::error(StatusCode::kInvalidInput, "push_rod_stroke",
+                               "need at least two distinct strokes beyond the idle stroke");
+    return fit;
+  }
+  const double c1 = (sp1 * s4 - sp2 * s3) / det;
+  const double c2 = (s2 * sp2 - s3 * sp1) / det;
+  const double a = c1 / d_max, b = c2 / (d_max * d_max);
+  double sse = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d = double(push_rod_stroke[i]) - idle;
+    if (d <= 0.0) continue;
+    const double r = double(pressure[i]) - d * (a + b * d);
+    sse += r * r;
+  }
+  fit.params.a = T(a);
+  fit.params.b = T(b);
+  fit.rms_residual = T(std::sqrt(sse / double(used)));
+  fit.status = fit.params.validate();
+  return fit;
+}
+
+using PressureMapd = PressureMap<double>;
+using PressureMapf = PressureMap<float>;
+
+}  // namespace ehctl::control

@@ -1,0 +1,169 @@
+#pragma once
+/// @file
+/// Pedal-stroke Kalman filter of paper A §4.1 (eq. 31): a constant-velocity model
+/// with the pedal acceleration as input (or, when unknown, as process noise):
+///
+///   `x = [s, ṡ]ᵀ` (pedal stroke [m], stroke rate [m/s]),  `y = s + v`,
+///   `F = [[1, Ts], [0, 1]]`,  `B = G = [Ts²/2, Ts]ᵀ`,  `H = [1, 0]`,
+///   `Q = σ_a²·G·Gᵀ`,  `R = σ_y²`.
+///
+/// Q is the "piecewise-constant white acceleration" model: the unknown driver
+/// acceleration is held over a sample with standard deviation σ_a, so the noise it
+/// puts into `[s, ṡ]` is G·a. The steady state of this filter is the classic α–β
+/// tracker, its gains fixed by the tracking index λ = σ_a·Ts²/σ_y (Kalata 1984).
+///
+/// Defaults and where they come from:
+/// - `Ts = 1 ms`: the DSP's 1 kHz sample rate (paper A §5).
+/// - `σ_y` from the sensor: a 12-bit angle sensor whose range spans 150 mm of pedal
+///   stroke (pedal pad travel of a passenger car is ~120–140 mm; the map in
+///   control/pressure_map.hpp reaches its 15 MPa clamp at 137 mm) has a quantum
+///   q = 0.150/4096 = 36.6 µm. Uniform quantisation adds q²/12; a low-cost Hall
+///   sensor adds electrical noise of about 1 LSB rms; independent, so
+///   σ_y = q·sqrt(1/12 + 1) = 38.1 µm (pedal_sensor_noise_std()).
+/// - `σ_a = 2 m/s²`: a normal brake apply reaches ~0.2 m/s pedal speed within
+///   ~0.1 s, i.e. ~2 m/s². λ = 2·1e-6/38.1e-6 = 0.0525 gives α ≈ 0.28, β ≈ 0.045:
+///   position noise reduced to ~0.47 σ_y (α–β variance ratio) while the lag under
+///   a 50 m/s² panic apply stays ~0.8 mm of pedal (a·Ts²·(1 − α)/β) ≈ 0.24 mm of
+///   push rod.
+///
+/// @code
+///   const ehctl::estimation::PedalStrokeFilterf filter;      // defaults above
+///   auto s = filter.initial_state();
+///   filter.step(s, measured_pedal_stroke_m);                 // each 1 ms
+///   const float stroke = filter.stroke(s), rate = filter.velocity(s);
+/// @endcode
+
+#include <cmath>
+
+#include "ehctl/core/status.hpp"
+#include "ehctl/estimation/kalman_filter.hpp"
+#include "ehctl/estimation/steady_state_kalman.hpp"
+
+namespace ehctl::estimation {
+
+/// Standard deviation [m] of a quantised position sensor: quantum `span/2^bits`,
+/// uniform quantisation error (q²/12) plus independent white noise `noise_lsb_rms`
+/// [LSB]: `σ = q·sqrt(1/12 + noise_lsb_rms²)`.
+template <typename T>
+T pedal_sensor_noise_std(T span_m, int bits, T noise_lsb_rms) {
+  const T q = span_m / std::ldexp(T(1), bits);
+  return q * std::sqrt(T(1) / T(12) + noise_lsb_rms * noise_lsb_rms);
+}
+
+template <typename T>
+struct PedalStrokeFilterParams {
+  T sample_time = T(1e-3);               ///< Ts [s], > 0
+  T acceleration_noise_std = T(2);       ///< σ_a [m/s²], > 0
+  T measurement_noise_std =              ///< σ_y [m], > 0 (12 bit over 150 mm, 1 LSB rms)
+      pedal_sensor_noise_std(T(0.150), 12, T(1));
+  T initial_stroke = T(0);               ///< s(0) [m]
+  T initial_velocity = T(0);             ///< ṡ(0) [m/s]
+  T initial_stroke_std = T(1e-3);        ///< σ of s(0) [m], >= 0 (pedal at rest ± 1 mm)
+  T initial_velocity_std = T(0.1);       ///< σ of ṡ(0) [m/s], >= 0
+
+  Status validate() const {
+    EHCTL_RETURN_IF_ERROR(check::positive(sample_time, "sample_time"));
+    EHCTL_RETURN_IF_ERROR(check::positive(acceleration_noise_std, "acceleration_noise_std"));
+    EHCTL_RETURN_IF_ERROR(check::positive(measurement_noise_std, "measurement_noise_std"));
+    EHCTL_RETURN_IF_ERROR(check::finite(initial_stroke, "initial_stroke"));
+    EHCTL_RETURN_IF_ERROR(check::finite(initial_velocity, "initial_velocity"));
+    EHCTL_RETURN_IF_ERROR(check::non_negative(initial_stroke_std, "initial_stroke_std"));
+    return check::non_negative(initial_velocity_std, "initial_velocity_std");
+  }
+
+  /// The generic filter's matrices (F, B, H, Q, R, x0, P0) as in the file comment.
+  KalmanFilterParams<T, 2, 1, 1> kalman_params() const {
+    KalmanFilterParams<T, 2, 1, 1> p;
+    const T ts = sample_time;
+    p.F << T(1), ts, T(0), T(1);
+    p.B << ts * ts / T(2), ts;
+    p.H << T(1), T(0);
+    p.Q = acceleration_noise_std * acceleration_noise_std * (p.B * p.B.transpose());
+    p.R(0, 0) = measurement_noise_std * measurement_noise_std;
+    p.x0 << initial_stroke, initial_velocity;
+    p.P0.setZero();
+    p.P0(0, 0) = initial_stroke_std * initial_stroke_std;
+    p.P0(1, 1) = initial_velocity_std * initial_velocity_std;
+    return p;
+  }
+};
+
+/// Time-varying pedal-stroke filter (the gain follows P_k).
+template <typename T>
+class PedalStrokeFilter {
+ public:
+  using Scalar = T;
+  using Params = PedalStrokeFilterParams<T>;
+  using Kalman = KalmanFilter<T, 2, 1, 1>;
+  using State = typename Kalman::State;
+
+  explicit PedalStrokeFilter(const Params& params = Params{})
+      : params_(params), kalman_(params.kalman_params()) {
+    status_ = params.validate();
+    if (status_) status_ = kalman_.status();
+  }
+
+  const Params& params() const { return params_; }
+  Status status() const { return status_; }
+  const Kalman& kalman() const { return kalman_; }
+  State initial_state() const { return kalman_.initial_state(); }
+
+  /// One 1 ms sample: `measured_stroke` [m], known `pedal_acceleration` [m/s²]
+  /// (0 when unknown). Returns false when the measurement was not finite and so
+  /// not used (the state then holds the prediction).
+  bool step(State& state, T measured_stroke, T pedal_acceleration = T(0)) const {
+    return kalman_.step(state, typename Kalman::InputVector(pedal_acceleration),
+                        typename Kalman::OutputVector(measured_stroke));
+  }
+
+  static T stroke(const State& state) { return state.x(0); }    ///< [m]
+  static T velocity(const State& state) { return state.x(1); }  ///< [m/s]
+
+ private:
+  Params params_;
+  Kalman kalman_;
+  Status status_;
+};
+
+/// Constant-gain pedal-stroke filter, as paper A runs it on the DSP.
+template <typename T>
+class SteadyStatePedalStrokeFilter {
+ public:
+  using Scalar = T;
+  using Params = PedalStrokeFilterParams<T>;
+  using Kalman = SteadyStateKalmanFilter<T, 2, 1, 1>;
+  using State = typename Kalman::State;
+
+  explicit SteadyStatePedalStrokeFilter(const Params& params = Params{})
+      : params_(params), kalman_(params.kalman_params()) {
+    status_ = params.validate();
+    if (status_) status_ = kalman_.status();
+  }
+
+  const Params& params() const { return params_; }
+  Status status() const { return status_; }
+  const Kalman& kalman() const { return kalman_; }
+  /// Steady gain [K_s (–), K_v (1/s)]; α = K_s, β = K_v·Ts.
+  const typename Kalman::GainMatrix& gain() const { return kalman_.gain(); }
+  State initial_state() const { return kalman_.initial_state(); }
+
+  bool step(State& state, T measured_stroke, T pedal_acceleration = T(0)) const {
+    return kalman_.step(state, typename Kalman::InputVector(pedal_acceleration),
+                        typename Kalman::OutputVector(measured_stroke));
+  }
+
+  static T stroke(const State& state) { return state.x(0); }    ///< [m]
+  static T velocity(const State& state) { return state.x(1); }  ///< [m/s]
+
+ private:
+  Params params_;
+  Kalman kalman_;
+  Status status_;
+};
+
+using PedalStrokeFilterd = PedalStrokeFilter<double>;
+using PedalStrokeFilterf = PedalStrokeFilter<float>;
+using SteadyStatePedalStrokeFilterd = SteadyStatePedalStrokeFilter<double>;
+using SteadyStatePedalStrokeFilterf = SteadyStatePedalStrokeFilter<float>;
+
+}  // namespace ehctl::estimation
