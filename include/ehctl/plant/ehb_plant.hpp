@@ -39,6 +39,7 @@
 #include "ehctl/core/math.hpp"
 #include "ehctl/core/status.hpp"
 #include "ehctl/friction/friction_model.hpp"
+#include "ehctl/friction/four_line.hpp"
 #include "ehctl/friction/tustin.hpp"
 #include "ehctl/plant/ehb_params.hpp"
 
@@ -77,6 +78,13 @@ typename friction::Tustin<T>::Params default_ehb_friction() {
   p.positive = {T(0.12), T(0.20), T(0.01), T(0.5)};
   p.negative = {T(0.11), T(0.18), T(0.01), T(0.5)};  // retraction: seals unloaded slightly
   return p;
+}
+
+/// Paper A's compensator for that friction: its four-line linearisation over the
+/// identification range ±100 mm/s (paper A §5.2).
+template <typename T>
+typename friction::FourLine<T>::Params default_ehb_compensator() {
+  return friction::FourLine<T>::from_tustin(default_ehb_friction<T>(), T(0.1), T(0.1));
 }
 
 template <typename T, typename Friction = friction::Tustin<T>>

@@ -1,0 +1,166 @@
+#pragma once
+/// @file
+/// Sliding-mode master-cylinder pressure controller with boundary layer and friction
+/// compensation (paper A §4.3), on the control-oriented model (paper A §3.2):
+///
+///   `dθ/dt = ω`,  `J·dω/dt = T_m − T_f − T_p(p) − B·ω`,  `dp/dt = K_h·ω`,
+///   `T_p(p) = c_p·p`,  c_p = P_h·A_m/(2π·η_h).
+///
+/// Pressure has relative degree 2 in T_m, so the surface includes the error rate:
+///   `e = p − p_des`,  `s = ė + λ·e`,  with ė = K_h·ω − ṗ_des (model-based, so the
+///   noisy pressure signal is not differentiated).
+/// Control law, with the reaching law `ṡ = −η·s − (K_h/J)·K·sat(s/Φ)` (s·ṡ < 0 for
+/// K > |T_f − T̂_f|; the proportional part η makes the reaching phase fast — with K
+/// alone the rotor could not be accelerated beyond K/(J·λ) while far from the surface):
+///   `T_m = c_p·p + B·ω + T̂_f + (J/K_h)·(p̈_des − λ·ė − η·s) − K·sat(s/Φ)`, clamped to ±T_max.
+/// T̂_f is the compensator (any friction model) at the piston speed; at rest, where a
+/// static model says 0, it is evaluated at the speed the surface asks for,
+/// `v* = (ṗ_des − λ·e)/K_h·P_h/2π`, so breakaway is compensated before motion starts.
+/// Units: Pa, Pa/s, Pa/s², rad/s, N·m.
+///
+/// A non-finite input leaves the state untouched, returns the last valid command and
+/// raises `State::fault`.
+///
+/// @code
+///   using Smc = ehctl::control::SlidingModePressureController<float>;
+///   Smc smc(Smc::Params::from_plant(ehctl::plant::EhbParams<float>{}));
+///   auto state = smc.initial_state();
+///   const float torque = smc.step(state, {p_des, p_des_rate, 0.f, p_meas, omega_meas});
+/// @endcode
+
+#include <cmath>
+
+#include "ehctl/core/math.hpp"
+#include "ehctl/core/status.hpp"
+#include "ehctl/friction/four_line.hpp"
+#include "ehctl/friction/friction_model.hpp"
+#include "ehctl/plant/ehb_params.hpp"
+
+namespace ehctl::control {
+
+template <typename T, typename Compensator = friction::FourLine<T>>
+class SlidingModePressureController {
+  static_assert(friction::is_friction_model_v<Compensator>, "Compensator must be a friction model");
+
+ public:
+  using Scalar = T;
+
+  struct Params {
+    // Control-oriented model (from_plant fills these from the plant's parameter set).
+    T inertia = T(1.8e-4);             ///< J [kg·m²]
+    T damping = T(1e-4);               ///< B [N·m·s/rad]
+    T hydraulic_gain = T(3.3145e5);    ///< K_h = dp/dθ [Pa/rad]
+    T load_torque_per_pa = T(1.3715e-7);  ///< c_p [N·m/Pa]
+    T stroke_per_rad = T(3.1831e-4);   ///< P_h/2π [m/rad]
+    // Design.
+    T lambda = T(60);                  ///< surface slope λ [1/s]: error time constant 17 ms
+    T reaching_rate = T(100);          ///< η [1/s]: proportional reaching rate
+    T switching_gain = T(0.4);         ///< K [N·m] > friction model error bound
+    T boundary_layer = T(4e6);         ///< Φ [Pa/s]
+    T torque_limit = T(3.0);           ///< |T_m| limit [N·m]
+    T rest_speed = T(1.0);             ///< |ω| below which the rotor counts as at rest [rad/s]
+    bool friction_compensation = true;
+
+    /// Model parameters from the plant's parameter set (the nominal design model).
+    static Params from_plant(const plant::EhbParams<T>& p) {
+      Params c;
+      c.inertia = p.inertia;
+      c.damping = p.motor_damping;
+      c.hydraulic_gain = p.hydraulic_gain();
+      c.load_torque_per_pa = p.load_torque(T(1));
+      c.stroke_per_rad = p.stroke_per_rad();
+      c.torque_limit = p.torque_limit;
+      return c;
+    }
+
+    Status validate() const {
+      EHCTL_RETURN_IF_ERROR(check::positive(inertia, "inertia"));
+      EHCTL_RETURN_IF_ERROR(check::non_negative(damping, "damping"));
+      EHCTL_RETURN_IF_ERROR(check::positive(hydraulic_gain, "hydraulic_gain"));
+      EHCTL_RETURN_IF_ERROR(check::non_negative(load_torque_per_pa, "load_torque_per_pa"));
+      EHCTL_RETURN_IF_ERROR(check::positive(stroke_per_rad, "stroke_per_rad"));
+      EHCTL_RETURN_IF_ERROR(check::positive(lambda, "lambda"));
+      EHCTL_RETURN_IF_ERROR(check::non_negative(reaching_rate, "reaching_rate"));
+      EHCTL_RETURN_IF_ERROR(check::non_negative(switching_gain, "switching_gain"));
+      EHCTL_RETURN_IF_ERROR(check::positive(boundary_layer, "boundary_layer"));
+      EHCTL_RETURN_IF_ERROR(check::positive(torque_limit, "torque_limit"));
+      return check::non_negative(rest_speed, "rest_speed");
+    }
+  };
+
+  /// Measurements and reference of one control step.
+  struct Input {
+    T pressure_desired = T(0);        ///< p_des [Pa]
+    T pressure_desired_rate = T(0);   ///< ṗ_des [Pa/s]
+    T pressure_desired_accel = T(0);  ///< p̈_des [Pa/s²]
+    T pressure = T(0);                ///< measured master pressure p [Pa]
+    T motor_speed = T(0);             ///< measured ω [rad/s]
+  };
+
+  struct State {
+    T command = T(0);          ///< last torque command [N·m]
+    T friction_estimate = T(0);  ///< T̂_f of the last step [N·m]
+    T surface = T(0);          ///< s of the last step [Pa/s]
+    bool fault = false;        ///< a non-finite input was received (latched until reset)
+    unsigned fault_count = 0;
+    typename Compensator::State compensator{};
+  };
+
+  explicit SlidingModePressureController(const Params& params = Params{},
+                                         const Compensator& compensator = Compensator{})
+      : params_(params), compensator_(compensator) {
+    status_ = params_.validate();
+    if (status_) status_ = compensator_.status();
+  }
+
+  const Params& params() const { return params_; }
+  const Compensator& compensator() const { return compensator_; }
+  Status status() const { return status_; }
+  State initial_state() const {
+    State s;
+    s.compensator = compensator_.initial_state();
+    return s;
+  }
+
+  /// One control step; `dt` [s] advances a dynamic compensator's state.
+  T step(State& state, const Input& in, T dt) const {
+    if (!(std::isfinite(in.pressure_desired) && std::isfinite(in.pressure_desired_rate) &&
+          std::isfinite(in.pressure_desired_accel) && std::isfinite(in.pressure) &&
+          std::isfinite(in.motor_speed) && std::isfinite(dt))) {
+      state.fault = true;
+      ++state.fault_count;
+      return state.command;
+    }
+    const Params& p = params_;
+    const T error = in.pressure - in.pressure_desired;
+    const T error_rate = p.hydraulic_gain * in.motor_speed - in.pressure_desired_rate;
+    const T s = error_rate + p.lambda * error;
+
+    T friction_torque = T(0);
+    if (p.friction_compensation) {
+      T speed = in.motor_speed * p.stroke_per_rad;
+      if (std::abs(in.motor_speed) < p.rest_speed) {
+        speed = (in.pressure_desired_rate - p.lambda * error) / p.hydraulic_gain * p.stroke_per_rad;
+      }
+      friction_torque = compensator_.force(state.compensator, speed);
+      compensator_.step(state.compensator, speed, dt);
+    }
+
+    const T equivalent = p.load_torque_per_pa * in.pressure + p.damping * in.motor_speed +
+                         p.inertia / p.hydraulic_gain *
+                             (in.pressure_desired_accel - p.lambda * error_rate - p.reaching_rate * s);
+    const T command = saturate(equivalent + friction_torque - p.switching_gain * sat(s, p.boundary_layer),
+                               p.torque_limit);
+    state.command = command;
+    state.friction_estimate = friction_torque;
+    state.surface = s;
+    return command;
+  }
+
+ private:
+  Params params_;
+  Compensator compensator_;
+  Status status_;
+};
+
+}  // namespace ehctl::control
