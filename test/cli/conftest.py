@@ -1,0 +1,60 @@
+"""Shared helpers for the ehctl command-line tests.
+
+The binary is $EHCTL_BIN, or <repo>/build/src/ehctl. A missing binary is a test
+failure, not a skip: a suite that silently tests nothing is worse than a red one.
+"""
+import os
+import pathlib
+import subprocess
+
+import pytest
+
+REPO = pathlib.Path(__file__).resolve().parents[2]
+
+
+def ehctl_path():
+    return pathlib.Path(os.environ.get("EHCTL_BIN", REPO / "build" / "src" / "ehctl"))
+
+
+@pytest.fixture(scope="session")
+def ehctl_bin():
+    path = ehctl_path()
+    if not (path.is_file() and os.access(path, os.X_OK)):
+        pytest.fail(f"ehctl binary not found at {path} (build it, or set EHCTL_BIN)")
+    return path
+
+
+@pytest.fixture
+def ehctl(ehctl_bin, tmp_path):
+    """run(*args) -> CompletedProcess with text stdout/stderr; cwd is tmp_path."""
+
+    def run(*args, stdin=None):
+        return subprocess.run(
+            [str(ehctl_bin), *map(str, args)],
+            cwd=tmp_path,
+            input=stdin,
+            capture_output=True,
+            text=True,
+            encoding="utf-8",
+            timeout=60,
+        )
+
+    return run
+
+
+def write_csv(path, header, rows):
+    """Write rows (sequences of numbers or strings) under a header, full precision."""
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(",".join(header) + "\n")
+        for row in rows:
+            f.write(",".join(x if isinstance(x, str) else repr(float(x)) for x in row) + "\n")
+
+
+def read_csv(path):
+    """(header, numpy array of rows) of a CSV written by ehctl."""
+    import numpy as np
+
+    with open(path, encoding="utf-8") as f:
+        header = f.readline().strip().split(",")
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    return header, data
