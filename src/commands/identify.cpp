@@ -9,15 +9,6 @@
 #include "commands/commands.hpp"
 #include "csv.hpp"
 #include "ehctl/identification/identification.hpp"
-// TEMPORARY until the LuGre fits land: build without them.
-#if __has_include("ehctl/identification/lugre_steady_fit.hpp") && \
-    __has_include("ehctl/identification/lugre_dynamic_fit.hpp")
-#include "ehctl/identification/lugre_dynamic_fit.hpp"
-#include "ehctl/identification/lugre_steady_fit.hpp"
-#define EHCTL_CLI_HAVE_LUGRE_FITS 1
-#else
-#define EHCTL_CLI_HAVE_LUGRE_FITS 0
-#endif
 #include "errors.hpp"
 #include "number_format.hpp"
 #include "parameters.hpp"
@@ -91,7 +82,6 @@ void run_four_line(const IdentifyOptions& options, ParameterStore& store) {
                       [&](const ParamSchema::Field& field) { return retag(field.comment, how); }));
 }
 
-#if EHCTL_CLI_HAVE_LUGRE_FITS
 bool is_steady_field(const std::string& key) {
   for (const char* name : {".f_c", ".f_s", ".v_s", ".sigma2"}) {
     const std::string suffix(name);
@@ -185,14 +175,6 @@ void run_lugre_dynamic(const IdentifyOptions& options, ParameterStore& store) {
           }));
 }
 
-#else
-void run_lugre_steady(const IdentifyOptions&, ParameterStore&) {
-  throw RunError("identify lugre-steady: not available in this build");
-}
-void run_lugre_dynamic(const IdentifyOptions&, ParameterStore&) {
-  throw RunError("identify lugre-dynamic: not available in this build");
-}
-#endif
 
 void run_identify(const IdentifyOptions& options) {
   static const std::vector<std::pair<std::string, void (*)(const IdentifyOptions&, ParameterStore&)>>
