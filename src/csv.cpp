@@ -35,7 +35,8 @@ void split_line(const std::string& line, std::vector<std::string>& cells,
     const std::string_view raw(line.data() + start, end - start);
     const std::string_view cell = trim(raw);
     // Column of the first character of the cell text (or of the empty cell).
-    const std::size_t offset = cell.empty() ? 0 : static_cast<std::size_t>(cell.data() - raw.data());
+    const std::size_t offset =
+        cell.empty() ? 0 : static_cast<std::size_t>(cell.data() - raw.data());
     cells.emplace_back(cell);
     columns.push_back(start + offset + 1);
     if (comma == std::string::npos) break;
@@ -114,8 +115,8 @@ void CsvTable::require_columns(const std::vector<std::string>& names) const {
       (void)index_of(name);
     } catch (const InputError&) {
       throw InputError(path_ + ":" + std::to_string(header_line_) + ": missing column '" + name +
-                       "' (need columns " + join(names, ",") + "; header has: " +
-                       join(header_, ",") + ")");
+                       "' (need columns " + join(names, ",") +
+                       "; header has: " + join(header_, ",") + ")");
     }
   }
 }
@@ -137,8 +138,7 @@ std::vector<double> CsvTable::numbers(const std::string& name) const {
     const std::string& cell = rows_[k].cells[column];
     double value = 0;
     if (!parse_double(cell, value)) {
-      throw InputError(where(k, name) + ": column '" + name + "': '" + cell +
-                       "' is not a number");
+      throw InputError(where(k, name) + ": column '" + name + "': '" + cell + "' is not a number");
     }
     if (!std::isfinite(value)) {
       throw InputError(where(k, name) + ": column '" + name + "': '" + cell +
@@ -156,8 +156,8 @@ std::vector<int> CsvTable::integers(const std::string& name) const {
   for (std::size_t k = 0; k < values.size(); ++k) {
     const double v = values[k];
     if (v != std::floor(v) || std::abs(v) > 1e9) {
-      throw InputError(where(k, name) + ": column '" + name + "': '" + rows_[k].cells[index_of(name)] +
-                       "' is not a whole number");
+      throw InputError(where(k, name) + ": column '" + name + "': '" +
+                       rows_[k].cells[index_of(name)] + "' is not a whole number");
     }
     out.push_back(static_cast<int>(v));
   }

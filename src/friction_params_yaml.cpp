@@ -36,16 +36,19 @@ void register_friction_parameters(ParamSchema& schema, FrictionParameters& param
   schema.add_section_comment("friction", "friction models, by ehctl friction --model name");
 
   // coulomb-viscous: F = sgn(v)·f_c + f_v·v
-  schema.add_section_comment("friction.coulomb_viscous", "--model coulomb-viscous: F = sgn(v)*f_c + f_v*v");
+  schema.add_section_comment("friction.coulomb_viscous",
+                             "--model coulomb-viscous: F = sgn(v)*f_c + f_v*v");
   for (bool positive : {true, false}) {
     auto& b = positive ? params.coulomb_viscous.positive : params.coulomb_viscous.negative;
-    const std::string prefix = std::string("friction.coulomb_viscous.") + (positive ? "positive" : "negative");
+    const std::string prefix =
+        std::string("friction.coulomb_viscous.") + (positive ? "positive" : "negative");
     schema.add_section_comment(prefix, direction_comment(positive));
     schema.add_number(prefix + ".f_c", b.f_c, "Coulomb friction [N], " + table2("F_c", positive));
     schema.add_number(prefix + ".f_v", b.f_v,
                       "viscous coefficient [N*s/m], " + table2("sigma2", positive));
   }
-  schema.add_validator("friction.coulomb_viscous", [&params] { return params.coulomb_viscous.validate(); });
+  schema.add_validator("friction.coulomb_viscous",
+                       [&params] { return params.coulomb_viscous.validate(); });
 
   // tustin: F = sgn(v)·[f_c + (f_s − f_c)·s(v)] + f_v·v
   schema.add_section_comment("friction.tustin",
@@ -53,8 +56,9 @@ void register_friction_parameters(ParamSchema& schema, FrictionParameters& param
   schema.add_choice(
       "friction.tustin.shape", {"exponential", "gaussian"},
       [&params] {
-        return params.tustin.shape == friction::StribeckShape::kGaussian ? std::string("gaussian")
-                                                                          : std::string("exponential");
+        return params.tustin.shape == friction::StribeckShape::kGaussian
+                   ? std::string("gaussian")
+                   : std::string("exponential");
       },
       [&params](const std::string& value) {
         params.tustin.shape = value == "gaussian" ? friction::StribeckShape::kGaussian
@@ -63,23 +67,27 @@ void register_friction_parameters(ParamSchema& schema, FrictionParameters& param
       "Stribeck shape s(v) [-]: exponential exp(-|v|/v_s) (paper A) | gaussian exp(-(v/v_s)^2)");
   for (bool positive : {true, false}) {
     auto& b = positive ? params.tustin.positive : params.tustin.negative;
-    const std::string prefix = std::string("friction.tustin.") + (positive ? "positive" : "negative");
+    const std::string prefix =
+        std::string("friction.tustin.") + (positive ? "positive" : "negative");
     schema.add_section_comment(prefix, direction_comment(positive));
     schema.add_number(prefix + ".f_c", b.f_c, "Coulomb friction [N], " + table2("F_c", positive));
     schema.add_number(prefix + ".f_s", b.f_s,
                       "static (breakaway) friction [N], >= f_c, " + table2("F_s", positive));
-    schema.add_number(prefix + ".v_s", b.v_s, "Stribeck velocity [m/s], > 0, " + table2("v_s", positive));
+    schema.add_number(prefix + ".v_s", b.v_s,
+                      "Stribeck velocity [m/s], > 0, " + table2("v_s", positive));
     schema.add_number(prefix + ".f_v", b.f_v,
                       "viscous coefficient [N*s/m], " + table2("sigma2", positive));
   }
   schema.add_validator("friction.tustin", [&params] { return params.tustin.validate(); });
 
   // four-line: two lines per direction through (0+, f_zero), (v_min, f_min), (v_max, f_max)
-  schema.add_section_comment("friction.four_line",
-                             "--model four-line (paper A Fig. 5): lines (0+,f_zero)-(v_min,f_min)-(v_max,f_max)");
+  schema.add_section_comment(
+      "friction.four_line",
+      "--model four-line (paper A Fig. 5): lines (0+,f_zero)-(v_min,f_min)-(v_max,f_max)");
   for (bool positive : {true, false}) {
     auto& b = positive ? params.four_line.positive : params.four_line.negative;
-    const std::string prefix = std::string("friction.four_line.") + (positive ? "positive" : "negative");
+    const std::string prefix =
+        std::string("friction.four_line.") + (positive ? "positive" : "negative");
     const std::string source =
         std::string("Tustin-derived, ") + kTable2 + (positive ? " (v > 0)" : " (v < 0)");
     schema.add_section_comment(prefix, direction_comment(positive));
@@ -89,22 +97,25 @@ void register_friction_parameters(ParamSchema& schema, FrictionParameters& param
     schema.add_number(prefix + ".f_min", b.f_min, "friction at v_min [N], " + source);
     schema.add_number(prefix + ".v_max", b.v_max,
                       "speed of the last point v_pmax [m/s], > v_min, chosen: 0.1 m/s");
-    schema.add_number(prefix + ".f_max", b.f_max,
-                      "friction at v_max [N], " + source);
+    schema.add_number(prefix + ".f_max", b.f_max, "friction at v_max [N], " + source);
   }
   schema.add_validator("friction.four_line", [&params] { return params.four_line.validate(); });
 
   // lugre (and lugre-steady)
-  schema.add_section_comment("friction.lugre",
-                             "--model lugre (paper B eqs. 1-4) and lugre-steady (sigma0, sigma1 unused)");
+  schema.add_section_comment(
+      "friction.lugre",
+      "--model lugre (paper B eqs. 1-4) and lugre-steady (sigma0, sigma1 unused)");
   for (bool positive : {true, false}) {
     auto& b = positive ? params.lugre.positive : params.lugre.negative;
-    const std::string prefix = std::string("friction.lugre.") + (positive ? "positive" : "negative");
+    const std::string prefix =
+        std::string("friction.lugre.") + (positive ? "positive" : "negative");
     schema.add_section_comment(prefix, direction_comment(positive));
-    schema.add_number(prefix + ".f_c", b.f_c, "Coulomb friction F_c [N], " + table2("F_c", positive));
+    schema.add_number(prefix + ".f_c", b.f_c,
+                      "Coulomb friction F_c [N], " + table2("F_c", positive));
     schema.add_number(prefix + ".f_s", b.f_s,
                       "static friction F_s [N], >= f_c, " + table2("F_s", positive));
-    schema.add_number(prefix + ".v_s", b.v_s, "Stribeck velocity [m/s], > 0, " + table2("v_s", positive));
+    schema.add_number(prefix + ".v_s", b.v_s,
+                      "Stribeck velocity [m/s], > 0, " + table2("v_s", positive));
     schema.add_number(prefix + ".sigma0", b.sigma0,
                       "bristle stiffness [N/m], > 0, " + table2("sigma0", positive));
     schema.add_number(prefix + ".sigma1", b.sigma1,

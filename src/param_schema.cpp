@@ -63,19 +63,25 @@ std::string at_line(const std::string& name, const YAML::Mark& mark) {
 
 const char* kind_of(const YAML::Node& node) {
   switch (node.Type()) {
-    case YAML::NodeType::Null: return "nothing";
-    case YAML::NodeType::Scalar: return "a single value";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a mapping";
-    case YAML::NodeType::Undefined: return "nothing";
+    case YAML::NodeType::Null:
+      return "nothing";
+    case YAML::NodeType::Scalar:
+      return "a single value";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Map:
+      return "a mapping";
+    case YAML::NodeType::Undefined:
+      return "nothing";
   }
   return "something else";
 }
 
 // Length in characters (UTF-8 code points), for aligning comments.
 std::size_t display_width(const std::string& text) {
-  return static_cast<std::size_t>(std::count_if(
-      text.begin(), text.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }));
+  return static_cast<std::size_t>(std::count_if(text.begin(), text.end(), [](char c) {
+    return (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+  }));
 }
 
 }  // namespace
@@ -148,8 +154,8 @@ void ParamSchema::set_from_text(Field& field, const std::string& text, const std
   if (field.is_choice()) {
     const std::string value(trim(text));
     if (std::find(field.choices.begin(), field.choices.end(), value) == field.choices.end()) {
-      throw InputError(where + ": " + field.key + ": '" + value + "' is not one of: " +
-                       join(field.choices, ", "));
+      throw InputError(where + ": " + field.key + ": '" + value +
+                       "' is not one of: " + join(field.choices, ", "));
     }
     field.set_choice(value);
     return;
@@ -190,8 +196,8 @@ void ParamSchema::load_node(const YAML::Node& node, const std::string& section,
   if (node.IsNull()) return;  // an empty file or an empty section changes nothing
   if (!node.IsMap()) {
     throw InputError(at(name, node.Mark()) + ": " + (section.empty() ? "<top level>" : section) +
-                     ": expected a mapping with keys " + join(children(section), ", ") +
-                     ", got " + kind_of(node));
+                     ": expected a mapping with keys " + join(children(section), ", ") + ", got " +
+                     kind_of(node));
   }
   for (auto it = node.begin(); it != node.end(); ++it) {
     const YAML::Node& key_node = it->first;
@@ -214,8 +220,8 @@ void ParamSchema::load_node(const YAML::Node& node, const std::string& section,
       load_node(value, key, name);
     } else {
       throw InputError(at(name, key_node.Mark()) + ": " + key + ": unknown key '" +
-                       key_node.Scalar() + "' (expected one of: " +
-                       join(children(section), ", ") + ")");
+                       key_node.Scalar() + "' (expected one of: " + join(children(section), ", ") +
+                       ")");
     }
   }
 }
@@ -231,8 +237,8 @@ void ParamSchema::apply_set(const std::string& assignment) {
   Field* field = find_mutable(key);
   if (!field) {
     if (!key.empty() && is_section(key)) {
-      throw InputError(where + ": " + key + ": is a section, not a value (its keys: " +
-                       join(children(key), ", ") + ")");
+      throw InputError(where + ": " + key +
+                       ": is a section, not a value (its keys: " + join(children(key), ", ") + ")");
     }
     // Name the deepest section that exists, and what it holds.
     std::string section;
@@ -266,9 +272,9 @@ void ParamSchema::validate() const {
   }
 }
 
-std::string ParamSchema::to_yaml(const std::string& section,
-                                 const std::vector<std::string>& header,
-                                 const std::function<std::string(const Field&)>& comment_for) const {
+std::string ParamSchema::to_yaml(
+    const std::string& section, const std::vector<std::string>& header,
+    const std::function<std::string(const Field&)>& comment_for) const {
   struct Line {
     std::string text;
     std::string comment;
@@ -290,9 +296,9 @@ std::string ParamSchema::to_yaml(const std::string& section,
       lines.push_back({std::string(2 * depth, ' ') + parts[depth] + ":",
                        comment == section_comments_.end() ? "" : comment->second});
     }
-    lines.push_back({std::string(2 * (parts.size() - 1), ' ') + parts.back() + ": " +
-                         value_text(field),
-                     comment_for ? comment_for(field) : field.comment});
+    lines.push_back(
+        {std::string(2 * (parts.size() - 1), ' ') + parts.back() + ": " + value_text(field),
+         comment_for ? comment_for(field) : field.comment});
   }
   std::size_t width = 0;
   for (const auto& line : lines)

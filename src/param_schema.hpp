@@ -27,11 +27,11 @@ namespace ehctl::cli {
 class ParamSchema {
  public:
   struct Field {
-    std::string key;      ///< full dotted key
-    std::string comment;  ///< "<what> [<unit>], <source>"
-    double* number = nullptr;                     ///< numeric field, or
-    std::vector<std::string> choices;             ///< a choice field's values
-    std::function<std::string()> get_choice;      ///< current choice
+    std::string key;                                     ///< full dotted key
+    std::string comment;                                 ///< "<what> [<unit>], <source>"
+    double* number = nullptr;                            ///< numeric field, or
+    std::vector<std::string> choices;                    ///< a choice field's values
+    std::function<std::string()> get_choice;             ///< current choice
     std::function<void(const std::string&)> set_choice;  ///< set one of `choices`
     bool is_choice() const { return number == nullptr; }
   };

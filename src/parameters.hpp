@@ -57,10 +57,10 @@ std::unique_ptr<ParameterStore> load_parameters(const ParamOptions& options);
 
 /// A named set printed by `ehctl params NAME`.
 struct ParameterSetInfo {
-  std::string name;         ///< "friction", "ehb", "ehs"
-  std::string section;      ///< top-level key in the file
-  bool available = false;   ///< false: specified, not implemented yet
-  std::string description;  ///< one line for --help
+  std::string name;                                ///< "friction", "ehb", "ehs"
+  std::string section;                             ///< top-level key in the file
+  bool available = false;                          ///< false: specified, not implemented yet
+  std::string description;                         ///< one line for --help
   std::vector<std::string> (*header)() = nullptr;  ///< comment lines at the top
 };
 

@@ -7,8 +7,8 @@
 
 #include "commands/commands.hpp"
 #include "csv.hpp"
-#include "errors.hpp"
 #include "ehctl/friction/friction.hpp"
+#include "errors.hpp"
 #include "number_format.hpp"
 #include "parameters.hpp"
 
@@ -57,9 +57,8 @@ void simulate(const Model& model, const Trajectory& in, CsvWriter& out, StateCol
 template <typename Model>
 void run_static(const Model& model, const Trajectory& in, const std::string& out_path) {
   CsvWriter out(out_path, {"t", "v", "F"});
-  simulate(model, in, out, [](CsvWriter& w, double t, double v, double f, const auto&) {
-    w.row({t, v, f});
-  });
+  simulate(model, in, out,
+           [](CsvWriter& w, double t, double v, double f, const auto&) { w.row({t, v, f}); });
   out.close();
 }
 
@@ -114,7 +113,8 @@ void run_friction(const FrictionOptions& options) {
   for (const auto& candidate : models())
     if (options.model == candidate.name) entry = &candidate;
   if (entry == nullptr) {
-    throw InputError("--model: unknown model '" + options.model + "' (valid: " + model_names() + ")");
+    throw InputError("--model: unknown model '" + options.model + "' (valid: " + model_names() +
+                     ")");
   }
   const auto store = load_parameters(options.params);
   const Trajectory trajectory = read_trajectory(options.velocity);
@@ -129,9 +129,10 @@ void register_friction_command(CLI::App& app) {
   command->add_option("--model", options->model, "model: " + model_names())
       ->required()
       ->type_name("NAME");
-  command->add_option("--velocity", options->velocity,
-                      "input CSV with a header naming columns t [s] and v [m/s]; "
-                      "'-' = standard input")
+  command
+      ->add_option("--velocity", options->velocity,
+                   "input CSV with a header naming columns t [s] and v [m/s]; "
+                   "'-' = standard input")
       ->required()
       ->type_name("IN.csv");
   command->add_option("--out", options->out, "output CSV; '-' = standard output")

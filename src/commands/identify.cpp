@@ -42,7 +42,10 @@ std::string retag(const std::string& comment, const std::string& how) {
 
 std::string count_line(const std::vector<double>& v) {
   std::size_t positive = 0, negative = 0;
-  for (double x : v) (x > 0 ? positive : (x < 0 ? negative : positive)) += x != 0 ? 1 : 0;
+  for (double x : v) {
+    if (x > 0) ++positive;
+    if (x < 0) ++negative;
+  }
   return std::to_string(v.size()) + " samples (" + std::to_string(positive) + " with v > 0, " +
          std::to_string(negative) + " with v < 0)";
 }
@@ -72,20 +75,22 @@ void run_four_line(const IdentifyOptions& options, ParameterStore& store) {
   store.values().friction.four_line = fit.params;
   check_fitted(store, "four-line");
   const std::string how = "fitted by ehctl identify four-line from " + table.path();
-  write_text_file(options.out,
-                  store.schema().to_yaml(
-                      "friction.four_line",
-                      {"ehctl identify four-line: least-squares fit of the four lines (paper A 5.2)",
-                       "data: " + table.path() + ", " + count_line(v),
-                       rms_line(fit.rms_residual_positive, fit.rms_residual_negative),
-                       "Load it with --params FILE."},
-                      [&](const ParamSchema::Field& field) { return retag(field.comment, how); }));
+  write_text_file(
+      options.out,
+      store.schema().to_yaml(
+          "friction.four_line",
+          {"ehctl identify four-line: least-squares fit of the four lines (paper A 5.2)",
+           "data: " + table.path() + ", " + count_line(v),
+           rms_line(fit.rms_residual_positive, fit.rms_residual_negative),
+           "Load it with --params FILE."},
+          [&](const ParamSchema::Field& field) { return retag(field.comment, how); }));
 }
 
 bool is_steady_field(const std::string& key) {
   for (const char* name : {".f_c", ".f_s", ".v_s", ".sigma2"}) {
     const std::string suffix(name);
-    if (key.size() > suffix.size() && key.compare(key.size() - suffix.size(), suffix.size(), suffix) == 0)
+    if (key.size() > suffix.size() &&
+        key.compare(key.size() - suffix.size(), suffix.size(), suffix) == 0)
       return true;
   }
   return false;
@@ -116,16 +121,15 @@ void run_lugre_steady(const IdentifyOptions& options, ParameterStore& store) {
           {"ehctl identify lugre-steady: nonlinear least squares of F_ss(v) = sgn(v)*g(v) + "
            "sigma2*v per direction (paper B 3.2)",
            "data: " + table.path() + ", " + count_line(v),
-           rms_line(fit.rms_residual_positive, fit.rms_residual_negative) + "; iterations: positive " +
-               std::to_string(fit.iterations_positive) + ", negative " +
+           rms_line(fit.rms_residual_positive, fit.rms_residual_negative) +
+               "; iterations: positive " + std::to_string(fit.iterations_positive) + ", negative " +
                std::to_string(fit.iterations_negative),
            "sigma0 and sigma1 are not fitted here (from --params/defaults); fit them with "
            "ehctl identify lugre-dynamic.",
            "Load it with --params FILE."},
           [&](const ParamSchema::Field& field) {
-            return retag(field.comment, is_steady_field(field.key)
-                                            ? how
-                                            : "not fitted (from --params/defaults)");
+            return retag(field.comment,
+                         is_steady_field(field.key) ? how : "not fitted (from --params/defaults)");
           }));
 }
 
@@ -169,15 +173,16 @@ void run_lugre_dynamic(const IdentifyOptions& options, ParameterStore& store) {
            "--params/defaults).",
            "Load it with --params FILE."},
           [&](const ParamSchema::Field& field) {
-            return retag(field.comment, is_steady_field(field.key)
-                                            ? "not fitted (steady-state part from --params/defaults)"
-                                            : how);
+            return retag(field.comment,
+                         is_steady_field(field.key)
+                             ? "not fitted (steady-state part from --params/defaults)"
+                             : how);
           }));
 }
 
-
 void run_identify(const IdentifyOptions& options) {
-  static const std::vector<std::pair<std::string, void (*)(const IdentifyOptions&, ParameterStore&)>>
+  static const std::vector<
+      std::pair<std::string, void (*)(const IdentifyOptions&, ParameterStore&)>>
       methods = {{"four-line", &run_four_line},
                  {"lugre-steady", &run_lugre_steady},
                  {"lugre-dynamic", &run_lugre_dynamic}};

@@ -31,7 +31,8 @@ void run_params(const ParamsOptions& options) {
                      "' is not available yet (available: " + available_parameter_sets() + ")");
   }
   const auto store = load_parameters(options.params);
-  const std::string text = store->schema().to_yaml(set->section, set->header ? set->header() : std::vector<std::string>{});
+  const std::string text = store->schema().to_yaml(
+      set->section, set->header ? set->header() : std::vector<std::string>{});
   write_text_file(options.out, text);
 }
 
@@ -43,7 +44,9 @@ void register_params_command(CLI::App& app) {
       "params", "Print a parameter set as a YAML parameter file (units and sources as comments)");
   std::string names;
   for (const auto& set : parameter_sets()) names += "\n  " + set.name + ": " + set.description;
-  command->add_option("name", options->name, "parameter set:" + names)->required()->type_name("NAME");
+  command->add_option("name", options->name, "parameter set:" + names)
+      ->required()
+      ->type_name("NAME");
   add_param_options(*command, options->params);
   command->add_option("--out", options->out, "write the YAML here instead of standard output")
       ->type_name("FILE");

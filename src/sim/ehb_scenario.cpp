@@ -1,0 +1,220 @@
+#include "sim/ehb_scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "errors.hpp"
+#include "ehctl/metrics.hpp"
+#include "ehctl/plant/ehb_plant.hpp"
+#include "ehctl/reference/pedal_profile.hpp"
+#include "ehctl/reference/rectangular_pulse.hpp"
+#include "ehctl/reference/staircase.hpp"
+
+namespace ehctl::sim {
+namespace {
+
+constexpr double kTick = 1e-3;  // DSP and DAQ rate, 1 kHz (paper A §5)
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Scenario definitions (documented in `ehctl sim --help` and the README):
+// ehb-rect  0 → 10 MPa request at 0.1 s, held 1.0 s, released; 1.5 s in all.
+// ehb-step  1 MPa pre-fill at 0.1 s (not scored), then 1 MPa steps from 1 MPa at
+//           0.5 s every 0.5 s: 2, 3, 4, 5, 4, 3, 2, 1 MPa; 5 s in all.
+// ehb-pedal paper A Fig. 18's driver test: pedal profile with ramp reversals
+//           (reference/pedal_profile.hpp), pedal sensor noise, 4.5 s.
+const reference::RectangularPulse<double> kRect{0.1, 1.0, 10e6, 0.0};
+const reference::Staircase<double> kStairs{0.5, 1e6, 1e6, 4, 0.5};
+constexpr double kPrefillTime = 0.1;
+
+[[noreturn]] void bad(const std::string& what, const Status& s) {
+  throw cli::InputError(what + "." + s.field() + ": " + s.rule());
+}
+
+template <typename To, typename From>
+plant::EhbParams<To> cast_plant(const plant::EhbParams<From>& p) {
+  plant::EhbParams<To> q;
+  q.inertia = To(p.inertia);
+  q.motor_damping = To(p.motor_damping);
+  q.screw_lead = To(p.screw_lead);
+  q.screw_efficiency = To(p.screw_efficiency);
+  q.torque_limit = To(p.torque_limit);
+  q.no_load_speed = To(p.no_load_speed);
+  q.piston_area = To(p.piston_area);
+  q.max_stroke = To(p.max_stroke);
+  q.idle_stroke = To(p.idle_stroke);
+  q.dead_volume = To(p.dead_volume);
+  q.bulk_modulus = To(p.bulk_modulus);
+  q.fluid_viscosity = To(p.fluid_viscosity);
+  q.circuit_count = p.circuit_count;
+  for (std::size_t i = 0; i < q.circuits.size(); ++i) {
+    q.circuits[i].pipe_diameter = To(p.circuits[i].pipe_diameter);
+    q.circuits[i].pipe_length = To(p.circuits[i].pipe_length);
+    q.circuits[i].parallel_pipes = To(p.circuits[i].parallel_pipes);
+    q.circuits[i].wheel_area = To(p.circuits[i].wheel_area);
+    q.circuits[i].wheel_stiffness = To(p.circuits[i].wheel_stiffness);
+  }
+  q.backup_ratio = To(p.backup_ratio);
+  q.substeps = p.substeps;
+  return q;
+}
+
+template <typename To>
+typename friction::Tustin<To>::Params cast_tustin(const friction::Tustin<double>::Params& p) {
+  typename friction::Tustin<To>::Params q;
+  q.shape = p.shape;
+  q.positive = {To(p.positive.f_c), To(p.positive.f_s), To(p.positive.v_s), To(p.positive.f_v)};
+  q.negative = {To(p.negative.f_c), To(p.negative.f_s), To(p.negative.v_s), To(p.negative.f_v)};
+  return q;
+}
+
+template <typename T>
+control::EhbPressureController<T> make_controller(const EhbScenarioOptions& o) {
+  using Chain = control::EhbPressureController<T>;
+  auto p = Chain::Params::from_plant(cast_plant<T>(o.plant));
+  const auto& c = o.controller;
+  p.controller = c.type;
+  p.friction_compensation = c.friction_compensation;
+  p.smc.lambda = T(c.lambda);
+  p.smc.reaching_rate = T(c.reaching_rate);
+  p.smc.switching_gain = T(c.switching_gain);
+  p.smc.boundary_layer = T(c.boundary_layer);
+  p.pid.kp = T(c.pid_kp);
+  p.pid.ki = T(c.pid_ki);
+  p.pid.kd = T(c.pid_kd);
+  p.pid.derivative_filter = T(c.pid_derivative_filter);
+  p.prefill = c.prefill;
+  p.radians_per_count = T(o.sensors.radians_per_count());
+  p.sample_time = T(kTick);
+  const auto tustin = cast_tustin<T>(c.compensator_tustin);
+  if (const Status s = tustin.validate(); !s) bad("controller.compensator", s);
+  const auto v_max = T(c.compensator_v_max);
+  const friction::FourLine<T> compensator(friction::FourLine<T>::from_tustin(tustin, v_max, v_max));
+  Chain chain(p, compensator);
+  if (const Status s = chain.status(); !s) bad("controller", s);
+  return chain;
+}
+
+double duration_of(const std::string& scenario) {
+  if (scenario == "ehb-rect") return 1.5;
+  if (scenario == "ehb-step") return 5.0;
+  return 4.5;
+}
+
+template <typename T>
+EhbRunResult run(const EhbScenarioOptions& o) {
+  if (const Status s = o.plant.validate(); !s) bad("plant", s);
+  if (const Status s = o.sensors.validate(); !s) bad("sensors", s);
+  if (!(std::isfinite(o.friction_scale) && o.friction_scale >= 0))
+    throw cli::InputError("plant.friction.scale: must be a finite number >= 0");
+  auto true_friction = o.plant_friction;
+  for (auto* b : {&true_friction.positive, &true_friction.negative}) {
+    b->f_c *= o.friction_scale;
+    b->f_s *= o.friction_scale;
+    b->f_v *= o.friction_scale;
+  }
+  if (const Status s = true_friction.validate(); !s) bad("plant.friction", s);
+
+  const plant::EhbPlant<double> ehb(o.plant, friction::Tustin<double>(true_friction));
+  plant::EhbSensors<double> sensors(o.sensors, o.seed);
+  const auto chain = make_controller<T>(o);
+  auto plant_state = ehb.initial_state();
+  auto chain_state = chain.initial_state();
+
+  const bool pedal = o.scenario == "ehb-pedal";
+  const auto profile = reference::paper_a_pedal_profile<double>();
+  const double duration = duration_of(o.scenario);
+  const auto ticks = static_cast<std::size_t>(std::llround(duration / kTick));
+
+  metrics::StepSequenceMetrics<double, 8> steps;
+  if (o.scenario == "ehb-rect") {
+    steps.add_step({kRect.t_start, 0.0, kRect.amplitude, kRect.t_start + kRect.duration});
+    steps.add_step({kRect.t_start + kRect.duration, kRect.amplitude, 0.0, duration});
+  } else if (o.scenario == "ehb-step") {
+    metrics::add_staircase_steps(steps, kStairs, duration);
+  }
+  metrics::ErrorStatistics<double> whole_run;  // ehb-pedal
+  metrics::ErrorStatistics<double> scored;     // ehb-step: from the first scored step on
+
+  EhbRunResult result;
+  auto& tr = result.trace;
+  for (std::size_t k = 0; k < ticks; ++k) {
+    const double t = double(k) * kTick;
+    const double pedal_stroke = pedal ? profile.value(t) : 0.0;
+    double request = 0.0;
+    if (o.scenario == "ehb-rect") request = kRect.value(t);
+    if (o.scenario == "ehb-step") request = t < kPrefillTime ? 0.0 : kStairs.value(t);
+
+    const auto m = sensors.sample(plant_state, pedal_stroke, o.plant.circuit_count);
+    typename control::EhbPressureController<T>::Input in;
+    in.source = pedal ? control::EhbRequestSource::kPedal : control::EhbRequestSource::kPressure;
+    in.pressure_request = T(request);
+    in.pedal_stroke = T(m.pedal_stroke);
+    in.encoder_counts = m.encoder_counts;
+    in.master_pressure = T(m.master_pressure);
+    const double torque = double(chain.step(chain_state, in));
+
+    plant::EhbInput<double> u;
+    u.motor_torque = torque;
+    u.push_rod_stroke = pedal_stroke / 3.4;
+    ehb.step(plant_state, u, kTick);
+
+    // Judge the pressure at the end of the tick against the request of the tick.
+    const double p_des = double(chain_state.pressure_desired);
+    const double t_end = t + kTick;
+    steps.add(t_end, p_des, plant_state.master_pressure);
+    whole_run.add(t_end, p_des, plant_state.master_pressure);
+    if (t_end >= kStairs.t_start) scored.add(t_end, p_des, plant_state.master_pressure);
+
+    tr.t_s.push_back(t_end);
+    tr.pedal_stroke_m.push_back(pedal_stroke);
+    tr.p_des_pa.push_back(p_des);
+    tr.p_m_pa.push_back(plant_state.master_pressure);
+    tr.p_m_measured_pa.push_back(m.master_pressure);
+    tr.p_w_pa.push_back(plant_state.wheel_pressure[0]);
+    tr.motor_torque_nm.push_back(plant_state.motor_torque);
+    tr.friction_torque_nm.push_back(plant_state.friction_torque);
+    tr.friction_compensation_nm.push_back(double(chain_state.friction_estimate));
+    tr.motor_speed_rad_s.push_back(plant_state.omega);
+    tr.piston_stroke_m.push_back(plant_state.piston_stroke);
+    tr.fault.push_back(chain_state.fault ? 1 : 0);
+  }
+
+  auto& mx = result.metrics;
+  if (pedal) {
+    mx = {whole_run.rmse() * 1e-6, whole_run.rmse() * 1e-6, whole_run.max_abs_error() * 1e-6,
+          kNaN, kNaN, kNaN, kNaN};
+  } else {
+    const auto s = steps.summary();
+    mx.rmse_mpa = s.rmse_settled * 1e-6;
+    mx.rmse_total_mpa = (o.scenario == "ehb-step" ? scored.rmse() : s.rmse_total) * 1e-6;
+    mx.max_abs_error_mpa = (o.scenario == "ehb-step" ? scored.max_abs_error() : s.max_abs_error) * 1e-6;
+    mx.time_to_target_s = s.time_to_target;
+    mx.rise_time_10_90_s = s.rise_time_10_90;
+    mx.overshoot_mpa = s.overshoot * 1e-6;
+    mx.steady_state_error_mpa = s.steady_state_error * 1e-6;
+  }
+  result.duration_s = duration;
+  return result;
+}
+
+}  // namespace
+
+const std::vector<std::string>& ehb_scenarios() {
+  static const std::vector<std::string> names{"ehb-rect", "ehb-step", "ehb-pedal"};
+  return names;
+}
+
+bool is_ehb_scenario(const std::string& name) {
+  const auto& n = ehb_scenarios();
+  return std::find(n.begin(), n.end(), name) != n.end();
+}
+
+EhbRunResult run_ehb_scenario(const EhbScenarioOptions& options) {
+  if (!is_ehb_scenario(options.scenario))
+    throw cli::InputError("unknown EHB scenario '" + options.scenario + "'");
+  return options.scalar == Scalar::kFloat ? run<float>(options) : run<double>(options);
+}
+
+}  // namespace ehctl::sim
