@@ -100,7 +100,9 @@ SteadyStateSolution<T, Nx, Ny> steady_state_gain(const KalmanFilterParams<T, Nx,
     T change = T(0);
     for (int i = 0; i < Nx; ++i) {
       for (int j = 0; j < Nx; ++j) {
-        const T scale = std::sqrt(std::abs(P_next(i, i) * P_next(j, j)));
+        // Product of roots, not root of the product: P_ii·P_jj overflows long
+        // before P does, and an infinite scale would read as "no change".
+        const T scale = std::sqrt(std::abs(P_next(i, i))) * std::sqrt(std::abs(P_next(j, j)));
         const T d = std::abs(P_next(i, j) - P(i, j));
         const T scaled = scale > std::numeric_limits<T>::min() ? d / scale : d;
         if (scaled > change) change = scaled;
