@@ -2,4 +2,5 @@
 /// @file Umbrella header: the whole ehctl library.
 #include "ehctl/core/core.hpp"
 #include "ehctl/friction/friction.hpp"
+#include "ehctl/identification/identification.hpp"
 #include "ehctl/version.hpp"

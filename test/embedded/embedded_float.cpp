@@ -8,6 +8,11 @@ template class ehctl::friction::FourLine<float>;
 template class ehctl::friction::Lugre<float>;
 template class ehctl::friction::LugreSteady<float>;
 
+// The identification fits (ehctl/identification/, pulled in by ehctl.hpp) are only
+// included, not instantiated: they are setup-time code on dynamic Eigen matrices and
+// std::vector, which EIGEN_NO_MALLOC forbids. Including them still proves that their
+// headers compile without exceptions or RTTI.
+
 // A per-step loop as an ECU task would run it, so the step paths are compiled too.
 extern "C" float ehctl_embedded_friction_task(const float* velocity, int n, float dt) {
   const ehctl::friction::Lugref lugre;
@@ -18,4 +23,42 @@ extern "C" float ehctl_embedded_friction_task(const float* velocity, int n, floa
     lugre.step(state, velocity[k], dt);
   }
   return sum + ehctl::signed_sqrt(sum, 1.0f) + ehctl::sat(sum, 2.0f);
+}
+
+// Estimation, pressure map, reference profiles and metrics (issue 3), for float.
+#include "ehctl/control/pressure_map.hpp"
+#include "ehctl/estimation/estimation.hpp"
+#include "ehctl/metrics.hpp"
+#include "ehctl/reference/reference.hpp"
+
+template class ehctl::estimation::KalmanFilter<float, 2, 1, 1>;
+template class ehctl::estimation::SteadyStateKalmanFilter<float, 2, 1, 1>;
+template class ehctl::estimation::PedalStrokeFilter<float>;
+template class ehctl::estimation::SteadyStatePedalStrokeFilter<float>;
+template class ehctl::control::PressureMap<float>;
+template struct ehctl::reference::Step<float>;
+template struct ehctl::reference::Staircase<float>;
+template struct ehctl::reference::RectangularPulse<float>;
+template struct ehctl::reference::Sine<float>;
+template struct ehctl::reference::Square<float>;
+template struct ehctl::reference::PedalProfile<float, 11>;
+template class ehctl::metrics::RmsError<float>;
+template class ehctl::metrics::ErrorStatistics<float>;
+template class ehctl::metrics::StepResponseMetrics<float>;
+template class ehctl::metrics::StepSequenceMetrics<float, 6>;
+
+// Pedal sample → filtered stroke → desired pressure, as the ECU's 1 kHz task does.
+extern "C" float ehctl_embedded_pedal_task(const float* pedal_stroke, int n) {
+  const ehctl::estimation::SteadyStatePedalStrokeFilterf filter;
+  const ehctl::estimation::PedalStrokeFilterf tv_filter;
+  const ehctl::control::PressureMapf map;
+  auto state = filter.initial_state();
+  auto tv_state = tv_filter.initial_state();
+  float sum = 0.0f;
+  for (int k = 0; k < n; ++k) {
+    filter.step(state, pedal_stroke[k]);
+    tv_filter.step(tv_state, pedal_stroke[k]);
+    sum += map.pressure(filter.stroke(state)) + tv_filter.stroke(tv_state);
+  }
+  return sum;
 }

@@ -28,7 +28,8 @@ std::vector<T> cast(const std::vector<double>& x) {
 template <typename T>
 LugreParams<T> cast(const LugreParams<double>& p) {
   auto branch = [](const LugreParams<double>::Branch& b) {
-    return typename LugreParams<T>::Branch{T(b.f_c), T(b.f_s), T(b.v_s), T(b.sigma0), T(b.sigma1), T(b.sigma2)};
+    return typename LugreParams<T>::Branch{T(b.f_c),    T(b.f_s),    T(b.v_s),
+                                           T(b.sigma0), T(b.sigma1), T(b.sigma2)};
   };
   LugreParams<T> out;
   out.positive = branch(p.positive);

@@ -147,7 +147,8 @@ TYPED_TEST(LugreSteadyFitTest, RecoversTable2WithinFivePercentFromNoisyData) {
   expect_steady_near(fit.params.positive, truth.positive, 0.05, "positive");
   expect_steady_near(fit.params.negative, truth.negative, 0.05, "negative");
   EXPECT_EQ(fit.params.positive.sigma0, T(2e6));  // copied from `initial`
-  EXPECT_NEAR(fit.rms_residual_positive, 0.01 * truth.positive.f_s, 0.2 * 0.01 * truth.positive.f_s);
+  EXPECT_NEAR(fit.rms_residual_positive, 0.01 * truth.positive.f_s,
+              0.2 * 0.01 * truth.positive.f_s);
 }
 
 TYPED_TEST(LugreSteadyFitTest, ReachesTheLeastSquaresOptimumNotANearbyPoint) {
@@ -159,7 +160,8 @@ TYPED_TEST(LugreSteadyFitTest, ReachesTheLeastSquaresOptimumNotANearbyPoint) {
   ASSERT_TRUE(fit.status);
   // float: the SSE is judged in double at the float parameters, on the float-rounded
   // data's optimum; 7 digits of parameters leave ~1e-6 of SSE excess.
-  const Samples rounded{std::vector<double>(v.begin(), v.end()), std::vector<double>(f.begin(), f.end())};
+  const Samples rounded{std::vector<double>(v.begin(), v.end()),
+                        std::vector<double>(f.begin(), f.end())};
   const double sse_tol = ehctl_test::is_float_v<T> ? 1e-5 : 1e-9;
   const double param_tol = ehctl_test::is_float_v<T> ? 2e-4 : 1e-6;
   for (bool positive : {true, false}) {
@@ -173,7 +175,8 @@ TYPED_TEST(LugreSteadyFitTest, ReachesTheLeastSquaresOptimumNotANearbyPoint) {
       // (a point 1e-3 off in any parameter gives O(1) here).
       double* fields[] = {nullptr, nullptr, nullptr, nullptr};
       Branch probe = fitted;
-      fields[0] = &probe.f_c, fields[1] = &probe.f_s, fields[2] = &probe.v_s, fields[3] = &probe.sigma2;
+      fields[0] = &probe.f_c, fields[1] = &probe.f_s, fields[2] = &probe.v_s,
+      fields[3] = &probe.sigma2;
       for (double* field : fields) {
         const double x = *field, h = 1e-6 * x;
         *field = x + h;
@@ -190,7 +193,7 @@ TYPED_TEST(LugreSteadyFitTest, ReachesTheLeastSquaresOptimumNotANearbyPoint) {
 TYPED_TEST(LugreSteadyFitTest, StartFarFromTruthAndTruthFarFromTable2) {
   using T = TypeParam;
   LugreParams<double> truth;
-  truth.positive = {40.0, 95.0, 0.05, 2e6, 1000, 600.0};    // slow, shallow Stribeck drop
+  truth.positive = {40.0, 95.0, 0.05, 2e6, 1000, 600.0};       // slow, shallow Stribeck drop
   truth.negative = {900.0, 1500.0, 0.001, 6e5, 1000, 2500.0};  // fast drop, strong viscosity
   const Samples s = constant_velocity_data(truth, 0.01, 5);
   const auto v = cast<T>(s.v), f = cast<T>(s.f);
@@ -245,7 +248,8 @@ TEST(LugreSteadyFitValidation, RejectsBadDataAndNonPhysicalOptima) {
   for (double sp : speeds) {
     const auto& n = rising.negative;
     up.v.push_back(-sp);
-    up.f.push_back(-(n.f_c + (n.f_s - n.f_c) * std::exp(-(sp / n.v_s) * (sp / n.v_s)) + n.sigma2 * sp));
+    up.f.push_back(
+        -(n.f_c + (n.f_s - n.f_c) * std::exp(-(sp / n.v_s) * (sp / n.v_s)) + n.sigma2 * sp));
     up.v.push_back(sp);
     up.f.push_back(LugreSteady<double>{}.force({}, sp));
   }

@@ -18,7 +18,8 @@ struct StartupRuns {
 };
 inline StartupRuns startup_runs(const ehctl::friction::LugreParams<double>& p, double duration_s,
                                 double noise_sigma, std::uint32_t seed,
-                                std::vector<double> accelerations = {0.001, 0.003, 0.01, 0.03, 0.1}) {
+                                std::vector<double> accelerations = {0.001, 0.003, 0.01, 0.03,
+                                                                     0.1}) {
   StartupRuns out;
   SeededNoise noise(seed);
   int id = 0;
@@ -34,7 +35,8 @@ inline StartupRuns startup_runs(const ehctl::friction::LugreParams<double>& p, d
         const double rate = b.sigma0 * std::abs(v) / g;
         out.t.push_back(t);
         out.v.push_back(v);
-        out.f.push_back(b.sigma0 * z + b.sigma1 * (v - rate * z) + b.sigma2 * v + noise.gaussian(noise_sigma));
+        out.f.push_back(b.sigma0 * z + b.sigma1 * (v - rate * z) + b.sigma2 * v +
+                        noise.gaussian(noise_sigma));
         out.run.push_back(id);
         // v = 0 (the first sample of every run) leaves z unchanged.
         if (rate > 0) z = v / rate + (z - v / rate) * std::exp(-rate * h);

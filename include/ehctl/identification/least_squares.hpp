@@ -32,9 +32,9 @@ using Vector = Eigen::Matrix<T, Eigen::Dynamic, 1>;
 
 template <typename T>
 struct LeastSquaresSolution {
-  Status status;   ///< ok, or why no unique solution exists
-  Vector<T> x;     ///< minimiser (empty unless status is ok)
-  T sse = T(0);    ///< ‖A·x − b‖², in the squared unit of b
+  Status status;  ///< ok, or why no unique solution exists
+  Vector<T> x;    ///< minimiser (empty unless status is ok)
+  T sse = T(0);   ///< ‖A·x − b‖², in the squared unit of b
 };
 
 /// Minimise ‖A·x − b‖². Needs rows >= cols >= 1, finite entries and full column rank.
@@ -53,7 +53,8 @@ LeastSquaresSolution<typename DerivedA::Scalar> solve_least_squares(
     return out;
   }
   if (a.rows() < a.cols()) {
-    out.status = Status::error(StatusCode::kInvalidInput, "A", "needs at least as many rows as columns");
+    out.status =
+        Status::error(StatusCode::kInvalidInput, "A", "needs at least as many rows as columns");
     return out;
   }
   if (!a.allFinite()) {

@@ -77,7 +77,9 @@ struct StartupSimulation {
   friction::LugreParams<T> params;  // the fitted branch's σ0, σ1 are overwritten per call
   bool positive;
 
-  typename friction::LugreParams<T>::Branch& fitted() { return positive ? params.positive : params.negative; }
+  typename friction::LugreParams<T>::Branch& fitted() {
+    return positive ? params.positive : params.negative;
+  }
 
   /// Residuals r = F_sim − F and, if asked, columns d r/d ln σ0 and d r/d σ1.
   bool simulate(T sigma0, T sigma1, Vector<T>& r, Vector<T>* d_log_sigma0, Vector<T>* d_sigma1) {
@@ -152,7 +154,8 @@ Status fit_lugre_dynamic_branch(const StartupData<T>& data, bool is_positive,
   constexpr int kScanPoints = 41;  // 1e2 … 1e10, five points per decade
   T best_log_sigma0 = T(0), best_sigma1 = T(0), best_sse = std::numeric_limits<T>::infinity();
   for (int i = 0; i < kScanPoints; ++i) {
-    const T log_sigma0 = std::log(T(1e2)) + (std::log(T(1e10)) - std::log(T(1e2))) * T(i) / T(kScanPoints - 1);
+    const T log_sigma0 =
+        std::log(T(1e2)) + (std::log(T(1e10)) - std::log(T(1e2))) * T(i) / T(kScanPoints - 1);
     T sigma1 = T(0), sse = T(0);
     if (sim.project_sigma1(std::exp(log_sigma0), sigma1, sse) && sse < best_sse) {
       best_log_sigma0 = log_sigma0, best_sigma1 = sigma1, best_sse = sse;
@@ -219,7 +222,8 @@ LugreDynamicFit<T> fit_lugre_dynamic(const T* t, const T* v, const T* f, const i
     return out;
   };
   if (n == 0) return fail(StatusCode::kInvalidInput, "n", "must be > 0 (no samples)");
-  if (!t || !v || !f || !run) return fail(StatusCode::kInvalidInput, "data", "pointers must not be null");
+  if (!t || !v || !f || !run)
+    return fail(StatusCode::kInvalidInput, "data", "pointers must not be null");
 
   internal::StartupData<T> positive{t, v, f, {}, 0}, negative{t, v, f, {}, 0};
   std::vector<int> seen_runs;
@@ -237,7 +241,8 @@ LugreDynamicFit<T> fit_lugre_dynamic(const T* t, const T* v, const T* f, const i
       return fail(StatusCode::kInvalidInput, "run", "rows of a run must be contiguous");
     }
     seen_runs.push_back(run[i]);
-    if (i + 1 - begin < 2) return fail(StatusCode::kInvalidInput, "run", "each run needs >= 2 rows");
+    if (i + 1 - begin < 2)
+      return fail(StatusCode::kInvalidInput, "run", "each run needs >= 2 rows");
     T velocity_sum = T(0);
     for (std::size_t k = begin; k <= i; ++k) velocity_sum += v[k];
     if (velocity_sum == T(0)) return fail(StatusCode::kInvalidInput, "v", "a run has no motion");

@@ -170,18 +170,19 @@ Status fit_lugre_steady_branch(const DirectionSamples<T>& d, bool is_positive,
 /// Fit both directions; see the file comment. `v` [m/s or rad/s], `f` [N or N·m],
 /// n rows; `initial` is an extra LM start and the source of sigma0, sigma1.
 template <typename T>
-LugreSteadyFit<T> fit_lugre_steady(const T* v, const T* f, std::size_t n,
-                                   const friction::LugreParams<T>& initial = friction::LugreParams<T>{}) {
+LugreSteadyFit<T> fit_lugre_steady(
+    const T* v, const T* f, std::size_t n,
+    const friction::LugreParams<T>& initial = friction::LugreParams<T>{}) {
   LugreSteadyFit<T> out;
   out.params = initial;
   internal::DirectionSamples<T> positive, negative;
   out.status = internal::split_by_direction(v, f, n, positive, negative);
   if (!out.status) return out;
-  out.status = internal::fit_lugre_steady_branch(positive, true, out.params.positive,
-                                                 out.rms_residual_positive, out.iterations_positive);
+  out.status = internal::fit_lugre_steady_branch(
+      positive, true, out.params.positive, out.rms_residual_positive, out.iterations_positive);
   if (!out.status) return out;
-  out.status = internal::fit_lugre_steady_branch(negative, false, out.params.negative,
-                                                 out.rms_residual_negative, out.iterations_negative);
+  out.status = internal::fit_lugre_steady_branch(
+      negative, false, out.params.negative, out.rms_residual_negative, out.iterations_negative);
   return out;
 }
 

@@ -70,7 +70,8 @@ LmResult<T> levenberg_marquardt(Model&& model, Vector<T> p, const LmTolerances<T
     for (Eigen::Index j = 0; j < m; ++j) {
       const T col_norm = jac.col(j).norm();
       scale(j) = std::max(scale(j), col_norm);
-      if (col_norm > T(0)) cosine = std::max(cosine, std::abs(jac.col(j).dot(r)) / (col_norm * r_norm));
+      if (col_norm > T(0))
+        cosine = std::max(cosine, std::abs(jac.col(j).dot(r)) / (col_norm * r_norm));
     }
     if (cosine <= tol.gradient) return finish(true);
     for (Eigen::Index j = 0; j < m; ++j) {
@@ -99,7 +100,8 @@ LmResult<T> levenberg_marquardt(Model&& model, Vector<T> p, const LmTolerances<T
       // A step at the rounding level of p, or one that no longer changes the SSE,
       // ends the search: a further step could not be told from rounding noise.
       if (step_size <= tol.step * (p_size + tol.step)) return finish(true);
-      if (decrease <= std::numeric_limits<T>::epsilon() * sse && step_size <= std::sqrt(tol.step) * p_size)
+      if (decrease <= std::numeric_limits<T>::epsilon() * sse &&
+          step_size <= std::sqrt(tol.step) * p_size)
         return finish(true);
     } else {
       lambda *= T(4);
