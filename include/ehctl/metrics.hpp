@@ -119,12 +119,12 @@ class ErrorStatistics {
 /// One step of a step test.
 template <typename T>
 struct StepSegment {
-  T t_step = T(0);   ///< step time [s]
-  T initial = T(0);  ///< level before the step [signal units]
-  T target = T(1);   ///< level after the step [signal units], != initial
-  T t_end = T(1);    ///< end of the hold (next step or end of run) [s], > t_step
-  T band_fraction = T(0.02);          ///< target band, fraction of |target − initial|, (0, 1)
-  T steady_state_fraction = T(0.2);   ///< final part of the hold for steady_state_error, (0, 1]
+  T t_step = T(0);                   ///< step time [s]
+  T initial = T(0);                  ///< level before the step [signal units]
+  T target = T(1);                   ///< level after the step [signal units], != initial
+  T t_end = T(1);                    ///< end of the hold (next step or end of run) [s], > t_step
+  T band_fraction = T(0.02);         ///< target band, fraction of |target − initial|, (0, 1)
+  T steady_state_fraction = T(0.2);  ///< final part of the hold for steady_state_error, (0, 1]
 
   Status validate() const {
     EHCTL_RETURN_IF_ERROR(check::finite(t_step, "t_step"));
@@ -217,8 +217,7 @@ class StepResponseMetrics {
   T peak_time() const { return samples() == 0 ? not_a_number<T>() : peak_time_ - segment_.t_step; }
   /// Mean |y − target| over the last steady_state_fraction of the hold; NaN if no sample there.
   T steady_state_error() const {
-    return steady_count_ == 0 ? not_a_number<T>()
-                              : T(steady_sum_abs_ / double(steady_count_));
+    return steady_count_ == 0 ? not_a_number<T>() : T(steady_sum_abs_ / double(steady_count_));
   }
   /// y − target from time_to_target to t_end.
   const RmsError<T>& settled_rms() const { return settled_rms_; }
@@ -261,13 +260,13 @@ class StepResponseMetrics {
 template <typename T>
 struct StepSummary {
   std::size_t steps = 0;
-  bool all_reached = false;  ///< every step entered its band
-  T rmse_settled = not_a_number<T>();  ///< pooled settled_rms of every step ("rmse_mpa")
-  T rmse_total = not_a_number<T>();    ///< every sample vs the reference ("rmse_total_mpa")
-  T max_abs_error = not_a_number<T>(); ///< every sample ("max_abs_error_mpa")
-  T time_to_target = not_a_number<T>();   ///< worst step; NaN if one never arrived
-  T rise_time_10_90 = not_a_number<T>();  ///< worst step; NaN if one never reached 90 %
-  T overshoot = not_a_number<T>();        ///< largest over steps [signal units]
+  bool all_reached = false;                  ///< every step entered its band
+  T rmse_settled = not_a_number<T>();        ///< pooled settled_rms of every step ("rmse_mpa")
+  T rmse_total = not_a_number<T>();          ///< every sample vs the reference ("rmse_total_mpa")
+  T max_abs_error = not_a_number<T>();       ///< every sample ("max_abs_error_mpa")
+  T time_to_target = not_a_number<T>();      ///< worst step; NaN if one never arrived
+  T rise_time_10_90 = not_a_number<T>();     ///< worst step; NaN if one never reached 90 %
+  T overshoot = not_a_number<T>();           ///< largest over steps [signal units]
   T steady_state_error = not_a_number<T>();  ///< worst step
 };
 
@@ -308,11 +307,15 @@ class StepSequenceMetrics {
     for (std::size_t i = 0; i < count_; ++i) {
       const auto& m = steps_[i];
       settled.merge(m.settled_rms());
-      if (!m.reached_target()) all_reached = false;
-      else if (m.time_to_target() > worst_ttt) worst_ttt = m.time_to_target();
+      if (!m.reached_target())
+        all_reached = false;
+      else if (m.time_to_target() > worst_ttt)
+        worst_ttt = m.time_to_target();
       const T rise = m.rise_time_10_90();
-      if (std::isnan(rise)) all_risen = false;
-      else if (rise > worst_rise) worst_rise = rise;
+      if (std::isnan(rise))
+        all_risen = false;
+      else if (rise > worst_rise)
+        worst_rise = rise;
       if (!(m.overshoot() <= worst_over)) worst_over = m.overshoot();
       if (!(m.steady_state_error() <= worst_sse)) worst_sse = m.steady_state_error();
     }

@@ -31,7 +31,7 @@ TYPED_TEST(PressureMapTest, ZeroInsideTheIdleStroke) {
   const PressureMap<T> map;
   ASSERT_TRUE(map.status());
   EXPECT_EQ(map.pressure(T(0)), T(0));
-  EXPECT_EQ(map.pressure(T(-0.01)), T(0));         // pedal pulled back past rest
+  EXPECT_EQ(map.pressure(T(-0.01)), T(0));            // pedal pulled back past rest
   EXPECT_EQ(map.pressure(T(3.4) * T(2.7e-3)), T(0));  // push rod 2.7 mm < 2.8 mm idle
   EXPECT_EQ(map.pressure_from_push_rod(T(2.8e-3)), T(0));
   EXPECT_GT(map.pressure_from_push_rod(T(2.81e-3)), T(0));
@@ -65,7 +65,7 @@ TYPED_TEST(PressureMapTest, ClampsAtPMaxAndStaysThere) {
 TYPED_TEST(PressureMapTest, MonotoneNonDecreasingIncludingAConcaveCurve) {
   using T = TypeParam;
   PressureMapParams<T> concave;
-  concave.a = T(8e8);   // vertex at −a/(2b) = 80 mm, value 32 MPa > p_max: allowed
+  concave.a = T(8e8);  // vertex at −a/(2b) = 80 mm, value 32 MPa > p_max: allowed
   concave.b = T(-5e9);
   for (const auto& p : {PressureMapParams<T>{}, concave}) {
     const PressureMap<T> map(p);
@@ -126,7 +126,7 @@ TEST(PressureMapFitTest, RecoversKnownCoefficientsFromNoiseFreeData) {
   EXPECT_NEAR(fit.params.a, a, 1e-9 * a);
   EXPECT_NEAR(fit.params.b, b, 1e-9 * b);
   EXPECT_LT(fit.rms_residual, 1e-6);
-  EXPECT_EQ(fit.points_used, 38u);  // 3 … 40 mm
+  EXPECT_EQ(fit.points_used, 38u);         // 3 … 40 mm
   EXPECT_EQ(fit.params.pedal_ratio, 3.4);  // the rest comes from `base`
 }
 

@@ -20,9 +20,9 @@ using ehctl::estimation::KalmanFilter;
 using ehctl::estimation::KalmanFilterParams;
 using ehctl::estimation::PedalStrokeFilter;
 using ehctl::estimation::PedalStrokeFilterParams;
+using ehctl::estimation::steady_state_gain;
 using ehctl::estimation::SteadyStateKalmanFilter;
 using ehctl::estimation::SteadyStatePedalStrokeFilter;
-using ehctl::estimation::steady_state_gain;
 
 template <typename T>
 class KalmanTypedTest : public ::testing::Test {};
@@ -114,8 +114,8 @@ AlphaBeta alpha_beta(long double T, long double sigma_a, long double sigma_y) {
   const long double v = sigma_y * sigma_y;
   ab.p11 = v * ab.alpha / (1 - ab.alpha);
   ab.p12 = v * ab.beta / ((1 - ab.alpha) * T);
-  ab.p22 = v * ab.beta * (ab.alpha - ab.beta / 2) / ((1 - ab.alpha) * T * T) +
-           sigma_a * sigma_a * T * T;
+  ab.p22 =
+      v * ab.beta * (ab.alpha - ab.beta / 2) / ((1 - ab.alpha) * T * T) + sigma_a * sigma_a * T * T;
   // The closed form's own consistency: β²/(1 − α) = λ² (Kalata's defining relation).
   EXPECT_NEAR(double(ab.beta * ab.beta / (1 - ab.alpha) / (lam * lam)), 1.0, 1e-15);
   return ab;
@@ -194,7 +194,8 @@ TEST(SteadyStateGainTest, ReportsNotConverged) {
   const auto diverging = steady_state_gain(p);
   EXPECT_EQ(diverging.status.code(), StatusCode::kNotConverged);
   EXPECT_EQ(steady_state_gain(pp.kalman_params(), 0).status.field(), std::string("max_iterations"));
-  EXPECT_EQ(steady_state_gain(pp.kalman_params(), 10, -1.0).status.field(), std::string("tolerance"));
+  EXPECT_EQ(steady_state_gain(pp.kalman_params(), 10, -1.0).status.field(),
+            std::string("tolerance"));
 }
 
 TYPED_TEST(KalmanTypedTest, TimeVaryingGainConvergesToSteadyStateGain) {
@@ -245,7 +246,8 @@ TYPED_TEST(KalmanTypedTest, FilteringANoisyRampReducesRmsError) {
     se_v += (double(ss.velocity(s_ss)) - 0.05) * (double(ss.velocity(s_ss)) - 0.05);
     ++n;
   }
-  const double raw = std::sqrt(se_raw / n), f_tv = std::sqrt(se_tv / n), f_ss = std::sqrt(se_ss / n);
+  const double raw = std::sqrt(se_raw / n), f_tv = std::sqrt(se_tv / n),
+               f_ss = std::sqrt(se_ss / n);
   // α–β theory for α = 0.276, β = 0.0446: σ_filtered/σ_y = 0.467.
   EXPECT_LT(f_tv, 0.6 * raw);
   EXPECT_GT(f_tv, 0.35 * raw);  // not "too good": the model must not be cheating

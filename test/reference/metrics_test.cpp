@@ -89,7 +89,8 @@ TYPED_TEST(MetricsTest, DownwardStepAndSteadyStateError) {
   EXPECT_TRUE(std::isnan(m.settling_time()));
   EXPECT_NEAR(double(m.steady_state_error()), 0.05e6, 1.0);
   EXPECT_EQ(m.overshoot(), T(0));  // it stays above 2 MPa: no overshoot downwards
-  // Rise 10 → 90 % of the 1 MPa step: progress u = 0.95·(1 − e^{−t/τ})/1 → ln(0.95/0.85)…ln(0.95/0.05)
+  // Rise 10 → 90 % of the 1 MPa step: progress u = 0.95·(1 − e^{−t/τ})/1 →
+  // ln(0.95/0.85)…ln(0.95/0.05)
   EXPECT_NEAR(double(m.rise_time_10_90()), 0.02 * (std::log(0.95 / 0.05) - std::log(0.95 / 0.85)),
               2e-5);
 }
@@ -115,8 +116,14 @@ TYPED_TEST(MetricsTest, RmseOfASineErrorIsAmplitudeOverRootTwo) {
 
 TEST(MetricsTest, RmsErrorMergePoolsSamples) {
   RmsError<double> a, b, all;
-  for (double e : {1.0, 2.0}) { a.add_error(e); all.add_error(e); }
-  for (double e : {3.0, 4.0, 5.0}) { b.add(10.0, 10.0 + e); all.add_error(e); }
+  for (double e : {1.0, 2.0}) {
+    a.add_error(e);
+    all.add_error(e);
+  }
+  for (double e : {3.0, 4.0, 5.0}) {
+    b.add(10.0, 10.0 + e);
+    all.add_error(e);
+  }
   a.merge(b);
   EXPECT_EQ(a.count(), 5u);
   EXPECT_DOUBLE_EQ(a.value(), std::sqrt(55.0 / 5.0));
@@ -175,8 +182,8 @@ TEST(MetricsTest, StaircaseSummaryFollowsDesignSection8) {
 TYPED_TEST(MetricsTest, AddAllocatesNothing) {
   using T = TypeParam;
   StepSequenceMetrics<T, 6> m;
-  ASSERT_TRUE(add_staircase_steps(m, ehctl::reference::Staircase<T>{T(0.5), T(0), T(1e6), 3, T(1)},
-                                  T(7)));
+  ASSERT_TRUE(
+      add_staircase_steps(m, ehctl::reference::Staircase<T>{T(0.5), T(0), T(1e6), 3, T(1)}, T(7)));
   ehctl::test::AllocationCounter counter;
   for (int k = 0; k < 10000; ++k) {
     const T t = T(k) * T(1e-3);

@@ -38,8 +38,8 @@ TYPED_TEST(ReferenceTest, StaircaseGoesUpThenDown) {
   for (int k = 0; k < 7; ++k) {  // mid-hold of each step and after the end
     EXPECT_EQ(r.value(T(0.5) + T(k) + T(0.5)), expected[k + 1]) << k;
   }
-  EXPECT_EQ(r.value(T(0.5)), T(2e6));   // the step belongs to the new level
-  EXPECT_EQ(r.value(T(3.5)), T(3e6));   // first step down
+  EXPECT_EQ(r.value(T(0.5)), T(2e6));  // the step belongs to the new level
+  EXPECT_EQ(r.value(T(3.5)), T(3e6));  // first step down
   EXPECT_EQ(r.value(T(1e9)), T(1e6));
   EXPECT_EQ(r.step_count(), 6);
   EXPECT_EQ(r.step_time(4), T(4.5));
@@ -128,8 +128,8 @@ TYPED_TEST(ReferenceTest, SineAndSquare) {
 
 TYPED_TEST(ReferenceTest, PedalProfileInterpolatesBreakpoints) {
   using T = TypeParam;
-  constexpr PedalProfile<T, 4> r{{{{T(0.2), T(0)}, {T(0.6), T(0.08)}, {T(1.0), T(0.04)},
-                                   {T(1.5), T(0)}}}};
+  constexpr PedalProfile<T, 4> r{
+      {{{T(0.2), T(0)}, {T(0.6), T(0.08)}, {T(1.0), T(0.04)}, {T(1.5), T(0)}}}};
   ASSERT_TRUE(r.validate());
   EXPECT_EQ(r.value(T(0)), T(0));  // held before the first point
   EXPECT_NEAR(double(r.value(T(0.4))), 0.04, 1e-7);

@@ -108,9 +108,9 @@ class PressureMap {
 /// Result of fit_pressure_map().
 template <typename T>
 struct PressureMapFit {
-  Status status;             ///< ok, bad input, or the fitted params' validation error
+  Status status;                ///< ok, bad input, or the fitted params' validation error
   PressureMapParams<T> params;  ///< `base` with a, b replaced by the fit
-  T rms_residual = T(0);     ///< RMS of p − (a·d + b·d²) over the points used [Pa]
+  T rms_residual = T(0);        ///< RMS of p − (a·d + b·d²) over the points used [Pa]
   std::size_t points_used = 0;  ///< samples beyond the idle stroke
 };
 
@@ -134,7 +134,8 @@ PressureMapFit<T> fit_pressure_map(const T* push_rod_stroke, const T* pressure, 
   double d_max = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(push_rod_stroke[i])) {
-      fit.status = Status::error(StatusCode::kNotFinite, "push_rod_stroke", "every sample must be finite");
+      fit.status =
+          Status::error(StatusCode::kNotFinite, "push_rod_stroke", "every sample must be finite");
       return fit;
     }
     if (!std::isfinite(pressure[i])) {

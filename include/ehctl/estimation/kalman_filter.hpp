@@ -57,8 +57,8 @@ struct KalmanFilterParams {
   OutputMatrix H = OutputMatrix::Identity();  ///< measurement [y-units / x-units], finite
   StateMatrix Q = StateMatrix::Identity();    ///< process noise covariance [x-units²], sym. PSD
   OutputCovariance R = OutputCovariance::Identity();  ///< measurement noise [y-units²], sym. PD
-  StateVector x0 = StateVector::Zero();       ///< initial estimate [x-units], finite
-  StateMatrix P0 = StateMatrix::Identity();   ///< initial covariance [x-units²], sym. PSD
+  StateVector x0 = StateVector::Zero();               ///< initial estimate [x-units], finite
+  StateMatrix P0 = StateMatrix::Identity();           ///< initial covariance [x-units²], sym. PSD
 
   Status validate() const {
     EHCTL_RETURN_IF_ERROR(internal::finite_matrix(F, "F"));
@@ -136,8 +136,7 @@ class KalmanFilter {
   /// Gain `K = P⁻·Hᵀ·S⁻¹` for a predicted state. `ok` (optional) is false when S is
   /// not positive definite (only possible with a non-finite or broken P); K is then 0.
   GainMatrix gain(const State& predicted, bool* ok = nullptr) const {
-    const OutputCovariance S =
-        params_.H * predicted.P * params_.H.transpose() + params_.R;
+    const OutputCovariance S = params_.H * predicted.P * params_.H.transpose() + params_.R;
     const Eigen::LLT<OutputCovariance> llt(S);
     const bool good = llt.info() == Eigen::Success;
     if (ok != nullptr) *ok = good;

@@ -52,14 +52,14 @@ T pedal_sensor_noise_std(T span_m, int bits, T noise_lsb_rms) {
 
 template <typename T>
 struct PedalStrokeFilterParams {
-  T sample_time = T(1e-3);               ///< Ts [s], > 0
-  T acceleration_noise_std = T(2);       ///< σ_a [m/s²], > 0
-  T measurement_noise_std =              ///< σ_y [m], > 0 (12 bit over 150 mm, 1 LSB rms)
+  T sample_time = T(1e-3);          ///< Ts [s], > 0
+  T acceleration_noise_std = T(2);  ///< σ_a [m/s²], > 0
+  T measurement_noise_std =         ///< σ_y [m], > 0 (12 bit over 150 mm, 1 LSB rms)
       pedal_sensor_noise_std(T(0.150), 12, T(1));
-  T initial_stroke = T(0);               ///< s(0) [m]
-  T initial_velocity = T(0);             ///< ṡ(0) [m/s]
-  T initial_stroke_std = T(1e-3);        ///< σ of s(0) [m], >= 0 (pedal at rest ± 1 mm)
-  T initial_velocity_std = T(0.1);       ///< σ of ṡ(0) [m/s], >= 0
+  T initial_stroke = T(0);          ///< s(0) [m]
+  T initial_velocity = T(0);        ///< ṡ(0) [m/s]
+  T initial_stroke_std = T(1e-3);   ///< σ of s(0) [m], >= 0 (pedal at rest ± 1 mm)
+  T initial_velocity_std = T(0.1);  ///< σ of ṡ(0) [m/s], >= 0
 
   Status validate() const {
     EHCTL_RETURN_IF_ERROR(check::positive(sample_time, "sample_time"));

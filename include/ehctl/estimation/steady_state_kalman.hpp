@@ -39,11 +39,11 @@ namespace ehctl::estimation {
 /// Result of steady_state_gain().
 template <typename T, int Nx, int Ny>
 struct SteadyStateSolution {
-  Status status;                                      ///< ok, invalid params, or kNotConverged
-  Eigen::Matrix<T, Nx, Ny> K = Eigen::Matrix<T, Nx, Ny>::Zero();  ///< steady gain
-  Eigen::Matrix<T, Nx, Nx> P_prior = Eigen::Matrix<T, Nx, Nx>::Zero();  ///< P⁻ (DARE solution)
+  Status status;  ///< ok, invalid params, or kNotConverged
+  Eigen::Matrix<T, Nx, Ny> K = Eigen::Matrix<T, Nx, Ny>::Zero();            ///< steady gain
+  Eigen::Matrix<T, Nx, Nx> P_prior = Eigen::Matrix<T, Nx, Nx>::Zero();      ///< P⁻ (DARE solution)
   Eigen::Matrix<T, Nx, Nx> P_posterior = Eigen::Matrix<T, Nx, Nx>::Zero();  ///< (I − K·H)·P⁻
-  int iterations = 0;                                 ///< Riccati iterations used
+  int iterations = 0;        ///< Riccati iterations used
   T estimated_error = T(0);  ///< extrapolated scaled distance to the fixed point
 };
 
@@ -109,8 +109,7 @@ SteadyStateSolution<T, Nx, Ny> steady_state_gain(const KalmanFilterParams<T, Nx,
       }
     }
     const T ratio = change / previous_change;
-    const T estimate =
-        (ratio > T(0) && ratio < T(1)) ? change * ratio / (T(1) - ratio) : change;
+    const T estimate = (ratio > T(0) && ratio < T(1)) ? change * ratio / (T(1) - ratio) : change;
     previous_change = change;
     P = P_next;
     sol.iterations = k;

@@ -10,7 +10,8 @@
 /// `paper_a_pedal_profile()` is the documented default of the `ehb-pedal` scenario.
 ///
 /// @code
-///   constexpr ehctl::reference::PedalProfile<double, 3> r{{{{0.0, 0.0}, {0.5, 0.08}, {1.0, 0.0}}}};
+///   using ehctl::reference::PedalProfile;
+///   constexpr PedalProfile<double, 3> r{{{{0.0, 0.0}, {0.5, 0.08}, {1.0, 0.0}}}};
 ///   r.value(0.25);  // 0.04 m
 /// @endcode
 
@@ -54,7 +55,7 @@ struct PedalProfile {
     std::size_t lo = 0, hi = N - 1;
     while (hi - lo > 1) {
       const std::size_t mid = lo + (hi - lo) / 2;
-      if (points[mid].t <= t) lo = mid; else hi = mid;
+      (points[mid].t <= t ? lo : hi) = mid;
     }
     const Breakpoint<T>& a = points[lo];
     const Breakpoint<T>& b = points[lo + 1];

@@ -24,10 +24,10 @@ namespace ehctl::reference {
 
 template <typename T>
 struct RectangularPulse {
-  T t_start = T(0);    ///< start of the rise [s]
-  T duration = T(1);   ///< start of rise to start of fall [s], > 0
-  T amplitude = T(1);  ///< value on the pulse [signal units]
-  T base = T(0);       ///< value off the pulse [signal units]
+  T t_start = T(0);                                  ///< start of the rise [s]
+  T duration = T(1);                                 ///< start of rise to start of fall [s], > 0
+  T amplitude = T(1);                                ///< value on the pulse [signal units]
+  T base = T(0);                                     ///< value off the pulse [signal units]
   T ramp_rate = std::numeric_limits<T>::infinity();  ///< edge slope [units/s], > 0 (inf: ideal)
 
   Status validate() const {

@@ -20,11 +20,11 @@ namespace ehctl::reference {
 
 template <typename T>
 struct Square {
-  T low = T(0);       ///< [signal units]
-  T high = T(1);      ///< [signal units], >= low
-  T period = T(1);    ///< [s], > 0
-  T duty = T(0.5);    ///< fraction of the period at `high`, in (0, 1)
-  T t0 = T(0);        ///< start of the first high phase [s]
+  T low = T(0);     ///< [signal units]
+  T high = T(1);    ///< [signal units], >= low
+  T period = T(1);  ///< [s], > 0
+  T duty = T(0.5);  ///< fraction of the period at `high`, in (0, 1)
+  T t0 = T(0);      ///< start of the first high phase [s]
 
   Status validate() const {
     EHCTL_RETURN_IF_ERROR(check::finite(low, "low"));
