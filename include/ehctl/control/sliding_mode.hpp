@@ -15,7 +15,9 @@
 ///   `T_m = c_p·p + B·ω + T̂_f + (J/K_h)·(p̈_des − λ·ė − η·s) − K·sat(s/Φ)`, clamped to ±T_max.
 /// T̂_f is the compensator (any friction model) at the piston speed; at rest, where a
 /// static model says 0, it is evaluated at the speed the surface asks for,
-/// `v* = (ṗ_des − λ·e)/K_h·P_h/2π`, so breakaway is compensated before motion starts.
+/// `v* = (ṗ_des − λ·e)/K_h·P_h/2π`, and faded in over |v*| < `rest_speed_band`, so
+/// breakaway is compensated before motion starts without a relay at e ≈ 0 (a full
+/// ±F(0+) switch there makes the piston hunt and the torque chatter).
 /// Units: Pa, Pa/s, Pa/s², rad/s, N·m.
 ///
 /// A non-finite input leaves the state untouched, returns the last valid command and
@@ -55,10 +57,11 @@ class SlidingModePressureController {
     // Design.
     T lambda = T(60);                  ///< surface slope λ [1/s]: error time constant 17 ms
     T reaching_rate = T(100);          ///< η [1/s]: proportional reaching rate
-    T switching_gain = T(0.4);         ///< K [N·m] > friction model error bound
-    T boundary_layer = T(4e6);         ///< Φ [Pa/s]
+    T switching_gain = T(0.2);         ///< K [N·m] > friction model error bound
+    T boundary_layer = T(2e7);         ///< Φ [Pa/s]
     T torque_limit = T(3.0);           ///< |T_m| limit [N·m]
     T rest_speed = T(1.0);             ///< |ω| below which the rotor counts as at rest [rad/s]
+    T rest_speed_band = T(2e-3);       ///< |v*| over which the at-rest compensation fades in [m/s]
     bool friction_compensation = true;
 
     /// Model parameters from the plant's parameter set (the nominal design model).
@@ -84,7 +87,8 @@ class SlidingModePressureController {
       EHCTL_RETURN_IF_ERROR(check::non_negative(switching_gain, "switching_gain"));
       EHCTL_RETURN_IF_ERROR(check::positive(boundary_layer, "boundary_layer"));
       EHCTL_RETURN_IF_ERROR(check::positive(torque_limit, "torque_limit"));
-      return check::non_negative(rest_speed, "rest_speed");
+      EHCTL_RETURN_IF_ERROR(check::non_negative(rest_speed, "rest_speed"));
+      return check::non_negative(rest_speed_band, "rest_speed_band");
     }
   };
 
@@ -139,10 +143,12 @@ class SlidingModePressureController {
     T friction_torque = T(0);
     if (p.friction_compensation) {
       T speed = in.motor_speed * p.stroke_per_rad;
+      T weight = T(1);
       if (std::abs(in.motor_speed) < p.rest_speed) {
         speed = (in.pressure_desired_rate - p.lambda * error) / p.hydraulic_gain * p.stroke_per_rad;
+        if (p.rest_speed_band > T(0)) weight = std::fmin(T(1), std::abs(speed) / p.rest_speed_band);
       }
-      friction_torque = compensator_.force(state.compensator, speed);
+      friction_torque = weight * compensator_.force(state.compensator, speed);
       compensator_.step(state.compensator, speed, dt);
     }
 

@@ -1,0 +1,251 @@
+#pragma once
+/// @file
+/// The EHB's integrated pressure controller (paper A Fig. 6) as the ECU runs it each
+/// 1 ms tick: steady-state pedal-stroke Kalman filter (K_F, paper A eq. 36) → desired pressure map (D_P) →
+/// sliding-mode controller with friction compensation; or, as a baseline on the same
+/// loop, a PID with the load-torque feed-forward and the same compensation.
+///
+/// Requests come from the pedal (brake-by-wire: p_des = map(filtered stroke),
+/// ṗ_des = map'(x)·ẋ from the filter's velocity) or as a pressure request (active
+/// braking from ACC/AEB/ESC: held, ṗ_des = 0). The motor speed is the backward
+/// difference of the encoder counts. Units: m, Pa, rad, rad/s, N·m, s.
+///
+/// Idle stroke (pre-fill): inside the master cylinder's idle stroke the pressure
+/// sensor reads 0 whatever the piston does, so a pressure loop alone would start to
+/// cross the dead zone only once p_des > 0 — too late under a slow pedal apply. The
+/// chain therefore feeds back a virtual pressure `K_h·(θ − θ_idle)` (< 0) from the
+/// encoder while θ < θ_idle (encoder zeroed at the piston's home position): with the
+/// pedal touched (push rod past `prefill_push_rod`) or a request active, the piston is
+/// brought to the port-closing point and waits there; released, it is sent home
+/// (virtual target −K_h·θ_idle) so the port reopens.
+///
+/// @code
+///   using Chain = ehctl::control::EhbPressureController<float>;
+///   const Chain chain(Chain::Params::from_plant(ehctl::plant::EhbParams<float>{}));
+///   auto state = chain.initial_state();
+///   const float torque = chain.step(state, input);   // input: request + DSP samples
+/// @endcode
+
+#include <cmath>
+#include <cstdint>
+
+#include "ehctl/control/pid.hpp"
+#include "ehctl/control/pressure_map.hpp"
+#include "ehctl/control/sliding_mode.hpp"
+#include "ehctl/core/status.hpp"
+#include "ehctl/estimation/pedal_stroke_filter.hpp"
+#include "ehctl/friction/four_line.hpp"
+#include "ehctl/plant/ehb_params.hpp"
+#include "ehctl/plant/ehb_plant.hpp"
+
+namespace ehctl::control {
+
+enum class EhbControllerType : int { kSlidingMode = 0, kPid = 1 };
+enum class EhbRequestSource : int { kPressure = 0, kPedal = 1 };
+
+template <typename T, typename Compensator = friction::FourLine<T>>
+class EhbPressureController {
+ public:
+  using Scalar = T;
+  using Smc = SlidingModePressureController<T, Compensator>;
+
+  struct Params {
+    EhbControllerType controller = EhbControllerType::kSlidingMode;
+    bool friction_compensation = true;
+    T sample_time = T(1e-3);               ///< Ts [s]
+    T radians_per_count = T(2 * 3.14159265358979323846 / 4096);  ///< encoder [rad/count]
+    typename Smc::Params smc{};
+    /// PID baseline on pressure error → torque [N·m/Pa]; tuned on the default plant
+    /// (critically damped 1 MPa steps without compensation), documented in the README.
+    typename Pid<T>::Params pid = default_pid();
+    T load_torque_per_pa = T(1.3715e-7);   ///< PID feed-forward c_p [N·m/Pa]
+    PressureMapParams<T> map{};
+    estimation::PedalStrokeFilterParams<T> pedal_filter{};
+    bool prefill = true;                   ///< virtual pressure in the idle stroke (above)
+    /// First-order filter on the encoder speed [s]: one count per tick is 1.5 rad/s of
+    /// quantisation noise, which the SMC's J·(λ+η) and K·K_h/Φ terms turn into torque.
+    T speed_filter_time_constant = T(2e-3);
+    T idle_stroke = T(2.8e-3);             ///< piston idle stroke [m] (plant's idle_stroke)
+    T prefill_push_rod = T(1e-3);          ///< push-rod stroke that counts as "pedal touched" [m]
+
+    static typename Pid<T>::Params default_pid() {
+      typename Pid<T>::Params p;
+      p.kp = T(6e-7);
+      p.ki = T(1e-5);
+      p.kd = T(4e-9);
+      p.derivative_filter = T(2e-3);
+      p.output_min = T(-3);
+      p.output_max = T(3);
+      p.anti_windup = AntiWindup::kBackCalculation;
+      p.tracking_time = T(0.02);
+      return p;
+    }
+
+    static Params from_plant(const plant::EhbParams<T>& plant) {
+      Params p;
+      p.smc = Smc::Params::from_plant(plant);
+      p.load_torque_per_pa = plant.load_torque(T(1));
+      p.pid.output_min = -plant.torque_limit;
+      p.pid.output_max = plant.torque_limit;
+      p.idle_stroke = plant.idle_stroke;
+      return p;
+    }
+
+    Status validate() const {
+      EHCTL_RETURN_IF_ERROR(check::positive(sample_time, "sample_time"));
+      EHCTL_RETURN_IF_ERROR(check::positive(radians_per_count, "radians_per_count"));
+      EHCTL_RETURN_IF_ERROR(smc.validate());
+      EHCTL_RETURN_IF_ERROR(pid.validate());
+      EHCTL_RETURN_IF_ERROR(check::non_negative(load_torque_per_pa, "load_torque_per_pa"));
+      EHCTL_RETURN_IF_ERROR(map.validate());
+      EHCTL_RETURN_IF_ERROR(check::non_negative(idle_stroke, "idle_stroke"));
+      EHCTL_RETURN_IF_ERROR(check::non_negative(prefill_push_rod, "prefill_push_rod"));
+      EHCTL_RETURN_IF_ERROR(
+          check::non_negative(speed_filter_time_constant, "speed_filter_time_constant"));
+      return pedal_filter.validate();
+    }
+  };
+
+  struct Input {
+    EhbRequestSource source = EhbRequestSource::kPressure;
+    T pressure_request = T(0);      ///< [Pa] (source = pressure)
+    T pedal_stroke = T(0);          ///< measured pedal stroke [m] (source = pedal)
+    std::int64_t encoder_counts = 0;  ///< motor angle [counts]
+    T master_pressure = T(0);       ///< measured p_m [Pa]
+  };
+
+  struct State {
+    typename Smc::State smc{};
+    typename Pid<T>::State pid{};
+    typename estimation::SteadyStatePedalStrokeFilter<T>::State pedal{};
+    typename Compensator::State compensator{};
+    std::int64_t last_counts = 0;
+    std::int64_t home_counts = 0;    ///< encoder at the piston's home (first sample)
+    bool started = false;
+    bool engaged = false;            ///< pedal touched or request active
+    T pressure_desired = T(0);       ///< p_des [Pa]
+    T pressure_desired_rate = T(0);  ///< ṗ_des [Pa/s]
+    T motor_speed = T(0);            ///< ω estimate [rad/s]
+    T friction_estimate = T(0);      ///< T̂_f [N·m]
+    T command = T(0);                ///< last torque command [N·m]
+    bool fault = false;              ///< a non-finite input reached the controller
+  };
+
+  explicit EhbPressureController(const Params& params,
+                                 const Compensator& compensator =
+                                     Compensator(plant::default_ehb_compensator<T>()))
+      : params_(with_flags(params)),
+        smc_(params_.smc, compensator),
+        pid_(params_.pid),
+        map_(params_.map),
+        pedal_filter_(params_.pedal_filter),
+        compensator_(compensator) {
+    status_ = params_.validate();
+    if (status_) status_ = compensator_.status();
+  }
+
+  const Params& params() const { return params_; }
+  Status status() const { return status_; }
+
+  State initial_state() const {
+    State s;
+    s.smc = smc_.initial_state();
+    s.pid = pid_.initial_state();
+    s.pedal = pedal_filter_.initial_state();
+    s.compensator = compensator_.initial_state();
+    return s;
+  }
+
+  T step(State& s, const Input& in) const {
+    const T ts = params_.sample_time;
+    if (!s.started) {
+      s.last_counts = in.encoder_counts;
+      s.home_counts = in.encoder_counts;
+      s.started = true;
+    }
+    const T raw_speed = T(in.encoder_counts - s.last_counts) * params_.radians_per_count / ts;
+    const T tau = params_.speed_filter_time_constant;
+    s.motor_speed = (tau * s.motor_speed + ts * raw_speed) / (tau + ts);
+    s.last_counts = in.encoder_counts;
+
+    if (in.source == EhbRequestSource::kPedal) {
+      pedal_filter_.step(s.pedal, in.pedal_stroke);
+      const T push_rod = map_.push_rod_stroke(pedal_filter_.stroke(s.pedal));
+      const T push_rod_rate = map_.push_rod_stroke(pedal_filter_.velocity(s.pedal));
+      s.pressure_desired = map_.pressure_from_push_rod(push_rod);
+      s.pressure_desired_rate = map_slope(push_rod) * push_rod_rate;
+      s.engaged = push_rod > params_.prefill_push_rod || s.pressure_desired > T(0);
+    } else {
+      s.pressure_desired = in.pressure_request;
+      s.pressure_desired_rate = T(0);
+      s.engaged = s.pressure_desired > T(0);
+    }
+
+    // Virtual pressure inside the idle stroke (see the file comment).
+    T pressure_feedback = in.master_pressure;
+    T pressure_target = s.pressure_desired;
+    T pressure_target_rate = s.pressure_desired_rate;
+    if (params_.prefill) {
+      const T theta = T(in.encoder_counts - s.home_counts) * params_.radians_per_count;
+      const T theta_idle = params_.idle_stroke / params_.smc.stroke_per_rad;
+      if (theta < theta_idle) pressure_feedback = params_.smc.hydraulic_gain * (theta - theta_idle);
+      if (!s.engaged) {
+        pressure_target = -params_.smc.hydraulic_gain * theta_idle;
+        pressure_target_rate = T(0);
+      }
+    }
+
+    T command;
+    if (params_.controller == EhbControllerType::kSlidingMode) {
+      command = smc_.step(
+          s.smc, {pressure_target, pressure_target_rate, T(0), pressure_feedback, s.motor_speed},
+          ts);
+      s.friction_estimate = s.smc.friction_estimate;
+      s.fault = s.smc.fault;
+    } else {
+      // Baseline: feed-forward of the load torque at p_des plus the compensator at the
+      // measured speed (at rest: in the direction of the error), PID on the rest.
+      T friction_torque = T(0);
+      if (params_.friction_compensation && std::isfinite(s.motor_speed)) {
+        const T speed = std::abs(s.motor_speed) >= params_.smc.rest_speed
+                            ? s.motor_speed * params_.smc.stroke_per_rad
+                            : (pressure_target - pressure_feedback) * params_.smc.lambda /
+                                  params_.smc.hydraulic_gain * params_.smc.stroke_per_rad;
+        if (std::isfinite(speed)) {
+          friction_torque = compensator_.force(s.compensator, speed);
+          compensator_.step(s.compensator, speed, ts);
+        }
+      }
+      const T feedforward =
+          params_.load_torque_per_pa * std::fmax(pressure_target, T(0)) + friction_torque;
+      command = pid_.step(s.pid, pressure_target, pressure_feedback, ts, feedforward);
+      s.friction_estimate = friction_torque;
+      s.fault = s.pid.fault;
+    }
+    s.command = command;
+    return command;
+  }
+
+ private:
+  static Params with_flags(Params p) {
+    p.smc.friction_compensation = p.friction_compensation;
+    return p;
+  }
+
+  /// dp/dx of the map at push-rod stroke x [Pa/m] (0 in the idle stroke and clamp).
+  T map_slope(T push_rod) const {
+    const T d = push_rod - params_.map.idle_stroke;
+    if (!(d > T(0)) || !(push_rod < map_.saturation_push_rod_stroke())) return T(0);
+    return params_.map.a + T(2) * params_.map.b * d;
+  }
+
+  Params params_;
+  Smc smc_;
+  Pid<T> pid_;
+  PressureMap<T> map_;
+  estimation::SteadyStatePedalStrokeFilter<T> pedal_filter_;
+  Compensator compensator_;
+  Status status_;
+};
+
+}  // namespace ehctl::control
