@@ -1,0 +1,306 @@
+#pragma once
+/// @file
+/// Mamdani inference engine with fixed capacities, built at setup time.
+///
+/// For inputs x (each clamped to its universe) one evaluation computes
+///
+///   fuzzify:    μ_ik = μ_Aik(x_i)                      for every input term
+///   activate:   h_r  = w_r · (μ_r,0 ∧ μ_r,1 ∧ ...)     ∧ = AND t-norm (min | product),
+///                                                      or the OR s-norm (max | probor)
+///   aggregate:  α_jk = max over rules r with consequent (j, k) of h_r
+///   implicate:  y_jk(x) = min(α_jk, μ_Bjk(x))  (or α_jk·μ_Bjk(x), product implication)
+///   defuzzify:  out_j = centroid of max_k y_jk over the output universe, exactly
+///               (centroid.hpp), or the output's fallback value when no rule fired.
+///
+/// Aggregation is always max: it is what keeps the aggregate piecewise linear and
+/// the centroid exact (a probabilistic-sum aggregate is piecewise quadratic).
+///
+/// Real-time contract: `evaluate()` and `activate()` are const, allocate nothing,
+/// throw nothing and do no I/O; scratch lives on the stack in fixed-size arrays.
+/// Rules are compiled at construction into slots of a membership table and grouped
+/// by the term of input 0, so that an AND rule whose first antecedent does not fire
+/// is never visited (with a t-norm, μ = 0 makes h = 0, which changes no max).
+/// A non-finite input gives NaN outputs and `fault == kNonFiniteInput` (the engine has
+/// no state to hold; controllers built on it hold their last command, DESIGN §6).
+///
+/// @code
+///   using Engine = ehctl::control::fuzzy::Engine<double, 2, 1, 7, 49>;
+///   Engine::Params p;
+///   p.add_input(error);  p.add_input(error_rate);  p.add_output(command);
+///   p.add_rule(Engine::RuleType::make({0, 0}, {0}));  // ...
+///   const Engine engine(p);            // check engine.status()
+///   const auto result = engine.evaluate({e, de});
+///   const double u = result.outputs[0];
+/// @endcode
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+
+#include "ehctl/control/fuzzy/centroid.hpp"
+#include "ehctl/control/fuzzy/norms.hpp"
+#include "ehctl/control/fuzzy/rule.hpp"
+#include "ehctl/control/fuzzy/term.hpp"
+#include "ehctl/control/fuzzy/variable.hpp"
+#include "ehctl/core/status.hpp"
+
+namespace ehctl::control::fuzzy {
+
+enum class EvaluationFault : std::uint8_t {
+  kNone = 0,
+  kNonFiniteInput,  ///< an input was NaN or infinite: outputs are NaN
+  kInvalidEngine,   ///< the Params did not validate: outputs are NaN
+};
+
+template <typename T, std::size_t MaxInputs, std::size_t MaxOutputs, std::size_t MaxTerms,
+          std::size_t MaxRules>
+class Engine {
+  static_assert(MaxInputs >= 1 && MaxOutputs >= 1 && MaxRules >= 1, "capacities must be >= 1");
+  static_assert(MaxOutputs <= 32, "Evaluation::defaulted is a 32-bit mask");
+
+ public:
+  using Scalar = T;
+  using VariableType = Variable<T, MaxTerms>;
+  using RuleType = Rule<T, MaxInputs, MaxOutputs>;
+  using Inputs = std::array<T, MaxInputs>;
+  using Outputs = std::array<T, MaxOutputs>;
+  /// α_jk: the clip level of term k of output j after aggregation.
+  using Activations = std::array<std::array<T, MaxTerms>, MaxOutputs>;
+
+  static constexpr std::size_t kMaxInputs = MaxInputs;
+  static constexpr std::size_t kMaxOutputs = MaxOutputs;
+  static constexpr std::size_t kMaxTerms = MaxTerms;
+  static constexpr std::size_t kMaxRules = MaxRules;
+
+  /// The fuzzy system: variables, rules and methods. Plain data, filled at setup.
+  struct Params {
+    std::size_t input_count = 0;
+    std::size_t output_count = 0;
+    std::size_t rule_count = 0;
+    std::array<VariableType, MaxInputs> inputs{};
+    std::array<VariableType, MaxOutputs> outputs{};
+    std::array<RuleType, MaxRules> rules{};
+    TNorm conjunction = TNorm::kMinimum;  ///< AND
+    SNorm disjunction = SNorm::kMaximum;  ///< OR
+    Implication implication = Implication::kMinimum;
+
+    Status add_input(const VariableType& v) {
+      if (input_count >= MaxInputs)
+        return Status::error(StatusCode::kOutOfRange, "inputs", "more inputs than MaxInputs");
+      inputs[input_count++] = v;
+      return Status::ok();
+    }
+    Status add_output(const VariableType& v) {
+      if (output_count >= MaxOutputs)
+        return Status::error(StatusCode::kOutOfRange, "outputs", "more outputs than MaxOutputs");
+      outputs[output_count++] = v;
+      return Status::ok();
+    }
+    Status add_rule(const RuleType& r) {
+      if (rule_count >= MaxRules)
+        return Status::error(StatusCode::kOutOfRange, "rules", "more rules than MaxRules");
+      rules[rule_count++] = r;
+      return Status::ok();
+    }
+
+    Status validate() const {
+      if (input_count < 1 || input_count > MaxInputs)
+        return Status::error(StatusCode::kOutOfRange, "input_count", "must be in 1..MaxInputs");
+      if (output_count < 1 || output_count > MaxOutputs)
+        return Status::error(StatusCode::kOutOfRange, "output_count", "must be in 1..MaxOutputs");
+      if (rule_count > MaxRules)
+        return Status::error(StatusCode::kOutOfRange, "rule_count", "must be <= MaxRules");
+      for (std::size_t i = 0; i < input_count; ++i) EHCTL_RETURN_IF_ERROR(inputs[i].validate());
+      for (std::size_t j = 0; j < output_count; ++j) EHCTL_RETURN_IF_ERROR(outputs[j].validate());
+      for (std::size_t r = 0; r < rule_count; ++r) {
+        const RuleType& rule = rules[r];
+        if (!(rule.weight >= T(0) && rule.weight <= T(1)))
+          return Status::error(StatusCode::kOutOfRange, "rules.weight", "must be in [0, 1]");
+        for (std::size_t i = 0; i < input_count; ++i) {
+          const int k = rule.antecedent[i];
+          if (k != RuleType::kAny && (k < 0 || k >= static_cast<int>(inputs[i].term_count)))
+            return Status::error(StatusCode::kOutOfRange, "rules.antecedent",
+                                 "term index must be kAny or in 0..term_count-1");
+        }
+        for (std::size_t j = 0; j < output_count; ++j) {
+          const int k = rule.consequent[j];
+          if (k != RuleType::kNone && (k < 0 || k >= static_cast<int>(outputs[j].term_count)))
+            return Status::error(StatusCode::kOutOfRange, "rules.consequent",
+                                 "term index must be kNone or in 0..term_count-1");
+        }
+      }
+      return Status::ok();
+    }
+  };
+
+  struct Evaluation {
+    Outputs outputs{};
+    EvaluationFault fault = EvaluationFault::kNone;
+    std::uint32_t defaulted = 0;  ///< bit j: no rule fired for output j (fallback used)
+    bool ok() const { return fault == EvaluationFault::kNone && defaulted == 0; }
+  };
+
+  explicit Engine(const Params& params) : params_(params), status_(params.validate()) {
+    if (status_) compile();
+  }
+
+  const Params& params() const { return params_; }
+  Status status() const { return status_; }
+  std::size_t input_count() const { return params_.input_count; }
+  std::size_t output_count() const { return params_.output_count; }
+
+  /// Fuzzify and fire the rules: the aggregated clip level of every output term.
+  /// Inputs beyond input_count() are ignored. Non-finite inputs or an invalid engine
+  /// give all-zero activations and return false.
+  bool activate(const Inputs& inputs, Activations& activations) const {
+    for (auto& row : activations) row.fill(T(0));
+    if (!status_) return false;
+    const std::size_t ni = params_.input_count;
+    for (std::size_t i = 0; i < ni; ++i)
+      if (!std::isfinite(inputs[i])) return false;
+
+    std::array<T, MaxInputs * kStride> mu;
+    for (std::size_t i = 0; i < ni; ++i) {
+      const VariableType& var = params_.inputs[i];
+      const T x = var.clamp(inputs[i]);
+      T* m = mu.data() + i * kStride;
+      for (std::size_t k = 0; k < var.term_count; ++k) m[k] = var.terms[k].membership(x);
+      if (has_negation_)
+        for (std::size_t k = 0; k < var.term_count; ++k) m[MaxTerms + k] = T(1) - m[k];
+      m[kOneSlot] = T(1);
+      m[kZeroSlot] = T(0);
+    }
+    switch (params_.conjunction) {
+      case TNorm::kProduct:
+        fire_all<Product>(mu.data(), activations);
+        break;
+      case TNorm::kMinimum:
+        fire_all<Minimum>(mu.data(), activations);
+        break;
+    }
+    return true;
+  }
+
+  Evaluation evaluate(const Inputs& inputs) const {
+    Evaluation result;
+    Activations activations;
+    if (!activate(inputs, activations)) {
+      result.fault = status_ ? EvaluationFault::kNonFiniteInput : EvaluationFault::kInvalidEngine;
+      result.outputs.fill(std::numeric_limits<T>::quiet_NaN());
+      return result;
+    }
+    result.outputs.fill(std::numeric_limits<T>::quiet_NaN());
+    std::array<ImpliedTerm<T>, MaxTerms> shapes;
+    for (std::size_t j = 0; j < params_.output_count; ++j) {
+      const VariableType& var = params_.outputs[j];
+      std::size_t count = 0;
+      for (std::size_t k = 0; k < var.term_count; ++k) {
+        const T h = activations[j][k];
+        if (h > T(0)) shapes[count++] = ImpliedTerm<T>::make(var.terms[k], h, params_.implication);
+      }
+      const CentroidResult<T> c =
+          exact_centroid<T, MaxTerms>(shapes.data(), count, var.minimum, var.maximum);
+      if (c.area > T(0)) {
+        result.outputs[j] = c.value;
+      } else {
+        result.outputs[j] = var.fallback();
+        result.defaulted |= std::uint32_t(1) << j;
+      }
+    }
+    return result;
+  }
+
+ private:
+  // Membership table layout per input: μ of each term, then 1 − μ (NOT), then the
+  // neutral elements of AND (1) and OR (0) that a "don't care" antecedent points at.
+  static constexpr std::size_t kStride = 2 * MaxTerms + 2;
+  static constexpr std::size_t kOneSlot = 2 * MaxTerms;
+  static constexpr std::size_t kZeroSlot = 2 * MaxTerms + 1;
+
+  struct CompiledRule {
+    std::array<std::uint16_t, MaxInputs> slot{};
+    std::array<std::int8_t, MaxOutputs> consequent{};
+    T weight = T(1);
+    bool is_or = false;
+  };
+
+  void compile() {
+    const std::size_t ni = params_.input_count;
+    const std::size_t terms0 = params_.inputs[0].term_count;
+    // Order: rules that must always be visited (OR, NOT or "don't care" on input 0),
+    // then AND rules grouped by the term of input 0 (counting sort, stable).
+    auto bucket_of = [&](const RuleType& r) -> std::size_t {
+      const bool always =
+          r.connective == Connective::kOr || r.negated[0] || r.antecedent[0] == RuleType::kAny;
+      return always ? 0 : static_cast<std::size_t>(r.antecedent[0]) + 1;
+    };
+    std::array<std::size_t, MaxTerms + 2> start{};
+    for (std::size_t r = 0; r < params_.rule_count; ++r) ++start[bucket_of(params_.rules[r]) + 1];
+    for (std::size_t b = 1; b < start.size(); ++b) start[b] += start[b - 1];
+    for (std::size_t b = 0; b <= terms0; ++b) bucket_begin_[b] = start[b];
+    bucket_begin_[terms0 + 1] = start[terms0 + 1];
+    std::array<std::size_t, MaxTerms + 2> next = start;
+    has_negation_ = false;
+    for (std::size_t r = 0; r < params_.rule_count; ++r) {
+      const RuleType& rule = params_.rules[r];
+      CompiledRule& c = compiled_[next[bucket_of(rule)]++];
+      const bool is_or = rule.connective == Connective::kOr;
+      for (std::size_t i = 0; i < ni; ++i) {
+        const int k = rule.antecedent[i];
+        std::size_t slot;
+        if (k == RuleType::kAny) {
+          slot = is_or ? kZeroSlot : kOneSlot;
+        } else {
+          slot = static_cast<std::size_t>(k) + (rule.negated[i] ? MaxTerms : 0);
+          has_negation_ = has_negation_ || rule.negated[i];
+        }
+        c.slot[i] = static_cast<std::uint16_t>(i * kStride + slot);
+      }
+      c.consequent = rule.consequent;
+      c.weight = rule.weight;
+      c.is_or = is_or;
+    }
+  }
+
+  template <typename And>
+  void fire_all(const T* mu, Activations& activations) const {
+    fire_range<And>(0, bucket_begin_[1], mu, activations);
+    const std::size_t terms0 = params_.inputs[0].term_count;
+    for (std::size_t k = 0; k < terms0; ++k)
+      if (mu[k] > T(0))
+        fire_range<And>(bucket_begin_[k + 1], bucket_begin_[k + 2], mu, activations);
+  }
+
+  template <typename And>
+  void fire_range(std::size_t begin, std::size_t end, const T* mu, Activations& activations) const {
+    const std::size_t ni = params_.input_count;
+    const std::size_t no = params_.output_count;
+    for (std::size_t r = begin; r < end; ++r) {
+      const CompiledRule& rule = compiled_[r];
+      T h = mu[rule.slot[0]];
+      if (!rule.is_or) {
+        for (std::size_t i = 1; i < ni; ++i) h = And{}(h, mu[rule.slot[i]]);
+      } else if (params_.disjunction == SNorm::kProbabilisticSum) {
+        for (std::size_t i = 1; i < ni; ++i) h = ProbabilisticSum{}(h, mu[rule.slot[i]]);
+      } else {
+        for (std::size_t i = 1; i < ni; ++i) h = Maximum{}(h, mu[rule.slot[i]]);
+      }
+      h *= rule.weight;
+      for (std::size_t j = 0; j < no; ++j) {
+        const int k = rule.consequent[j];
+        if (k >= 0 && h > activations[j][static_cast<std::size_t>(k)])
+          activations[j][static_cast<std::size_t>(k)] = h;
+      }
+    }
+  }
+
+  Params params_;
+  Status status_;
+  std::array<CompiledRule, MaxRules> compiled_{};
+  std::array<std::size_t, MaxTerms + 2> bucket_begin_{};
+  bool has_negation_ = false;
+};
+
+}  // namespace ehctl::control::fuzzy

@@ -1,0 +1,212 @@
+#pragma once
+/// @file
+/// Two-module friction-compensating fuzzy force controller (paper B §4.2), on the
+/// exact Mamdani engine of ehctl/control/fuzzy/.
+///
+///   module 1 (friction):  (e/E, F̂/E_f)          → m      modified error
+///   module 2 (PD):        (m, ė_filtered/E_d)    → u_n    normalised command
+///   command               u = U · u_n
+///
+/// with e = F_cmd − F_meas the force error [N] (F_meas the pressure-calculated force
+/// (p1 − p2)·A), F̂ the signed estimated friction [N] (the value a PID adds to its
+/// setpoint: positive while the piston moves the positive way), ė the error rate
+/// [N/s] through a first-order filter `ė_k = (τ·ė_{k−1} + e_k − e_{k−1})/(τ + dt)`,
+/// and the gains E (error_scale), E_f (friction_scale), E_d (error_rate_scale),
+/// U (output_scale). Each module has seven triangular terms NB NM NS ZE PS PM PB per
+/// variable, centred at −1, −2/3, …, 1 with feet at the neighbours' centres (a
+/// partition of unity). Inputs are clamped to [−1, 1], so NB and PB act as shoulders.
+/// Output universes are [−4/3, 4/3], so the outer output triangles are whole and a
+/// fully fired PB defuzzifies to exactly +1. Mamdani min–max inference, min
+/// implication, exact centroid.
+///
+/// The paper does not publish its rules; these are ours (index 0..6 = NB..PB).
+///
+/// Module 1, m(e, F̂): rows e, columns F̂.
+///
+///          F̂:  NB  NM  NS  ZE  PS  PM  PB
+///   e = NB     NB  NB  NB  NB  NM  NS  ZE
+///       NM     NB  NB  NB  NM  NS  ZE  PS
+///       NS     NB  NB  NM  NS  ZE  PS  PM
+///       ZE     NB  NM  NS  ZE  PS  PM  PB
+///       PS     NM  NS  ZE  PS  PM  PB  PB
+///       PM     NS  ZE  PS  PM  PB  PB  PB
+///       PB     ZE  PS  PM  PB  PB  PB  PB
+///
+/// Rationale: the base is the index sum e ⊕ F̂ (anti-diagonals), i.e. m ≈ (e + F̂)/E
+/// when E_f = E — the same pre-compensation a PID gets by adding F̂ to its setpoint.
+/// On top, one step more where e and F̂ have the same sign, e is not ZE and |F̂| is
+/// M or B (the cells NS/NM→NB and PS/PM→PB above the plain sum). With the default
+/// E_f = 500 N, |F̂| reaches M/B only above ~333 N, i.e. between Coulomb (163 N) and
+/// static friction (456 N) of paper B's Table 2: the Stribeck region that the
+/// steady-state model visits just after a reversal, while the piston is still stuck
+/// and the error grows. There the modified error exceeds e + F̂, which is the paper's
+/// "modified error larger than the tracking error at the beginning of the
+/// direction-changing motion"; while sliding (|F̂| ≈ F_c, S) the table is the plain sum.
+///
+/// Module 2, u_n(m, ė): rows m, columns ė — the classic diagonal PD table
+/// (MacVicar-Whelan): u_n ≈ m + ė/E_d, saturated, so E/E_d plays the role of T_d.
+///
+///          ė:  NB  NM  NS  ZE  PS  PM  PB
+///   m = NB     NB  NB  NB  NB  NM  NS  ZE
+///       NM     NB  NB  NB  NM  NS  ZE  PS
+///       NS     NB  NB  NM  NS  ZE  PS  PM
+///       ZE     NB  NM  NS  ZE  PS  PM  PB
+///       PS     NM  NS  ZE  PS  PM  PB  PB
+///       PM     NS  ZE  PS  PM  PB  PB  PB
+///       PB     ZE  PS  PM  PB  PB  PB  PB
+///
+/// The derivative is of e, not of m: F̂ switches sign at every reversal, and
+/// differentiating it would kick the valve. No kick on the first call after reset
+/// (ė = 0). `dt == 0` returns the last command; `dt < 0` or a non-finite input holds
+/// the last command and raises State::fault (DESIGN §6). step() allocates nothing.
+///
+/// @code
+///   ehctl::control::FuzzyFrictionControllerf::Params p;
+///   p.output_scale = 10.f;  // ±10 V valve command
+///   const ehctl::control::FuzzyFrictionControllerf fuzzy(p);   // check fuzzy.status()
+///   auto state = fuzzy.initial_state();
+///   const float u = fuzzy.step(state, f_cmd - f_meas, friction_estimate, 1e-3f);
+/// @endcode
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+#include "ehctl/control/fuzzy/fuzzy.hpp"
+#include "ehctl/core/status.hpp"
+
+namespace ehctl::control {
+
+/// The rule tables above, as consequent term indices [row][column] (0 = NB … 6 = PB).
+inline constexpr std::int8_t kFuzzyFrictionRules[7][7] = {
+    {0, 0, 0, 0, 1, 2, 3}, {0, 0, 0, 1, 2, 3, 4}, {0, 0, 1, 2, 3, 4, 5}, {0, 1, 2, 3, 4, 5, 6},
+    {1, 2, 3, 4, 5, 6, 6}, {2, 3, 4, 5, 6, 6, 6}, {3, 4, 5, 6, 6, 6, 6}};
+inline constexpr std::int8_t kFuzzyPdRules[7][7] = {
+    {0, 0, 0, 0, 1, 2, 3}, {0, 0, 0, 1, 2, 3, 4}, {0, 0, 1, 2, 3, 4, 5}, {0, 1, 2, 3, 4, 5, 6},
+    {1, 2, 3, 4, 5, 6, 6}, {2, 3, 4, 5, 6, 6, 6}, {3, 4, 5, 6, 6, 6, 6}};
+
+template <typename T>
+class FuzzyFrictionController {
+ public:
+  using Scalar = T;
+  /// Two inputs, one output, seven terms, 49 rules.
+  using Engine = fuzzy::Engine<T, 2, 1, 7, 49>;
+
+  struct Params {
+    T error_scale = T(500);         ///< E [N]: force error at the edge of the error universe
+    T friction_scale = T(500);      ///< E_f [N]: keep = E for m ≈ (e + F̂)/E (see above)
+    T error_rate_scale = T(20000);  ///< E_d [N/s]: error rate at the edge; T_d ≈ E/E_d
+    T output_scale = T(1);          ///< U [command unit, e.g. normalised spool or V]
+    T derivative_filter =
+        T(0.005);  ///< τ [s] of the error-rate filter, >= 0 (0 = plain difference)
+    fuzzy::TNorm conjunction = fuzzy::TNorm::kMinimum;  ///< AND of both modules
+
+    Status validate() const {
+      EHCTL_RETURN_IF_ERROR(check::positive(error_scale, "error_scale"));
+      EHCTL_RETURN_IF_ERROR(check::positive(friction_scale, "friction_scale"));
+      EHCTL_RETURN_IF_ERROR(check::positive(error_rate_scale, "error_rate_scale"));
+      EHCTL_RETURN_IF_ERROR(check::positive(output_scale, "output_scale"));
+      EHCTL_RETURN_IF_ERROR(check::non_negative(derivative_filter, "derivative_filter"));
+      return Status::ok();
+    }
+  };
+
+  struct State {
+    T last_error = T(0);      ///< e_{k−1} [N]
+    T error_rate = T(0);      ///< filtered ė [N/s]
+    T modified_error = T(0);  ///< module 1 output m (normalised), for logging
+    T command = T(0);         ///< last output u
+    bool initialized = false;
+    bool fault = false;  ///< last call had dt < 0 or a non-finite input (command held)
+  };
+
+  explicit FuzzyFrictionController(const Params& params = Params{})
+      : params_(params),
+        status_(params.validate()),
+        friction_module_(module_params(kFuzzyFrictionRules, params.conjunction)),
+        pd_module_(module_params(kFuzzyPdRules, params.conjunction)) {
+    if (status_) status_ = friction_module_.status();
+    if (status_) status_ = pd_module_.status();
+    if (status_) {
+      inv_error_scale_ = T(1) / params.error_scale;
+      inv_friction_scale_ = T(1) / params.friction_scale;
+      inv_error_rate_scale_ = T(1) / params.error_rate_scale;
+    }
+  }
+
+  const Params& params() const { return params_; }
+  Status status() const { return status_; }
+  const Engine& friction_module() const { return friction_module_; }
+  const Engine& pd_module() const { return pd_module_; }
+  State initial_state() const { return {}; }
+  void reset(State& state) const { state = State{}; }
+
+  T step(State& state, T force_error, T friction_estimate, T dt) const {
+    if (!status_ ||
+        !(std::isfinite(force_error) && std::isfinite(friction_estimate) && std::isfinite(dt)) ||
+        dt < T(0)) {
+      state.fault = true;
+      return state.command;
+    }
+    state.fault = false;
+    if (dt == T(0)) return state.command;
+    if (!state.initialized) {
+      state.last_error = force_error;
+      state.error_rate = T(0);
+      state.initialized = true;
+    }
+    const T tau = params_.derivative_filter;
+    const T error_rate = (tau * state.error_rate + (force_error - state.last_error)) / (tau + dt);
+
+    const auto m = friction_module_.evaluate(
+        {force_error * inv_error_scale_, friction_estimate * inv_friction_scale_});
+    const auto u = pd_module_.evaluate({m.outputs[0], error_rate * inv_error_rate_scale_});
+    if (!m.ok() || !u.ok() || !std::isfinite(error_rate)) {  // e.g. overflow of a huge input
+      state.fault = true;
+      return state.command;
+    }
+    state.error_rate = error_rate;
+    state.last_error = force_error;
+    state.modified_error = m.outputs[0];
+    state.command = params_.output_scale * u.outputs[0];
+    return state.command;
+  }
+
+  /// Seven triangles NB..PB centred at −1, −2/3, …, 1 on the universe [lo, hi].
+  static typename Engine::VariableType seven_terms(T lo, T hi) {
+    typename Engine::VariableType v{lo, hi};
+    for (int k = 0; k < 7; ++k) {
+      const T center = T(k - 3) / T(3);
+      v.add_term(fuzzy::Term<T>::triangle(center - T(1) / T(3), center, center + T(1) / T(3)));
+    }
+    return v;
+  }
+
+  /// One module: inputs on [−1, 1], output on [−4/3, 4/3], the 49 rules of `table`.
+  static typename Engine::Params module_params(const std::int8_t (&table)[7][7],
+                                               fuzzy::TNorm conjunction) {
+    typename Engine::Params p;
+    p.add_input(seven_terms(T(-1), T(1)));
+    p.add_input(seven_terms(T(-1), T(1)));
+    p.add_output(seven_terms(T(-4) / T(3), T(4) / T(3)));
+    for (int row = 0; row < 7; ++row)
+      for (int column = 0; column < 7; ++column)
+        p.add_rule(Engine::RuleType::make({row, column}, {table[row][column]}));
+    p.conjunction = conjunction;
+    return p;
+  }
+
+ private:
+  Params params_;
+  Status status_;
+  Engine friction_module_;
+  Engine pd_module_;
+  T inv_error_scale_ = T(0);
+  T inv_friction_scale_ = T(0);
+  T inv_error_rate_scale_ = T(0);
+};
+
+using FuzzyFrictionControllerd = FuzzyFrictionController<double>;
+using FuzzyFrictionControllerf = FuzzyFrictionController<float>;
+
+}  // namespace ehctl::control
