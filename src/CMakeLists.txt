@@ -1,6 +1,7 @@
 # The ehctl command-line tool (host code: heap, exceptions and files allowed).
 find_package(CLI11 CONFIG REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 # yaml-cpp 0.7 (Debian 12) exports `yaml-cpp`; 0.8 adds `yaml-cpp::yaml-cpp`.
 if(TARGET yaml-cpp::yaml-cpp)
@@ -19,9 +20,14 @@ add_library(ehctl_cli_core STATIC
   friction_params_yaml.cpp
   commands/params.cpp
   commands/friction.cpp
-  commands/identify.cpp)
+  commands/identify.cpp
+  commands/sim.cpp
+  commands/sim_output.cpp
+  ehb_params_yaml.cpp
+  sim/ehb_scenario.cpp)
 target_include_directories(ehctl_cli_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ehctl_cli_core PUBLIC ehctl::ehctl CLI11::CLI11 ${EHCTL_YAML_TARGET})
+target_link_libraries(ehctl_cli_core PUBLIC ehctl::ehctl CLI11::CLI11 ${EHCTL_YAML_TARGET}
+                      nlohmann_json::nlohmann_json)
 target_compile_options(ehctl_cli_core PRIVATE ${EHCTL_WARNINGS})
 
 add_executable(ehctl_cli main.cpp)

@@ -4,7 +4,12 @@
 
 namespace ehctl::cli {
 
-ParameterStore::ParameterStore() { register_friction_parameters(schema_, values_.friction); }
+ParameterStore::ParameterStore(const std::string& set) {
+  if (set == "ehb")
+    register_ehb_parameters(schema_, values_.ehb);
+  else
+    register_friction_parameters(schema_, values_.friction);
+}
 
 void add_param_options(CLI::App& command, ParamOptions& options) {
   command
@@ -20,8 +25,9 @@ void add_param_options(CLI::App& command, ParamOptions& options) {
       ->allow_extra_args(false);  // one value per --set; every occurrence is kept
 }
 
-std::unique_ptr<ParameterStore> load_parameters(const ParamOptions& options) {
-  auto store = std::make_unique<ParameterStore>();
+std::unique_ptr<ParameterStore> load_parameters(const ParamOptions& options,
+                                                const std::string& set) {
+  auto store = std::make_unique<ParameterStore>(set);
   if (!options.file.empty()) store->schema().load_yaml_file(options.file);
   for (const auto& assignment : options.sets) store->schema().apply_set(assignment);
   store->schema().validate();
@@ -33,7 +39,10 @@ const std::vector<ParameterSetInfo>& parameter_sets() {
       {"friction", "friction", true,
        "friction models: coulomb_viscous, tustin, four_line, lugre (paper B Table 2)",
        &friction_parameter_header},
-      {"ehb", "ehb", false, "EHB plant (paper A) - not available yet", nullptr},
+      {"ehb", "", true,
+       "EHB plant, true friction, sensors and controller (paper A); keys plant.*, sensors.*, "
+       "controller.* of `ehctl sim ehb-*`",
+       &ehb_parameter_header},
       {"ehs", "ehs", false, "EHS plant (paper B) - not available yet", nullptr},
   };
   return sets;

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "ehb_params_yaml.hpp"
 #include "friction_params_yaml.hpp"
 #include "param_schema.hpp"
 
@@ -23,12 +24,15 @@ namespace ehctl::cli {
 
 struct Parameters {
   FrictionParameters friction{};
+  EhbParameters ehb{};
 };
 
 /// Parameters plus the schema that points into them (hence not copyable or movable).
 class ParameterStore {
  public:
-  ParameterStore();
+  /// The keys of one parameter set ("friction": friction.*; "ehb": plant.*,
+  /// sensors.*, controller.*), so that sets may reuse top-level names.
+  explicit ParameterStore(const std::string& set = "friction");
   ParameterStore(const ParameterStore&) = delete;
   ParameterStore& operator=(const ParameterStore&) = delete;
 
@@ -53,12 +57,13 @@ void add_param_options(CLI::App& command, ParamOptions& options);
 
 /// Defaults, then the file, then the overrides, then every validate(); throws
 /// InputError naming the file:line or --set and the dotted key.
-std::unique_ptr<ParameterStore> load_parameters(const ParamOptions& options);
+std::unique_ptr<ParameterStore> load_parameters(const ParamOptions& options,
+                                                const std::string& set = "friction");
 
 /// A named set printed by `ehctl params NAME`.
 struct ParameterSetInfo {
   std::string name;                                ///< "friction", "ehb", "ehs"
-  std::string section;                             ///< top-level key in the file
+  std::string section;                             ///< key prefix printed ("" = whole store)
   bool available = false;                          ///< false: specified, not implemented yet
   std::string description;                         ///< one line for --help
   std::vector<std::string> (*header)() = nullptr;  ///< comment lines at the top

@@ -13,5 +13,6 @@ namespace ehctl::cli {
 void register_params_command(CLI::App& app);
 void register_friction_command(CLI::App& app);
 void register_identify_command(CLI::App& app);
+void register_sim_command(CLI::App& app);
 
 }  // namespace ehctl::cli

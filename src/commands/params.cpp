@@ -30,7 +30,7 @@ void run_params(const ParamsOptions& options) {
     throw InputError("parameter set '" + options.name +
                      "' is not available yet (available: " + available_parameter_sets() + ")");
   }
-  const auto store = load_parameters(options.params);
+  const auto store = load_parameters(options.params, set->name);
   const std::string text = store->schema().to_yaml(
       set->section, set->header ? set->header() : std::vector<std::string>{});
   write_text_file(options.out, text);

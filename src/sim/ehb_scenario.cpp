@@ -6,6 +6,7 @@
 #include <string>
 
 #include "errors.hpp"
+#include "ehctl/identification/four_line_fit.hpp"
 #include "ehctl/metrics.hpp"
 #include "ehctl/plant/ehb_plant.hpp"
 #include "ehctl/reference/pedal_profile.hpp"
@@ -69,6 +70,28 @@ typename friction::Tustin<To>::Params cast_tustin(const friction::Tustin<double>
   return q;
 }
 
+// Paper A §5.2: the compensator's four lines are a least-squares fit to friction
+// measured on a 5 mm/s grid over ±v_max (the controller's nominal Tustin stands in
+// for the rig measurements here; `ehctl identify four-line` does the same from data).
+template <typename T>
+typename friction::FourLine<T>::Params identified_four_line(const EhbControllerConfig& c) {
+  const friction::Tustin<double> nominal(c.compensator_tustin);
+  std::vector<double> v, f;
+  const int n = static_cast<int>(std::lround(c.compensator_v_max / 0.005));
+  for (int i = -n; i <= n; ++i) {
+    if (i == 0) continue;
+    v.push_back(0.005 * i);
+    f.push_back(nominal.force({}, v.back()));
+  }
+  const auto fit = identification::fit_four_line(v.data(), f.data(), v.size());
+  if (!fit.status) bad("controller.compensator", fit.status);
+  const auto& p = fit.params;
+  typename friction::FourLine<T>::Params q;
+  q.positive = {T(p.positive.f_zero), T(p.positive.v_min), T(p.positive.f_min), T(p.positive.v_max), T(p.positive.f_max)};
+  q.negative = {T(p.negative.f_zero), T(p.negative.v_min), T(p.negative.f_min), T(p.negative.v_max), T(p.negative.f_max)};
+  return q;
+}
+
 template <typename T>
 control::EhbPressureController<T> make_controller(const EhbScenarioOptions& o) {
   using Chain = control::EhbPressureController<T>;
@@ -85,12 +108,13 @@ control::EhbPressureController<T> make_controller(const EhbScenarioOptions& o) {
   p.pid.kd = T(c.pid_kd);
   p.pid.derivative_filter = T(c.pid_derivative_filter);
   p.prefill = c.prefill;
+  p.speed_filter_time_constant = T(c.speed_filter_time_constant);
+  p.smc.rest_speed_band = T(c.rest_speed_band);
   p.radians_per_count = T(o.sensors.radians_per_count());
   p.sample_time = T(kTick);
   const auto tustin = cast_tustin<T>(c.compensator_tustin);
   if (const Status s = tustin.validate(); !s) bad("controller.compensator", s);
-  const auto v_max = T(c.compensator_v_max);
-  const friction::FourLine<T> compensator(friction::FourLine<T>::from_tustin(tustin, v_max, v_max));
+  const friction::FourLine<T> compensator(identified_four_line<T>(c));
   Chain chain(p, compensator);
   if (const Status s = chain.status(); !s) bad("controller", s);
   return chain;
@@ -155,30 +179,29 @@ EhbRunResult run(const EhbScenarioOptions& o) {
     in.master_pressure = T(m.master_pressure);
     const double torque = double(chain.step(chain_state, in));
 
-    plant::EhbInput<double> u;
-    u.motor_torque = torque;
-    u.push_rod_stroke = pedal_stroke / 3.4;
-    ehb.step(plant_state, u, kTick);
-
-    // Judge the pressure at the end of the tick against the request of the tick.
+    // The error is judged at the sampling instant t_k, where the DSP sees it: the
+    // true pressure then against the desired pressure computed from that sample.
     const double p_des = double(chain_state.pressure_desired);
-    const double t_end = t + kTick;
-    steps.add(t_end, p_des, plant_state.master_pressure);
-    whole_run.add(t_end, p_des, plant_state.master_pressure);
-    if (t_end >= kStairs.t_start) scored.add(t_end, p_des, plant_state.master_pressure);
-
-    tr.t_s.push_back(t_end);
+    steps.add(t, p_des, plant_state.master_pressure);
+    whole_run.add(t, p_des, plant_state.master_pressure);
+    if (t >= kStairs.t_start) scored.add(t, p_des, plant_state.master_pressure);
+    tr.t_s.push_back(t);
     tr.pedal_stroke_m.push_back(pedal_stroke);
     tr.p_des_pa.push_back(p_des);
     tr.p_m_pa.push_back(plant_state.master_pressure);
     tr.p_m_measured_pa.push_back(m.master_pressure);
     tr.p_w_pa.push_back(plant_state.wheel_pressure[0]);
-    tr.motor_torque_nm.push_back(plant_state.motor_torque);
     tr.friction_torque_nm.push_back(plant_state.friction_torque);
-    tr.friction_compensation_nm.push_back(double(chain_state.friction_estimate));
     tr.motor_speed_rad_s.push_back(plant_state.omega);
     tr.piston_stroke_m.push_back(plant_state.piston_stroke);
+    tr.friction_compensation_nm.push_back(double(chain_state.friction_estimate));
     tr.fault.push_back(chain_state.fault ? 1 : 0);
+
+    plant::EhbInput<double> u;
+    u.motor_torque = torque;
+    u.push_rod_stroke = pedal_stroke / 3.4;
+    ehb.step(plant_state, u, kTick);
+    tr.motor_torque_nm.push_back(plant_state.motor_torque);  // applied over [t_k, t_k+1)
   }
 
   auto& mx = result.metrics;

@@ -19,12 +19,14 @@ enum class Scalar { kDouble, kFloat };
 struct EhbControllerConfig {
   control::EhbControllerType type = control::EhbControllerType::kSlidingMode;
   bool friction_compensation = true;
-  double lambda = 60;            // [1/s]
+  double lambda = 80;            // [1/s]
   double reaching_rate = 100;    // η [1/s]
-  double switching_gain = 0.4;   // K [N·m]
-  double boundary_layer = 4e6;   // Φ [Pa/s]
+  double switching_gain = 0.2;   // K [N·m]
+  double boundary_layer = 2e7;   // Φ [Pa/s]
   double pid_kp = 6e-7, pid_ki = 1e-5, pid_kd = 4e-9, pid_derivative_filter = 2e-3;  // [N·m/Pa...]
   bool prefill = true;
+  double speed_filter_time_constant = 2e-3;  // [s]
+  double rest_speed_band = 2e-3;          // [m/s]
   // Compensator: paper A's four-line linearisation of this Tustin model up to v_max.
   friction::Tustin<double>::Params compensator_tustin = plant::default_ehb_friction<double>();
   double compensator_v_max = 0.1;  // [m/s]

@@ -54,7 +54,7 @@ class EhbPressureController {
     bool friction_compensation = true;
     T sample_time = T(1e-3);               ///< Ts [s]
     T radians_per_count = T(2 * 3.14159265358979323846 / 4096);  ///< encoder [rad/count]
-    typename Smc::Params smc{};
+    typename Smc::Params smc = default_smc();
     /// PID baseline on pressure error → torque [N·m/Pa]; tuned on the default plant
     /// (critically damped 1 MPa steps without compensation), documented in the README.
     typename Pid<T>::Params pid = default_pid();
@@ -67,6 +67,14 @@ class EhbPressureController {
     T speed_filter_time_constant = T(2e-3);
     T idle_stroke = T(2.8e-3);             ///< piston idle stroke [m] (plant's idle_stroke)
     T prefill_push_rod = T(1e-3);          ///< push-rod stroke that counts as "pedal touched" [m]
+    T home_tolerance = T(2e-4);            ///< released and within this of home: motor off [m]
+
+    /// SMC tuned on the default plant under a torque-noise budget (README, "EHB").
+    static typename Smc::Params default_smc() {
+      typename Smc::Params p;
+      p.lambda = T(80);
+      return p;
+    }
 
     static typename Pid<T>::Params default_pid() {
       typename Pid<T>::Params p;
@@ -83,7 +91,9 @@ class EhbPressureController {
 
     static Params from_plant(const plant::EhbParams<T>& plant) {
       Params p;
+      const typename Smc::Params design = default_smc();
       p.smc = Smc::Params::from_plant(plant);
+      p.smc.lambda = design.lambda;
       p.load_torque_per_pa = plant.load_torque(T(1));
       p.pid.output_min = -plant.torque_limit;
       p.pid.output_max = plant.torque_limit;
@@ -100,6 +110,7 @@ class EhbPressureController {
       EHCTL_RETURN_IF_ERROR(map.validate());
       EHCTL_RETURN_IF_ERROR(check::non_negative(idle_stroke, "idle_stroke"));
       EHCTL_RETURN_IF_ERROR(check::non_negative(prefill_push_rod, "prefill_push_rod"));
+      EHCTL_RETURN_IF_ERROR(check::non_negative(home_tolerance, "home_tolerance"));
       EHCTL_RETURN_IF_ERROR(
           check::non_negative(speed_filter_time_constant, "speed_filter_time_constant"));
       return pedal_filter.validate();
@@ -192,6 +203,13 @@ class EhbPressureController {
       if (!s.engaged) {
         pressure_target = -params_.smc.hydraulic_gain * theta_idle;
         pressure_target_rate = T(0);
+        // Home: the motor rests instead of pushing the piston against its stop, where
+        // the loop would chatter.
+        if (theta * params_.smc.stroke_per_rad <= params_.home_tolerance) {
+          s.command = T(0);
+          s.friction_estimate = T(0);
+          return T(0);
+        }
       }
     }
 

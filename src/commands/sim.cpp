@@ -1,0 +1,100 @@
+// ehctl sim SCENARIO [--params F] [--set K=V]... [--seed N] [--scalar double|float]
+//   [--friction-comp on|off] [--controller smc|pid] [--csv OUT.csv] [--json OUT.json]
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "commands/commands.hpp"
+#include "commands/sim_output.hpp"
+#include "csv.hpp"
+#include "errors.hpp"
+#include "parameters.hpp"
+#include "sim/ehb_scenario.hpp"
+
+namespace ehctl::cli {
+namespace {
+
+struct SimOptions {
+  std::string scenario;
+  ParamOptions params;
+  std::uint64_t seed = 1;
+  std::string scalar = "double";
+  std::string friction_comp = "on";
+  std::string controller = "smc";
+  std::string csv;
+  std::string json;
+};
+
+void run_sim(const SimOptions& o) {
+  if (!sim::is_ehb_scenario(o.scenario)) {
+    throw InputError("unknown scenario '" + o.scenario +
+                     "' (available: ehb-rect, ehb-step, ehb-pedal; the EHS scenarios ehs-sine "
+                     "and ehs-square come with the EHS plant)");
+  }
+  if (o.friction_comp != "on" && o.friction_comp != "off") {
+    throw InputError("--friction-comp " + o.friction_comp +
+                     ": the EHB scenarios take on|off (steady|dynamic are the EHS's LuGre "
+                     "compensators)");
+  }
+  if (o.controller != "smc" && o.controller != "pid") {
+    throw InputError("--controller " + o.controller +
+                     ": the EHB scenarios take smc|pid (the fuzzy controller on the EHB comes "
+                     "with the fuzzy engine)");
+  }
+  const auto store = load_parameters(o.params, "ehb");
+  auto options = store->values().ehb.scenario_options();
+  options.scenario = o.scenario;
+  options.seed = o.seed;
+  options.scalar = o.scalar == "float" ? sim::Scalar::kFloat : sim::Scalar::kDouble;
+  options.controller.friction_compensation = o.friction_comp == "on";
+  options.controller.type = o.controller == "pid" ? control::EhbControllerType::kPid
+                                                  : control::EhbControllerType::kSlidingMode;
+  const sim::EhbRunResult result = sim::run_ehb_scenario(options);
+
+  const nlohmann::json metrics = ehb_metrics_json(result.metrics);
+  nlohmann::json summary = {{"scenario", o.scenario},           {"seed", o.seed},
+                            {"scalar", o.scalar},               {"controller", o.controller},
+                            {"friction_comp", o.friction_comp}, {"metrics", metrics}};
+  if (!o.json.empty()) write_text_file(o.json, summary.dump(2) + "\n");
+  if (!o.csv.empty()) write_ehb_trace_csv(o.csv, result.trace);
+  print_metrics(std::cout, summary);
+}
+
+}  // namespace
+
+void register_sim_command(CLI::App& app) {
+  auto options = std::make_shared<SimOptions>();
+  CLI::App* command = app.add_subcommand("sim", "Run an offline closed-loop scenario");
+  command
+      ->add_option("scenario", options->scenario,
+                   "ehb-rect: 0 -> 10 MPa request at 0.1 s held 1 s (1.5 s run)\n"
+                   "ehb-step: 1 MPa pre-fill, then 1 MPa steps 1->5->1 MPa every 0.5 s (5 s)\n"
+                   "ehb-pedal: paper A Fig. 18 driver test, pedal ramps with reversals (4.5 s)")
+      ->required()
+      ->type_name("SCENARIO");
+  add_param_options(*command, options->params);
+  command->add_option("--seed", options->seed, "seed of the sensor noise (default 1)");
+  command->add_option("--scalar", options->scalar, "controller scalar, as on the DSP: double|float")
+      ->check(CLI::IsMember({"double", "float"}));
+  command->add_option("--friction-comp", options->friction_comp, "friction compensation: on|off");
+  command->add_option("--controller", options->controller, "smc (paper A) | pid (baseline)");
+  command->add_option("--csv", options->csv, "write the 1 kHz trace here")->type_name("OUT.csv");
+  command->add_option("--json", options->json, "write the summary here")->type_name("OUT.json");
+  command->footer(
+      "Parameters: `ehctl params ehb` prints every key (plant.*, sensors.*, controller.*);\n"
+      "--set plant.friction.scale=2 doubles the plant's true friction, the compensator stays\n"
+      "nominal. Metrics (MPa, s): rmse_mpa is the RMS error over the settled part of each\n"
+      "hold (ehb-rect, ehb-step: from time_to_target after each step to the next step) or\n"
+      "over the whole run (ehb-pedal); rmse_total_mpa includes the transients;\n"
+      "time_to_target_s is the worst step's first entry into 2 % of the step size;\n"
+      "steady_state_error_mpa is the mean |error| over the last 20 % of the worst hold.\n"
+      "The error is judged at each 1 ms sampling instant: true p_m minus p_des.");
+  command->callback([options] { run_sim(*options); });
+}
+
+}  // namespace ehctl::cli

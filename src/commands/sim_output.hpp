@@ -1,0 +1,17 @@
+#pragma once
+// Shared output of `ehctl sim` and `ehctl hil`: metrics JSON (NaN as null), the
+// trace CSV and the human-readable metrics lines.
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <string>
+
+#include "sim/ehb_scenario.hpp"
+
+namespace ehctl::cli {
+
+nlohmann::json ehb_metrics_json(const sim::EhbMetrics& m);
+void write_ehb_trace_csv(const std::string& path, const sim::EhbTrace& trace);
+/// "scenario ... seed ..." then one "key value" line per metric, 6 significant digits.
+void print_metrics(std::ostream& out, const nlohmann::json& summary);
+
+}  // namespace ehctl::cli
