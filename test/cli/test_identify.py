@@ -2,6 +2,7 @@
 import re
 
 import numpy as np
+import pytest
 import yaml
 
 from conftest import read_csv, write_csv
@@ -12,7 +13,11 @@ TABLE2 = {
     "negative": dict(f_c=194.730, f_s=372.657, v_s=0.00966, sigma0=6e5, sigma1=1000.0, sigma2=145.923),
 }
 SIGN = {"positive": 1.0, "negative": -1.0}
-REPS = 100  # repetitions per speed level in the lugre-steady design (see its docstring)
+# lugre-steady experiment design (the same as test/identification/lugre_steady_fit_test.cpp):
+# per direction 20 speeds log-spaced 0.5-20 mm/s and 20 linearly spaced 25-200 mm/s, REPS
+# repetitions of each; see test_lugre_steady_recovers_table2.
+SPEEDS = np.concatenate([np.logspace(np.log10(5e-4), np.log10(0.02), 20), np.linspace(0.025, 0.2, 20)])
+REPS = 64
 
 
 def steady_force(p, v):
@@ -27,24 +32,28 @@ def rms_from_comment(text):
     return float(m.group(1)), float(m.group(2))
 
 
-def test_lugre_steady_recovers_table2(ehctl, tmp_path):
-    """Design: paper B Table 2 steady-state curve per direction; |v| log-spaced from
-    0.0005 to 0.2 m/s, 30 levels per direction, REPS repetitions of each level;
-    additive Gaussian noise with σ = 1 % of that direction's F_s; seed 20240; rows
-    shuffled. Accept: f_c, f_s, v_s, sigma2 within 5 % per direction, the fit at least
-    as good as the truth (the least-squares optimum, not a nearby point), and the
-    output is a loadable parameter file keeping sigma0, sigma1 from the defaults.
+@pytest.mark.parametrize("seed", [20240, 20241, 20242])
+def test_lugre_steady_recovers_table2(ehctl, tmp_path, seed):
+    """Design: paper B Table 2 steady-state curve per direction; |v| at SPEEDS, 20
+    levels log-spaced 0.5-20 mm/s (the Stribeck region: f_s, v_s) and 20 linearly
+    spaced 25-200 mm/s (the viscous slope sigma2 against f_c), REPS = 64 repetitions of
+    each level, both directions (5120 rows); additive Gaussian noise with σ = 1 % of
+    that direction's F_s; three seeds; rows shuffled. Accept: f_c, f_s, v_s, sigma2
+    within 5 % per direction, the fit at least as good as the truth (the least-squares
+    optimum, not a nearby point), and the output is a loadable parameter file keeping
+    sigma0, sigma1 from the defaults.
 
-    Why REPS = 100 and not 5: σ2 is only seen through σ2·v ≤ 35 N at 0.2 m/s against
-    4.6 N of noise. With 5 repetitions its standard error (from the Jacobian at the
-    truth) is 5.6 % / 5.8 % (pos/neg), so a 5 % tolerance fails for most seeds (25 of
-    40 seeds tried); f_c, f_s, v_s have < 1 %. 100 repetitions give σ2 1.3 %, and 0
-    of 40 seeds fail (worst σ2 error 3.2 %)."""
-    rng = np.random.default_rng(20240)
-    speeds = np.logspace(np.log10(5e-4), np.log10(0.2), 30)
+    Why this design: σ2 is only seen through σ2·v ≤ 35 N at 0.2 m/s against 4.6 N of
+    noise, so it sets the size. Standard errors from the Jacobian at the truth,
+    sqrt(diag((JᵀJ)⁻¹)·σ²), relative, positive / negative: f_c 0.15 / 0.11 %, f_s
+    0.04 / 0.04 %, v_s 0.16 / 0.22 %, sigma2 1.17 / 1.23 %, so 5 % is ≥ 4 standard
+    errors for every parameter and no seed passes or fails by luck (the former 30
+    log-spaced levels × 5 repetitions left sigma2 at 5.6 / 5.8 %: 25 of 40 seeds
+    failed). Checked through this tool on 60 seeds: none outside 5 %."""
+    rng = np.random.default_rng(seed)
     v_all, f_all = [], []
     for branch, p in TABLE2.items():
-        v = np.tile(SIGN[branch] * speeds, REPS)
+        v = np.tile(SIGN[branch] * SPEEDS, REPS)
         f = steady_force(p, v) + rng.normal(0.0, 0.01 * p["f_s"], v.size)
         v_all.append(v)
         f_all.append(f)

@@ -67,11 +67,16 @@ void expect_branch_near(const Branch& fit, const FourLine<double>::Branch& truth
 
 TYPED_TEST(FourLineFitTest, RecoversLinesFromNoisyPaperGridWithinTwoPercent) {
   using T = TypeParam;
-  // Noise 2.3 N (0.5 % of the breakaway level, ~1.2 % of the minimum friction), five
+  // Noise 2.3 N (0.5 % of the breakaway level, ~1.2 % of the minimum friction), ten
   // repetitions of the 41-speed grid; the same 2 % bound holds for float because the
-  // noise, not the arithmetic, sets the error.
+  // noise, not the arithmetic, sets the error. Standard errors from the Jacobian at the
+  // truth (knot included), relative [%], positive / negative: f_zero 0.12 / 0.14,
+  // v_min 0.22 / 0.37, f_min 0.25 / 0.21, f_max 0.22 / 0.19, so 2 % is ≥ 5 standard
+  // errors (five repetitions left v_min− at 0.52 %, 3.8 standard errors). The RMS
+  // residual of 200 samples per direction spreads by ~5 % of sigma, so ±25 % is ≥ 4.8
+  // of its standard deviations. Checked on 400 seeds: none outside either bound.
   const double sigma = 0.005 * kTruth.positive.f_zero;
-  const Samples s = paper_grid(5, sigma);
+  const Samples s = paper_grid(10, sigma);
   const auto v = cast<T>(s.v), f = cast<T>(s.f);
   const auto fit = fit_four_line(v.data(), f.data(), v.size());
   ASSERT_TRUE(fit.status) << fit.status.field() << ": " << fit.status.rule();

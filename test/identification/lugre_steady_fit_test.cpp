@@ -27,19 +27,40 @@ struct Samples {
   std::vector<double> v, f;
 };
 
-// Experiment design: per direction 30 speed levels log-spaced from 0.5 mm/s to
-// 0.2 m/s (so ~10 levels fall below 3·v_s, where the Stribeck drop happens, and the
-// rest pin f_c and σ2), 5 repetitions, Gaussian noise of 1 % of that direction's
-// F_s from a fixed seed. 300 samples.
+// Experiment design (the one design of issue 2's lugre-steady acceptance; the CLI test
+// test/cli/test_identify.py uses the same): per direction 20 speeds log-spaced
+// 0.5–20 mm/s (the Stribeck region: f_s, v_s) plus 20 speeds linearly spaced
+// 25–200 mm/s (the viscous slope σ2 against f_c), each visited in both directions,
+// 64 repetitions, Gaussian noise of 1 % of that direction's F_s. 5120 samples.
+// Standard errors from the Jacobian at the truth, sqrt(diag((JᵀJ)⁻¹)·σ²), relative
+// [%], positive / negative: f_c 0.15 / 0.11, f_s 0.04 / 0.04, v_s 0.16 / 0.22,
+// σ2 1.17 / 1.23, so 5 % is ≥ 4 standard errors for every parameter (σ2, seen only
+// through σ2·v ≤ 35 N against 4.6 N of noise, sets N = 64; the former 30 log-spaced
+// levels × 5 repetitions left σ2 at 5.6 / 5.8 % and passed by seed luck). Checked on
+// 200 seeds: none outside 5 %, worst σ2 3.8 %, worst of the others 0.6 %.
+constexpr int kStribeckLevels = 20;  // log-spaced 0.5…20 mm/s
+constexpr int kViscousLevels = 20;   // linear 25…200 mm/s
+constexpr int kRepetitions = 64;
+
+std::vector<double> design_speeds() {
+  std::vector<double> speeds;
+  for (int i = 0; i < kStribeckLevels; ++i) {
+    speeds.push_back(0.0005 * std::pow(0.02 / 0.0005, i / double(kStribeckLevels - 1)));
+  }
+  for (int i = 0; i < kViscousLevels; ++i) {
+    speeds.push_back(0.025 + (0.2 - 0.025) * i / double(kViscousLevels - 1));
+  }
+  return speeds;
+}
+
 Samples constant_velocity_data(const LugreParams<double>& truth, double noise_fraction,
-                               std::uint32_t seed = 2017) {
+                               std::uint32_t seed = 2017, int repetitions = kRepetitions) {
   const LugreSteady<double> model(truth);
   SeededNoise noise(seed);
+  const std::vector<double> speeds = design_speeds();
   Samples s;
-  constexpr int kLevels = 30;
-  for (int rep = 0; rep < 5; ++rep) {
-    for (int i = 0; i < kLevels; ++i) {
-      const double speed = 0.0005 * std::pow(0.2 / 0.0005, i / double(kLevels - 1));
+  for (int rep = 0; rep < repetitions; ++rep) {
+    for (double speed : speeds) {
       for (double v : {speed, -speed}) {
         const double f_s = v > 0 ? truth.positive.f_s : truth.negative.f_s;
         s.v.push_back(v);
@@ -139,22 +160,29 @@ const Branch& as_double(const Branch& b) { return b; }
 TYPED_TEST(LugreSteadyFitTest, RecoversTable2WithinFivePercentFromNoisyData) {
   using T = TypeParam;
   const LugreParams<double> truth;  // paper B Table 2
-  const Samples s = constant_velocity_data(truth, 0.01);
-  const auto v = cast<T>(s.v), f = cast<T>(s.f);
-  const auto fit = fit_lugre_steady(v.data(), f.data(), v.size());
-  ASSERT_TRUE(fit.status) << fit.status.field() << ": " << fit.status.rule();
-  // Noise, not arithmetic, limits this: the same 5 % for float.
-  expect_steady_near(fit.params.positive, truth.positive, 0.05, "positive");
-  expect_steady_near(fit.params.negative, truth.negative, 0.05, "negative");
-  EXPECT_EQ(fit.params.positive.sigma0, T(2e6));  // copied from `initial`
-  EXPECT_NEAR(fit.rms_residual_positive, 0.01 * truth.positive.f_s,
-              0.2 * 0.01 * truth.positive.f_s);
+  // Ten seeds, every one within 5 %: a design that passed only for a lucky seed fails.
+  for (std::uint32_t seed = 2017; seed < 2027; ++seed) {
+    SCOPED_TRACE(::testing::Message() << "seed " << seed);
+    const Samples s = constant_velocity_data(truth, 0.01, seed);
+    const auto v = cast<T>(s.v), f = cast<T>(s.f);
+    const auto fit = fit_lugre_steady(v.data(), f.data(), v.size());
+    ASSERT_TRUE(fit.status) << fit.status.field() << ": " << fit.status.rule();
+    // Noise, not arithmetic, limits this: the same 5 % for float.
+    expect_steady_near(fit.params.positive, truth.positive, 0.05, "positive");
+    expect_steady_near(fit.params.negative, truth.negative, 0.05, "negative");
+    EXPECT_EQ(fit.params.positive.sigma0, T(2e6));  // copied from `initial`
+    EXPECT_NEAR(fit.rms_residual_positive, 0.01 * truth.positive.f_s,
+                0.2 * 0.01 * truth.positive.f_s);
+  }
 }
 
 TYPED_TEST(LugreSteadyFitTest, ReachesTheLeastSquaresOptimumNotANearbyPoint) {
   using T = TypeParam;
   const LugreParams<double> truth;
-  const Samples s = constant_velocity_data(truth, 0.01, 99);
+  // Optimality is about the solver, not the experiment: 5 repetitions of the design
+  // (400 samples) keep the 4000-point scan below fast and float's rounding of the
+  // sums within the tolerances stated here.
+  const Samples s = constant_velocity_data(truth, 0.01, 99, 5);
   const auto v = cast<T>(s.v), f = cast<T>(s.f);
   const auto fit = fit_lugre_steady(v.data(), f.data(), v.size());
   ASSERT_TRUE(fit.status);
@@ -195,6 +223,9 @@ TYPED_TEST(LugreSteadyFitTest, StartFarFromTruthAndTruthFarFromTable2) {
   LugreParams<double> truth;
   truth.positive = {40.0, 95.0, 0.05, 2e6, 1000, 600.0};       // slow, shallow Stribeck drop
   truth.negative = {900.0, 1500.0, 0.001, 6e5, 1000, 2500.0};  // fast drop, strong viscosity
+  // Standard errors of the design above at this truth: ≤ 0.4 % for every parameter
+  // (200 seeds: worst 1.5 %), so 5 % holds whatever the seed (the former design left
+  // f_c+ at 1.9 %, only 2.6 standard errors).
   const Samples s = constant_velocity_data(truth, 0.01, 5);
   const auto v = cast<T>(s.v), f = cast<T>(s.f);
   LugreParams<T> far;
