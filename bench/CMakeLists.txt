@@ -1,8 +1,12 @@
 # Google Benchmark programs. Performance is measured here, never in the test suites;
 # the programs are built by every build (so they keep compiling) and run by hand:
-#   build/bench/friction_bench
+#   build/bench/friction_bench, build/bench/fuzzy_bench
 find_package(benchmark REQUIRED)
 
 add_executable(friction_bench friction_bench.cpp)
 target_link_libraries(friction_bench PRIVATE ehctl::ehctl benchmark::benchmark)
 target_compile_options(friction_bench PRIVATE ${EHCTL_WARNINGS})
+
+add_executable(fuzzy_bench fuzzy_bench.cpp)
+target_link_libraries(fuzzy_bench PRIVATE ehctl::ehctl benchmark::benchmark)
+target_compile_options(fuzzy_bench PRIVATE ${EHCTL_WARNINGS})

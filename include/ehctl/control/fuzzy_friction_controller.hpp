@@ -26,22 +26,23 @@
 ///          F̂:  NB  NM  NS  ZE  PS  PM  PB
 ///   e = NB     NB  NB  NB  NB  NM  NS  ZE
 ///       NM     NB  NB  NB  NM  NS  ZE  PS
-///       NS     NB  NB  NM  NS  ZE  PS  PM
+///       NS     NB  NB [NB] NS  ZE  PS  PM
 ///       ZE     NB  NM  NS  ZE  PS  PM  PB
-///       PS     NM  NS  ZE  PS  PM  PB  PB
+///       PS     NM  NS  ZE  PS [PB] PB  PB
 ///       PM     NS  ZE  PS  PM  PB  PB  PB
 ///       PB     ZE  PS  PM  PB  PB  PB  PB
 ///
-/// Rationale: the base is the index sum e ⊕ F̂ (anti-diagonals), i.e. m ≈ (e + F̂)/E
-/// when E_f = E — the same pre-compensation a PID gets by adding F̂ to its setpoint.
-/// On top, one step more where e and F̂ have the same sign, e is not ZE and |F̂| is
-/// M or B (the cells NS/NM→NB and PS/PM→PB above the plain sum). With the default
-/// E_f = 500 N, |F̂| reaches M/B only above ~333 N, i.e. between Coulomb (163 N) and
-/// static friction (456 N) of paper B's Table 2: the Stribeck region that the
-/// steady-state model visits just after a reversal, while the piston is still stuck
-/// and the error grows. There the modified error exceeds e + F̂, which is the paper's
-/// "modified error larger than the tracking error at the beginning of the
-/// direction-changing motion"; while sliding (|F̂| ≈ F_c, S) the table is the plain sum.
+/// Rationale: the base is the index sum e ⊕ F̂ (anti-diagonals, saturated), i.e.
+/// m ≈ (e + F̂)/E when E_f = E — the same pre-compensation a PID gets by adding F̂ to
+/// its setpoint. On top, one step more wherever e and F̂ have the same sign and
+/// neither is ZE: the piston is held by friction against the direction the error
+/// asks for. Saturation leaves that visible only in the two bracketed cells
+/// (NS,NS) → NB instead of NM and (PS,PS) → PB instead of PM. With the defaults
+/// (E = E_f = 500 N) that is |e| and |F̂| up to ~333 N around Coulomb friction
+/// (163 N in paper B's Table 2): the situation just after a reversal, when the
+/// estimate has flipped and the error builds up while the piston is still stuck.
+/// There the modified error exceeds e + F̂ — the paper's "modified error larger than
+/// the tracking error at the beginning of the direction-changing motion".
 ///
 /// Module 2, u_n(m, ė): rows m, columns ė — the classic diagonal PD table
 /// (MacVicar-Whelan): u_n ≈ m + ė/E_d, saturated, so E/E_d plays the role of T_d.
@@ -79,8 +80,8 @@ namespace ehctl::control {
 
 /// The rule tables above, as consequent term indices [row][column] (0 = NB … 6 = PB).
 inline constexpr std::int8_t kFuzzyFrictionRules[7][7] = {
-    {0, 0, 0, 0, 1, 2, 3}, {0, 0, 0, 1, 2, 3, 4}, {0, 0, 1, 2, 3, 4, 5}, {0, 1, 2, 3, 4, 5, 6},
-    {1, 2, 3, 4, 5, 6, 6}, {2, 3, 4, 5, 6, 6, 6}, {3, 4, 5, 6, 6, 6, 6}};
+    {0, 0, 0, 0, 1, 2, 3}, {0, 0, 0, 1, 2, 3, 4}, {0, 0, 0, 2, 3, 4, 5}, {0, 1, 2, 3, 4, 5, 6},
+    {1, 2, 3, 4, 6, 6, 6}, {2, 3, 4, 5, 6, 6, 6}, {3, 4, 5, 6, 6, 6, 6}};
 inline constexpr std::int8_t kFuzzyPdRules[7][7] = {
     {0, 0, 0, 0, 1, 2, 3}, {0, 0, 0, 1, 2, 3, 4}, {0, 0, 1, 2, 3, 4, 5}, {0, 1, 2, 3, 4, 5, 6},
     {1, 2, 3, 4, 5, 6, 6}, {2, 3, 4, 5, 6, 6, 6}, {3, 4, 5, 6, 6, 6, 6}};

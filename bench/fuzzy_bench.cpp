@@ -1,0 +1,71 @@
+// ns per evaluation of the 7×7, 49-rule PD table (the two-module controller's module
+// 2: seven triangles per variable, min–max inference, exact centroid), double and
+// float, and ns per step of the whole two-module controller (two such evaluations).
+//
+// The inputs are a precomputed pseudo-random sequence over the universes (4096
+// points, 10 % beyond the edges to exercise the clamp), so the benchmark measures the
+// engine and the branch mix of varied inputs, not a single cached path.
+#include <benchmark/benchmark.h>
+
+#include <cstddef>
+#include <random>
+#include <vector>
+
+#include "ehctl/control/fuzzy_friction_controller.hpp"
+
+namespace {
+
+constexpr std::size_t kSamples = 4096;  // power of two: the index wraps with a mask
+
+template <typename T>
+std::vector<T> input_sequence(unsigned seed, double span) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-span, span);
+  std::vector<T> v(kSamples);
+  for (auto& x : v) x = static_cast<T>(u(rng));
+  return v;
+}
+
+template <typename T>
+void BM_PdTableEvaluation(benchmark::State& bench, ehctl::control::fuzzy::TNorm conjunction) {
+  using Controller = ehctl::control::FuzzyFrictionController<T>;
+  const typename Controller::Engine engine(
+      Controller::module_params(ehctl::control::kFuzzyPdRules, conjunction));
+  const std::vector<T> e = input_sequence<T>(1, 1.1);
+  const std::vector<T> de = input_sequence<T>(2, 1.1);
+  std::size_t k = 0;
+  for (auto _ : bench) {
+    const auto r = engine.evaluate({e[k], de[k]});
+    benchmark::DoNotOptimize(r);
+    k = (k + 1) & (kSamples - 1);
+  }
+}
+
+template <typename T>
+void BM_TwoModuleControllerStep(benchmark::State& bench) {
+  const ehctl::control::FuzzyFrictionController<T> controller;
+  auto state = controller.initial_state();
+  const std::vector<T> e = input_sequence<T>(3, 600.0);
+  const std::vector<T> f = input_sequence<T>(4, 500.0);
+  std::size_t k = 0;
+  for (auto _ : bench) {
+    benchmark::DoNotOptimize(controller.step(state, e[k], f[k], T(1e-3)));
+    k = (k + 1) & (kSamples - 1);
+  }
+}
+
+using ehctl::control::fuzzy::TNorm;
+void BM_PdTableMinDouble(benchmark::State& b) { BM_PdTableEvaluation<double>(b, TNorm::kMinimum); }
+void BM_PdTableMinFloat(benchmark::State& b) { BM_PdTableEvaluation<float>(b, TNorm::kMinimum); }
+void BM_PdTableProdDouble(benchmark::State& b) { BM_PdTableEvaluation<double>(b, TNorm::kProduct); }
+void BM_PdTableProdFloat(benchmark::State& b) { BM_PdTableEvaluation<float>(b, TNorm::kProduct); }
+BENCHMARK(BM_PdTableMinDouble);
+BENCHMARK(BM_PdTableMinFloat);
+BENCHMARK(BM_PdTableProdDouble);
+BENCHMARK(BM_PdTableProdFloat);
+BENCHMARK_TEMPLATE(BM_TwoModuleControllerStep, double);
+BENCHMARK_TEMPLATE(BM_TwoModuleControllerStep, float);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,140 @@
+// Two-module fuzzy friction controller: hand-checkable points of the rule tables,
+// symmetry, the friction boost, fault handling and zero allocations per step.
+#include "ehctl/control/fuzzy_friction_controller.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "malloc_counter.hpp"
+
+namespace {
+
+using ehctl::control::FuzzyFrictionController;
+using ehctl::control::kFuzzyFrictionRules;
+using ehctl::control::kFuzzyPdRules;
+
+template <typename T>
+class FuzzyFrictionControllerTest : public ::testing::Test {};
+using Scalars = ::testing::Types<double, float>;
+TYPED_TEST_SUITE(FuzzyFrictionControllerTest, Scalars);
+
+TEST(FuzzyFrictionRules, TablesAreOddAndTheBaseIsTheIndexSum) {
+  for (int i = 0; i < 7; ++i)
+    for (int j = 0; j < 7; ++j) {
+      EXPECT_EQ(kFuzzyPdRules[6 - i][6 - j], 6 - kFuzzyPdRules[i][j]);
+      EXPECT_EQ(kFuzzyFrictionRules[6 - i][6 - j], 6 - kFuzzyFrictionRules[i][j]);
+      const int sum = std::min(6, std::max(0, i + j - 3));
+      EXPECT_EQ(kFuzzyPdRules[i][j], sum);
+      const bool boosted = (i == 2 && j == 2) || (i == 4 && j == 4);
+      EXPECT_EQ(kFuzzyFrictionRules[i][j], boosted ? sum + (i > 3 ? 1 : -1) : sum) << i << j;
+    }
+}
+
+TYPED_TEST(FuzzyFrictionControllerTest, FrictionAlonePreCompensatesLikeThePid) {
+  using T = TypeParam;
+  typename FuzzyFrictionController<T>::Params p;
+  p.output_scale = T(10);
+  const FuzzyFrictionController<T> c(p);
+  ASSERT_TRUE(c.status());
+  auto s = c.initial_state();
+  // e = 0, F̂ = E/3 (exactly PS): module 1 fires (ZE, PS) → PS alone, m = 1/3; module 2
+  // (PS, ZE) → PS, u_n = 1/3, u = 10/3.
+  EXPECT_NEAR(c.step(s, T(0), T(500) / T(3), T(1e-3)), T(10) / T(3), T(1e-5));
+  EXPECT_NEAR(s.modified_error, T(1) / T(3), T(1e-6));
+  EXPECT_FALSE(s.fault);
+}
+
+TYPED_TEST(FuzzyFrictionControllerTest, SameSignErrorAndFrictionAreBoosted) {
+  using T = TypeParam;
+  const FuzzyFrictionController<T> c;
+  auto s = c.initial_state();
+  // e = F̂ = E/3: both exactly PS → (PS, PS) → PB: m = 1 (the plain sum would be 2/3).
+  c.step(s, T(500) / T(3), T(500) / T(3), T(1e-3));
+  EXPECT_NEAR(s.modified_error, T(1), T(1e-6));
+  // Opposite signs: (PS, NS) → ZE.
+  c.reset(s);
+  c.step(s, T(500) / T(3), T(-500) / T(3), T(1e-3));
+  EXPECT_NEAR(s.modified_error, T(0), T(1e-6));
+}
+
+TYPED_TEST(FuzzyFrictionControllerTest, OddInErrorAndFriction) {
+  using T = TypeParam;
+  const FuzzyFrictionController<T> c;
+  for (T e : {T(-700), T(-120), T(35), T(260), T(480)})
+    for (T f : {T(-400), T(-163), T(0), T(90), T(456)}) {
+      auto s1 = c.initial_state();
+      auto s2 = c.initial_state();
+      const T u1 = c.step(s1, e, f, T(1e-3));
+      const T u2 = c.step(s2, -e, -f, T(1e-3));
+      EXPECT_NEAR(u1, -u2, T(1e-6)) << e << " " << f;
+    }
+}
+
+TYPED_TEST(FuzzyFrictionControllerTest, ErrorRateActsAfterTheFirstCallOnly) {
+  using T = TypeParam;
+  typename FuzzyFrictionController<T>::Params p;
+  p.derivative_filter = T(0);
+  const FuzzyFrictionController<T> c(p);
+  auto s = c.initial_state();
+  // First call: no derivative kick. e = E/3 → m = PS → u = PD(PS, ZE) = PS.
+  EXPECT_NEAR(c.step(s, T(500) / T(3), T(0), T(1e-3)), T(1) / T(3), T(1e-5));
+  EXPECT_EQ(s.error_rate, T(0));
+  // Second call, same error: rate 0, same command. Third: error drops by 20/3 N in 1 ms
+  // → ė = −6666.7 N/s = −E_d/3 → NS: PD(PS, NS) = ZE.
+  EXPECT_NEAR(c.step(s, T(500) / T(3), T(0), T(1e-3)), T(1) / T(3), T(1e-5));
+  const T u = c.step(s, T(500) / T(3) - T(20) / T(3), T(0), T(1e-3));
+  EXPECT_NEAR(u, c.pd_module().evaluate({s.modified_error, T(-1) / T(3)}).outputs[0], T(1e-5));
+  EXPECT_NEAR(s.error_rate, T(-20000) / T(3), T(0.05));
+}
+
+TYPED_TEST(FuzzyFrictionControllerTest, NonFiniteOrNegativeDtHoldsTheCommandAndFaults) {
+  using T = TypeParam;
+  const FuzzyFrictionController<T> c;
+  auto s = c.initial_state();
+  const T u = c.step(s, T(200), T(100), T(1e-3));
+  const auto before = s;
+  const T nan = std::numeric_limits<T>::quiet_NaN();
+  EXPECT_EQ(c.step(s, nan, T(100), T(1e-3)), u);
+  EXPECT_TRUE(s.fault);
+  EXPECT_EQ(s.last_error, before.last_error);
+  EXPECT_EQ(c.step(s, T(200), std::numeric_limits<T>::infinity(), T(1e-3)), u);
+  EXPECT_TRUE(s.fault);
+  EXPECT_EQ(c.step(s, T(200), T(100), T(-1e-3)), u);
+  EXPECT_TRUE(s.fault);
+  EXPECT_EQ(c.step(s, T(900), T(100), T(0)), u);  // dt == 0: last command, no fault
+  EXPECT_FALSE(s.fault);
+  EXPECT_NE(c.step(s, T(-900), T(100), T(1e-3)), u);  // recovers
+  EXPECT_FALSE(s.fault);
+}
+
+TYPED_TEST(FuzzyFrictionControllerTest, ValidationNamesTheField) {
+  using T = TypeParam;
+  typename FuzzyFrictionController<T>::Params p;
+  p.error_rate_scale = T(0);
+  const FuzzyFrictionController<T> c(p);
+  EXPECT_STREQ(c.status().field(), "error_rate_scale");
+  auto s = c.initial_state();
+  EXPECT_EQ(c.step(s, T(1), T(1), T(1e-3)), T(0));
+  EXPECT_TRUE(s.fault);
+  p = {};
+  p.derivative_filter = T(-1);
+  EXPECT_STREQ(FuzzyFrictionController<T>(p).status().field(), "derivative_filter");
+}
+
+TYPED_TEST(FuzzyFrictionControllerTest, TenThousandStepsAllocateNothing) {
+  using T = TypeParam;
+  const FuzzyFrictionController<T> c;
+  auto s = c.initial_state();
+  volatile T sink = T(0);
+  ehctl::test::AllocationCounter counter;
+  for (int k = 0; k < 10000; ++k) {
+    const T e = T(400) * std::sin(T(k) * T(0.01));
+    const T f = T(300) * std::cos(T(k) * T(0.003));
+    sink = sink + c.step(s, e, f, T(1e-3));
+  }
+  EXPECT_EQ(counter.count(), 0u);
+}
+
+}  // namespace
