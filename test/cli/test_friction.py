@@ -78,15 +78,23 @@ def test_lugre_steady_by_hand(ehctl, tmp_path):
 
 def lugre_reference(t, v):
     """Independent LuGre: F_k from z_k and v_k, then z_{k+1} = z_ss + (z_k − z_ss)·exp(−b·h)
-    with b = σ0|v_k|/g(v_k), z_ss = v_k/b, h = t_{k+1} − t_k (v held over the step)."""
+    with b = σ0|v_k|/g(v_k), z_ss = v_k/b, h = t_{k+1} − t_k (v held over the step).
+    The branch follows sgn(v) (kept at v = 0); on a switch z is rescaled so that the
+    bristle force σ0·z is continuous. The z column is the state as stored (under the
+    branch it was built in)."""
     z = 0.0
+    positive = True
     zs, fs = [], []
     for k in range(len(t)):
         vk = v[k]
-        p = POS if vk > 0 or (vk == 0 and z >= 0) else NEG
+        zs.append(z)
+        now_positive = True if vk > 0 else (False if vk < 0 else positive)
+        if now_positive != positive:
+            z *= (POS if positive else NEG)["sigma0"] / (POS if now_positive else NEG)["sigma0"]
+            positive = now_positive
+        p = POS if positive else NEG
         gk = g(p, vk)
         zdot = vk - p["sigma0"] * abs(vk) * z / gk
-        zs.append(z)
         fs.append(p["sigma0"] * z + p["sigma1"] * zdot + p["sigma2"] * vk)
         if k + 1 < len(t) and vk != 0:
             b = p["sigma0"] * abs(vk) / gk

@@ -89,11 +89,10 @@ def test_full_precision_values_round_trip(ehctl, tmp_path):
     assert float(doc["friction"]["lugre"]["positive"]["v_s"]) == value
 
 
-def test_plant_sets_are_announced_but_not_available(ehctl):
-    for name in ("ehb", "ehs"):
-        r = ehctl("params", name)
-        assert r.returncode == 2
-        assert f"parameter set '{name}' is not available yet (available: friction)" in r.stderr
+def test_ehs_set_is_announced_but_not_available(ehctl):
+    r = ehctl("params", "ehs")
+    assert r.returncode == 2
+    assert "parameter set 'ehs' is not available yet (available: friction, ehb)" in r.stderr
     r = ehctl("params", "nonsense")
     assert r.returncode == 2 and "nonsense" in r.stderr
 

@@ -36,7 +36,7 @@ std::vector<double> test_trajectory() {
   for (int k = 0; k < 100; ++k) v.push_back(0.0);
   for (int k = 0; k < 600; ++k) v.push_back(0.005 * k * kDt);
   for (int k = 0; k < 100; ++k) v.push_back(0.0);
-  for (int k = 0; k < 600; ++k) v.push_back(-0.005 * k * kDt);
+  for (int k = 0; k < 1000; ++k) v.push_back(-0.005 * k * kDt);
   for (int k = 0; k < 50; ++k) v.push_back(0.0);
   return v;
 }
@@ -47,8 +47,15 @@ std::vector<double> test_trajectory() {
 std::vector<double> reference_forces(const LugreParams<double>& p, const std::vector<double>& v) {
   std::vector<double> forces;
   double z = 0.0;
+  bool positive = true;  // branch z was built under; σ0·z is continuous across a switch
   for (double vk : v) {
-    const auto& b = vk > 0 ? p.positive : (vk < 0 ? p.negative : (z >= 0 ? p.positive : p.negative));
+    const bool now_positive = vk > 0 ? true : (vk < 0 ? false : positive);
+    if (now_positive != positive) {
+      z *= (positive ? p.positive.sigma0 : p.negative.sigma0) /
+           (now_positive ? p.positive.sigma0 : p.negative.sigma0);
+      positive = now_positive;
+    }
+    const auto& b = positive ? p.positive : p.negative;
     const double g = b.f_c + (b.f_s - b.f_c) * std::exp(-(vk / b.v_s) * (vk / b.v_s));
     auto dz = [&](double zz) { return vk - b.sigma0 * std::abs(vk) * zz / g; };
     forces.push_back(b.sigma0 * z + b.sigma1 * dz(z) + b.sigma2 * vk);
@@ -82,13 +89,15 @@ double max_force_error(const Model& model, const std::vector<double>& v,
 // The forward-Euler bristle update the issue rules out, for comparison.
 struct ForwardEulerLugre {
   using Scalar = double;
-  struct State {
-    double z = 0;
-  };
+  using State = Lugre<double>::State;
   Lugre<double> exact{LugreParams<double>{}};
   State initial_state() const { return {}; }
-  double force(const State& s, double v) const { return exact.force({s.z}, v); }
-  void step(State& s, double v, double dt) const { s.z += dt * exact.bristle_rate({s.z}, v); }
+  double force(const State& s, double v) const { return exact.force(s, v); }
+  void step(State& s, double v, double dt) const {
+    const double rate = exact.bristle_rate(s, v);
+    s.z = exact.deflection(s, v) + dt * rate;
+    s.positive_branch = Lugre<double>::positive_branch(s, v);
+  }
 };
 
 template <typename T>
@@ -148,6 +157,22 @@ TYPED_TEST(LugreTest, PresSlidingBehavesAsSpringOfStiffnessSigma0) {
   const T z_before = state.z;
   for (int k = 0; k < 100; ++k) model.step(state, T(0), T(1e-3));
   EXPECT_EQ(state.z, z_before);
+}
+
+TYPED_TEST(LugreTest, BristleForceIsContinuousThroughAReversal) {
+  using T = TypeParam;
+  const Lugre<T> model;  // σ0 = 2e6 (v > 0) and 6e5 N/m (v < 0)
+  auto state = model.initial_state();
+  for (int k = 0; k < 500; ++k) model.step(state, T(-0.01), T(1e-3));  // slide negative
+  const T at_rest = model.force(state, T(0));
+  // Just after the reversal the force equals the bristle force at rest (plus the
+  // σ1·dz/dt + σ2·v terms of 0.1 mm/s, < 0.2 N), not σ0+/σ0− = 3.3 times it.
+  const T reversed = model.force(state, T(1e-4));
+  EXPECT_NEAR(at_rest, -model.params().negative.g(T(-0.01)), T(0.01));
+  EXPECT_NEAR(reversed, at_rest, T(0.2));
+  model.step(state, T(1e-4), T(1e-3));
+  EXPECT_TRUE(state.positive_branch);
+  EXPECT_NEAR(model.params().positive.sigma0 * state.z, at_rest, T(1.0));
 }
 
 TYPED_TEST(LugreTest, RejectsNonPhysicalParameters) {

@@ -6,8 +6,12 @@
 ///   `dz/dt = v − σ0·|v|·z / g(v)`,  `g(v) = f_c + (f_s − f_c)·exp(−(v/v_s)²)`,
 ///   `F = σ0·z + σ1·dz/dt + σ2·v`.
 ///
-/// The branch is chosen by sgn(v); at v = 0 by sgn(z) (the bristles remember the last
-/// direction). `z` is the mean bristle deflection [m or rad].
+/// The branch is chosen by sgn(v); at v = 0 the last branch is kept. `z` is the mean
+/// bristle deflection [m or rad], held with the branch it was built under: when the
+/// branch changes, z is rescaled so that the bristle force σ0·z is continuous
+/// (z ← z·σ0_old/σ0_new). Without that, a reversal with σ0 = 2e6 / 6e5 N/m (Table 2)
+/// would jump the force by a factor 3.3 — e.g. −1242 N at v = +0.1 mm/s right after
+/// negative sliding, three times the breakaway force.
 ///
 /// Integration: with σ0 = 2e6 N/m the bristle ODE has the rate
 /// `b = σ0·|v|/g(v)` — about 2.4e6 1/s at 0.2 m/s — so forward Euler at 1 ms
@@ -53,7 +57,7 @@ struct LugreParams {
     T g(T v) const { return f_c + (f_s - f_c) * stribeck_decay(v, v_s, StribeckShape::kGaussian); }
   };
 
-  Branch positive{};  ///< v > 0 (and v = 0 with z >= 0)
+  Branch positive{};  ///< v > 0 (and v = 0 after positive motion)
   Branch negative{T(194.730), T(372.657), T(0.00966), T(6e5), T(1000), T(145.923)};  ///< v < 0
 
   Status validate() const {
@@ -70,7 +74,8 @@ class Lugre {
   using Branch = typename Params::Branch;
 
   struct State {
-    T z = T(0);  ///< mean bristle deflection [m or rad]
+    T z = T(0);            ///< mean bristle deflection [m or rad] under `positive_branch`
+    bool positive_branch = true;  ///< branch whose σ0 z was built under
   };
 
   explicit Lugre(const Params& params = Params{}) : params_(params), status_(params.validate()) {}
@@ -79,28 +84,42 @@ class Lugre {
   Status status() const { return status_; }
   State initial_state() const { return {}; }
 
+  /// True when velocity `v` uses the positive branch (v = 0 keeps the state's).
+  static bool positive_branch(const State& state, T v) {
+    return v > T(0) ? true : (v < T(0) ? false : state.positive_branch);
+  }
   const Branch& branch(const State& state, T v) const {
-    if (v > T(0)) return params_.positive;
-    if (v < T(0)) return params_.negative;
-    return state.z >= T(0) ? params_.positive : params_.negative;
+    return positive_branch(state, v) ? params_.positive : params_.negative;
+  }
+
+  /// Deflection under the branch of `v`, with the bristle force σ0·z continuous.
+  T deflection(const State& state, T v) const {
+    const bool positive = positive_branch(state, v);
+    if (positive == state.positive_branch) return state.z;
+    const Branch& from = state.positive_branch ? params_.positive : params_.negative;
+    const Branch& to = positive ? params_.positive : params_.negative;
+    return state.z * (from.sigma0 / to.sigma0);
   }
 
   /// dz/dt at (z, v) [m/s or rad/s].
   T bristle_rate(const State& state, T v) const {
     const Branch& b = branch(state, v);
-    return v - b.sigma0 * std::abs(v) * state.z / b.g(v);
+    return v - b.sigma0 * std::abs(v) * deflection(state, v) / b.g(v);
   }
 
   T force(const State& state, T v) const {
     const Branch& b = branch(state, v);
-    const T z_dot = v - b.sigma0 * std::abs(v) * state.z / b.g(v);
-    return b.sigma0 * state.z + b.sigma1 * z_dot + b.sigma2 * v;
+    const T z = deflection(state, v);
+    const T z_dot = v - b.sigma0 * std::abs(v) * z / b.g(v);
+    return b.sigma0 * z + b.sigma1 * z_dot + b.sigma2 * v;
   }
 
   /// Exact update of z over `dt` with `v` held (see the file comment).
   void step(State& state, T v, T dt) const {
     const Branch& b = branch(state, v);
-    state.z = exponential_step(state.z, v, b.sigma0 * std::abs(v) / b.g(v), dt);
+    const T z = deflection(state, v);
+    state.positive_branch = positive_branch(state, v);
+    state.z = exponential_step(z, v, b.sigma0 * std::abs(v) / b.g(v), dt);
   }
 
   T breakaway_force(T direction) const {

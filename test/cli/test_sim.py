@@ -1,0 +1,120 @@
+"""ehctl params ehb and ehctl sim ehb-*: the interface of DESIGN §8 and paper A's
+figures as acceptance checks (issue 3). Each scenario runs in well under a second."""
+import json
+import re
+
+import pytest
+import yaml
+
+SCENARIOS = ("ehb-rect", "ehb-step", "ehb-pedal")
+METRIC_KEYS = {"rmse_mpa", "rmse_total_mpa", "max_abs_error_mpa", "time_to_target_s",
+               "rise_time_10_90_s", "overshoot_mpa", "steady_state_error_mpa"}
+
+
+def sim(ehctl, *args):
+    r = ehctl("sim", *args, "--json", "out.json")
+    assert r.returncode == 0, r.stderr
+    return r
+
+
+def summary(tmp_path):
+    return json.loads((tmp_path / "out.json").read_text(encoding="utf-8"))
+
+
+def test_params_ehb_has_a_unit_on_every_leaf_and_round_trips(ehctl, tmp_path):
+    text = ehctl("params", "ehb").stdout
+    doc = yaml.safe_load(text)
+    assert set(doc) == {"plant", "sensors", "controller"}
+    leaves = [line for line in text.splitlines()
+              if not line.lstrip().startswith("#") and re.match(r"^\s*\w+:\s*[^\s#]", line)]
+    assert len(leaves) > 40
+    for line in leaves:
+        assert re.search(r"#.*\[[^\]]+\]", line), f"no [unit] in: {line}"
+    (tmp_path / "p.yaml").write_text(text, encoding="utf-8")
+    again = ehctl("params", "ehb", "--params", "p.yaml")
+    assert again.returncode == 0 and again.stdout == text
+
+
+@pytest.mark.parametrize("scenario", SCENARIOS)
+def test_json_summary_has_the_design_keys(ehctl, tmp_path, scenario):
+    r = sim(ehctl, scenario, "--seed", "7")
+    s = summary(tmp_path)
+    assert s["scenario"] == scenario and s["seed"] == 7 and s["scalar"] == "double"
+    assert s["controller"] == "smc" and s["friction_comp"] == "on"
+    assert set(s["metrics"]) == METRIC_KEYS
+    assert f"scenario {scenario}" in r.stdout
+
+
+def test_runs_are_deterministic_per_seed(ehctl, tmp_path):
+    sim(ehctl, "ehb-pedal", "--seed", "3")
+    first = summary(tmp_path)
+    sim(ehctl, "ehb-pedal", "--seed", "3")
+    assert summary(tmp_path) == first
+    sim(ehctl, "ehb-pedal", "--seed", "4")
+    assert summary(tmp_path)["metrics"] != first["metrics"]  # the noise is really seeded
+
+
+def test_csv_trace_is_one_row_per_millisecond(ehctl, tmp_path):
+    sim(ehctl, "ehb-rect", "--csv", "trace.csv")
+    lines = (tmp_path / "trace.csv").read_text(encoding="utf-8").splitlines()
+    header = lines[0].split(",")
+    assert header[:4] == ["t_s", "pedal_stroke_m", "p_des_mpa", "p_m_mpa"]
+    assert len(lines) - 1 == 1500
+    last = dict(zip(header, map(float, lines[-1].split(","))))
+    assert last["t_s"] == pytest.approx(1.499)
+    assert abs(last["p_m_mpa"]) < 0.05  # released: back to 0
+
+
+# Paper A's figures (issue 3 acceptance). The thresholds are the paper's numbers.
+def test_rect_reaches_ten_megapascal_within_200_ms(ehctl, tmp_path):
+    sim(ehctl, "ehb-rect")
+    m = summary(tmp_path)["metrics"]
+    assert m["time_to_target_s"] <= 0.200
+    assert m["steady_state_error_mpa"] < 0.1
+    assert m["overshoot_mpa"] is not None
+
+
+def test_one_megapascal_steps_within_100_ms_and_50_kpa(ehctl, tmp_path):
+    sim(ehctl, "ehb-step")
+    m = summary(tmp_path)["metrics"]
+    assert m["time_to_target_s"] <= 0.100
+    assert m["rmse_mpa"] <= 0.05
+
+
+def test_pedal_rmse_with_compensation_is_within_paper_figure(ehctl, tmp_path):
+    sim(ehctl, "ehb-pedal", "--friction-comp", "on")
+    with_comp = summary(tmp_path)["metrics"]["rmse_mpa"]
+    sim(ehctl, "ehb-pedal", "--friction-comp", "off")
+    without = summary(tmp_path)["metrics"]["rmse_mpa"]
+    assert with_comp <= 0.18
+    assert with_comp < without  # compensation helps; how much is in the report
+
+
+def test_pid_baseline_runs(ehctl, tmp_path):
+    sim(ehctl, "ehb-step", "--controller", "pid")
+    assert summary(tmp_path)["controller"] == "pid"
+
+
+def test_friction_scale_changes_the_plant_not_the_compensator(ehctl, tmp_path):
+    sim(ehctl, "ehb-pedal", "--friction-comp", "off", "--set", "plant.friction.scale=0")
+    frictionless = summary(tmp_path)["metrics"]["rmse_mpa"]
+    sim(ehctl, "ehb-pedal", "--friction-comp", "off", "--set", "plant.friction.scale=2")
+    doubled = summary(tmp_path)["metrics"]["rmse_mpa"]
+    assert doubled > 2 * frictionless
+
+
+@pytest.mark.parametrize("args, needle", [
+    (("ehb-nope",), "unknown scenario 'ehb-nope'"),
+    (("ehb-rect", "--friction-comp", "steady"), "--friction-comp steady"),
+    (("ehb-rect", "--controller", "fuzzy"), "--controller fuzzy"),
+    (("ehb-rect", "--scalar", "half"), "half"),
+    (("ehb-rect", "--set", "plant.inertia=-1"), "plant.inertia"),
+    (("ehb-rect", "--set", "plant.friction.scale=-1"), "plant.friction.scale"),
+    (("ehb-rect", "--set", "plant.friction.positive.f_s=0.01"), "plant.friction.positive.f_s"),
+    (("ehb-rect", "--set", "sensors.pressure_bits=12.5"), "sensors.pressure_bits"),
+    (("ehb-rect", "--set", "controller.nope=1"), "controller.nope"),
+])
+def test_bad_input_exits_2_naming_the_problem(ehctl, args, needle):
+    r = ehctl("sim", *args)
+    assert r.returncode == 2, r.stderr
+    assert needle in r.stderr
