@@ -21,6 +21,8 @@ add_library(ehctl_cli_core STATIC
   commands/params.cpp
   commands/friction.cpp
   commands/identify.cpp
+  fis_parser.cpp
+  commands/fuzzy.cpp
   commands/sim.cpp
   commands/sim_output.cpp
   ehb_params_yaml.cpp

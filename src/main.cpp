@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   register_params_command(app);
   register_friction_command(app);
   register_identify_command(app);
+  register_fuzzy_command(app);
   register_sim_command(app);
 
   try {

@@ -13,6 +13,7 @@ namespace ehctl::cli {
 void register_params_command(CLI::App& app);
 void register_friction_command(CLI::App& app);
 void register_identify_command(CLI::App& app);
+void register_fuzzy_command(CLI::App& app);
 void register_sim_command(CLI::App& app);
 
 }  // namespace ehctl::cli
