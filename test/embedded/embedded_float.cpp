@@ -62,3 +62,23 @@ extern "C" float ehctl_embedded_pedal_task(const float* pedal_stroke, int n) {
   }
   return sum;
 }
+
+// Mamdani fuzzy engine and the two-module friction controller (issue 4), for float.
+#include "ehctl/control/fuzzy_friction_controller.hpp"
+
+template class ehctl::control::fuzzy::Term<float>;
+template struct ehctl::control::fuzzy::Variable<float, 7>;
+template struct ehctl::control::fuzzy::Rule<float, 2, 1>;
+template struct ehctl::control::fuzzy::ImpliedTerm<float>;
+template class ehctl::control::fuzzy::Engine<float, 2, 1, 7, 49>;
+template class ehctl::control::FuzzyFrictionController<float>;
+
+// A 1 kHz force-control tick: force error and friction estimate in, valve command out.
+extern "C" float ehctl_embedded_fuzzy_task(const float* force_error, const float* friction,
+                                           int n, float dt) {
+  const ehctl::control::FuzzyFrictionControllerf controller;
+  auto state = controller.initial_state();
+  float sum = 0.0f;
+  for (int k = 0; k < n; ++k) sum += controller.step(state, force_error[k], friction[k], dt);
+  return sum;
+}
