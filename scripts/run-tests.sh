@@ -58,6 +58,7 @@ export EHCTL_BIN="${EHCTL_BIN:-$ehctl_bin}"
 export EHCTL_BUILD_DIR="$build_dir"
 export EHCTL_REPO_ROOT="$repo_root"
 export MPLBACKEND=Agg
+export EHCTL_PYTHON="${EHCTL_PYTHON:-$venv/bin/python}"  # ehctl reproduce draws its plots with it
 
 has_tests() { [ -n "$(find "$1" \( -name 'test_*.py' -o -name '*_test.py' \) -print -quit 2>/dev/null)" ]; }
 

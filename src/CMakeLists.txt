@@ -23,6 +23,7 @@ add_library(ehctl_cli_core STATIC
   commands/identify.cpp
   fis_parser.cpp
   commands/fuzzy.cpp
+  commands/reproduce.cpp
   commands/sim.cpp
   commands/sim_output.cpp
   ehb_params_yaml.cpp
@@ -31,6 +32,8 @@ target_include_directories(ehctl_cli_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ehctl_cli_core PUBLIC ehctl::ehctl CLI11::CLI11 ${EHCTL_YAML_TARGET}
                       nlohmann_json::nlohmann_json)
 target_compile_options(ehctl_cli_core PRIVATE ${EHCTL_WARNINGS})
+# reproduce finds scripts/plot_reproduce.py here unless $EHCTL_PLOT_SCRIPT says otherwise.
+target_compile_definitions(ehctl_cli_core PRIVATE EHCTL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(ehctl_cli main.cpp)
 set_target_properties(ehctl_cli PROPERTIES OUTPUT_NAME ehctl)

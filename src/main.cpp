@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   register_identify_command(app);
   register_fuzzy_command(app);
   register_sim_command(app);
+  register_reproduce_command(app);
 
   try {
     app.parse(argc, argv);

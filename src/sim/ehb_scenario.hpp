@@ -8,6 +8,8 @@
 
 #include "ehctl/control/ehb_pressure_controller.hpp"
 #include "ehctl/friction/tustin.hpp"
+#include "ehctl/metrics.hpp"
+#include "ehctl/plant/ehb_plant.hpp"
 #include "ehctl/plant/ehb_params.hpp"
 #include "ehctl/plant/ehb_sensors.hpp"
 
@@ -23,7 +25,7 @@ struct EhbControllerConfig {
   double reaching_rate = 100;    // η [1/s]
   double switching_gain = 0.2;   // K [N·m]
   double boundary_layer = 2e7;   // Φ [Pa/s]
-  double pid_kp = 6e-7, pid_ki = 1e-5, pid_kd = 4e-9, pid_derivative_filter = 2e-3;  // [N·m/Pa...]
+  double pid_kp = 4e-6, pid_ki = 5e-5, pid_kd = 1e-7, pid_derivative_filter = 2e-3;  // [N·m/Pa...]
   bool prefill = true;
   double speed_filter_time_constant = 2e-3;  // [s]
   double rest_speed_band = 2e-3;          // [m/s]
@@ -62,6 +64,61 @@ struct EhbRunResult {
   EhbMetrics metrics;
   double duration_s = 0;
 };
+
+/// The DSP and DAQ tick of every EHB scenario [s] (1 kHz, paper A §5).
+inline constexpr double kEhbTick = 1e-3;
+
+/// What the scenario asks of the loop at one sampling instant: the driver's true
+/// pedal stroke (ehb-pedal) or an external pressure request (ehb-rect, ehb-step).
+struct EhbReference {
+  bool pedal = false;               ///< source: pedal (true) or pressure request
+  double pedal_stroke_m = 0;        ///< true pedal stroke [m]
+  double pressure_request_pa = 0;   ///< [Pa]
+};
+
+/// Length of a scenario [s] (ehb-rect 1.5, ehb-step 5, ehb-pedal 4.5).
+double ehb_scenario_duration(const std::string& scenario);
+/// The reference at time t [s] of `scenario` (shared by `ehctl sim` and the HIL plant).
+EhbReference ehb_reference(const std::string& scenario, double t);
+
+/// The DESIGN §8 metrics of a scenario, accumulated one sample at a time: the
+/// desired pressure the controller computed from the sample at t_k against the true
+/// master pressure at t_k. `ehctl sim` and the HIL plant node both use it.
+class EhbMetricsAccumulator {
+ public:
+  explicit EhbMetricsAccumulator(const std::string& scenario);
+  void add(double t, double pressure_desired_pa, double master_pressure_pa);
+  EhbMetrics metrics() const;
+
+ private:
+  std::string scenario_;
+  metrics::StepSequenceMetrics<double, 8> steps_;
+  metrics::ErrorStatistics<double> whole_run_;  // ehb-pedal
+  metrics::ErrorStatistics<double> scored_;     // ehb-step: from the first scored step on
+};
+
+/// The plant with its true friction (options.friction_scale applied); validates the
+/// plant, sensor and friction parameters first (InputError naming the field).
+plant::EhbPlant<double> make_ehb_plant(const EhbScenarioOptions& options);
+/// The ECU's controller chain on T (double or float), compensator identified as in
+/// paper A §5.2. Throws InputError for invalid controller parameters.
+template <typename T>
+control::EhbPressureController<T> make_ehb_controller(const EhbScenarioOptions& options);
+/// The controller's input for one DAQ sample, cast to the controller's scalar.
+template <typename T>
+typename control::EhbPressureController<T>::Input ehb_controller_input(
+    const EhbReference& reference, const plant::EhbMeasurement<double>& measurement) {
+  typename control::EhbPressureController<T>::Input in;
+  in.source = reference.pedal ? control::EhbRequestSource::kPedal
+                              : control::EhbRequestSource::kPressure;
+  in.pressure_request = T(reference.pressure_request_pa);
+  in.pedal_stroke = T(measurement.pedal_stroke);
+  in.encoder_counts = measurement.encoder_counts;
+  in.master_pressure = T(measurement.master_pressure);
+  return in;
+}
+/// The push-rod stroke the driver's pedal stroke gives (pedal ratio 3.4) [m].
+inline double ehb_push_rod_stroke(double pedal_stroke_m) { return pedal_stroke_m / 3.4; }
 
 /// The scenarios, for --help and validation.
 const std::vector<std::string>& ehb_scenarios();

@@ -55,8 +55,8 @@ class EhbPressureController {
     T sample_time = T(1e-3);               ///< Ts [s]
     T radians_per_count = T(2 * 3.14159265358979323846 / 4096);  ///< encoder [rad/count]
     typename Smc::Params smc = default_smc();
-    /// PID baseline on pressure error → torque [N·m/Pa]; tuned on the default plant
-    /// (critically damped 1 MPa steps without compensation), documented in the README.
+    /// PID baseline on pressure error → torque [N·m/Pa]; tuned by a grid search on the
+    /// default plant (ehb-rect/step/pedal), documented in the README.
     typename Pid<T>::Params pid = default_pid();
     T load_torque_per_pa = T(1.3715e-7);   ///< PID feed-forward c_p [N·m/Pa]
     PressureMapParams<T> map{};
@@ -78,9 +78,9 @@ class EhbPressureController {
 
     static typename Pid<T>::Params default_pid() {
       typename Pid<T>::Params p;
-      p.kp = T(6e-7);
-      p.ki = T(1e-5);
-      p.kd = T(4e-9);
+      p.kp = T(4e-6);
+      p.ki = T(5e-5);
+      p.kd = T(1e-7);
       p.derivative_filter = T(2e-3);
       p.output_min = T(-3);
       p.output_max = T(3);

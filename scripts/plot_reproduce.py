@@ -1,0 +1,97 @@
+#!/usr/bin/env python3
+"""Plots of `ehctl reproduce`: reads the 1 kHz traces DIR/ehb-*.csv and writes the
+counterparts of paper A's Figs. 16-18 as PNGs next to them.
+
+usage: plot_reproduce.py DIR
+"""
+import csv
+import pathlib
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def read(path):
+    with open(path, newline="", encoding="utf-8") as f:
+        rows = list(csv.DictReader(f))
+    return {key: [float(r[key]) for r in rows] for key in rows[0]}
+
+
+def pressure_figure(trace, title, out, zoom=None):
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    ax.plot(trace["t_s"], trace["p_des_mpa"], "k--", lw=1.2, label="desired $p_{des}$")
+    ax.plot(trace["t_s"], trace["p_m_mpa"], "C0", lw=1.4, label="master cylinder $p_m$")
+    ax.plot(trace["t_s"], trace["p_w_mpa"], "C1", lw=0.9, alpha=0.8, label="wheel $p_w$")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("pressure [MPa]")
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best")
+    if zoom:
+        ax.set_xlim(*zoom)
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+
+
+def pedal_figure(trace, title, out):
+    t = trace["t_s"]
+    fig, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
+    a, b, c, d = axes
+    a.plot(t, trace["p_des_mpa"], "k--", lw=1.2, label="desired")
+    a.plot(t, trace["p_m_mpa"], "C0", lw=1.2, label="actual")
+    a.set_ylabel("pressure [MPa]")
+    a.set_title(title)
+    a.legend(loc="upper right")
+    b.plot(t, trace["error_mpa"], "C3", lw=1.0)
+    b.set_ylabel("error $p_m - p_{des}$ [MPa]")
+    c.plot(t, trace["motor_torque_nm"], "C0", lw=1.0, label="motor torque $T_m$")
+    c.plot(t, trace["friction_compensation_nm"], "C2", lw=1.0, label="compensation $\\hat T_f$")
+    c.plot(t, trace["friction_torque_nm"], "C1", lw=0.8, alpha=0.8, label="true friction $T_f$")
+    c.set_ylabel("torque [N·m]")
+    c.legend(loc="upper right", fontsize=8)
+    d.plot(t, trace["motor_speed_rad_s"], "C4", lw=1.0)
+    d.set_ylabel("motor speed [rad/s]")
+    d.set_xlabel("time [s]")
+    for ax, tag in zip(axes, "abcd"):
+        ax.grid(alpha=0.3)
+        ax.text(0.005, 0.92, f"({tag})", transform=ax.transAxes, fontweight="bold")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def main(argv):
+    if len(argv) != 2:
+        print(__doc__, file=sys.stderr)
+        return 2
+    out = pathlib.Path(argv[1])
+    made = []
+    if (out / "ehb-rect.csv").exists():
+        pressure_figure(read(out / "ehb-rect.csv"),
+                        "0 → 10 MPa rectangular request (cf. paper A Fig. 16)",
+                        out / "fig16_rect.png")
+        made.append("fig16_rect.png")
+    if (out / "ehb-step.csv").exists():
+        pressure_figure(read(out / "ehb-step.csv"), "1 MPa steps (cf. paper A Fig. 17)",
+                        out / "fig17_step.png")
+        made.append("fig17_step.png")
+    if (out / "ehb-pedal.csv").exists():
+        pedal_figure(read(out / "ehb-pedal.csv"),
+                     "Driver pedal test, friction compensation on (cf. paper A Fig. 18)",
+                     out / "fig18_pedal.png")
+        made.append("fig18_pedal.png")
+    if (out / "ehb-pedal-nocomp.csv").exists():
+        pedal_figure(read(out / "ehb-pedal-nocomp.csv"),
+                     "Driver pedal test, friction compensation off",
+                     out / "fig18_pedal_nocomp.png")
+        made.append("fig18_pedal_nocomp.png")
+    print("plots:", ", ".join(made))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
