@@ -139,7 +139,7 @@ class EhbPressureController {
     T motor_speed = T(0);            ///< ω estimate [rad/s]
     T friction_estimate = T(0);      ///< T̂_f [N·m]
     T command = T(0);                ///< last torque command [N·m]
-    bool fault = false;              ///< a non-finite input reached the controller
+    bool fault = false;              ///< a non-finite input was received (latched)
   };
 
   explicit EhbPressureController(const Params& params,
@@ -169,6 +169,15 @@ class EhbPressureController {
 
   T step(State& s, const Input& in) const {
     const T ts = params_.sample_time;
+    // A non-finite pressure or request holds the last command (the SMC and PID do the
+    // same inside; this also covers the idle stroke, where the pressure is not used).
+    // A non-finite pedal sample is skipped by the filter, which keeps predicting.
+    const bool request_ok =
+        in.source == EhbRequestSource::kPedal || std::isfinite(in.pressure_request);
+    if (!std::isfinite(in.master_pressure) || !request_ok) {
+      s.fault = true;
+      return s.command;
+    }
     if (!s.started) {
       s.last_counts = in.encoder_counts;
       s.home_counts = in.encoder_counts;
@@ -180,7 +189,7 @@ class EhbPressureController {
     s.last_counts = in.encoder_counts;
 
     if (in.source == EhbRequestSource::kPedal) {
-      pedal_filter_.step(s.pedal, in.pedal_stroke);
+      if (!pedal_filter_.step(s.pedal, in.pedal_stroke)) s.fault = true;
       const T push_rod = map_.push_rod_stroke(pedal_filter_.stroke(s.pedal));
       const T push_rod_rate = map_.push_rod_stroke(pedal_filter_.velocity(s.pedal));
       s.pressure_desired = map_.pressure_from_push_rod(push_rod);
@@ -219,7 +228,7 @@ class EhbPressureController {
           s.smc, {pressure_target, pressure_target_rate, T(0), pressure_feedback, s.motor_speed},
           ts);
       s.friction_estimate = s.smc.friction_estimate;
-      s.fault = s.smc.fault;
+      s.fault = s.fault || s.smc.fault;
     } else {
       // Baseline: feed-forward of the load torque at p_des plus the compensator at the
       // measured speed (at rest: in the direction of the error), PID on the rest.
@@ -238,7 +247,7 @@ class EhbPressureController {
           params_.load_torque_per_pa * std::fmax(pressure_target, T(0)) + friction_torque;
       command = pid_.step(s.pid, pressure_target, pressure_feedback, ts, feedforward);
       s.friction_estimate = friction_torque;
-      s.fault = s.pid.fault;
+      s.fault = s.fault || s.pid.fault;
     }
     s.command = command;
     return command;
