@@ -1,6 +1,6 @@
 # Google Benchmark programs. Performance is measured here, never in the test suites;
 # the programs are built by every build (so they keep compiling) and run by hand:
-#   build/bench/friction_bench, build/bench/fuzzy_bench
+#   build/bench/friction_bench, build/bench/fuzzy_bench, build/bench/ehb_bench
 find_package(benchmark REQUIRED)
 
 add_executable(friction_bench friction_bench.cpp)
@@ -10,3 +10,7 @@ target_compile_options(friction_bench PRIVATE ${EHCTL_WARNINGS})
 add_executable(fuzzy_bench fuzzy_bench.cpp)
 target_link_libraries(fuzzy_bench PRIVATE ehctl::ehctl benchmark::benchmark)
 target_compile_options(fuzzy_bench PRIVATE ${EHCTL_WARNINGS})
+
+add_executable(ehb_bench ehb_bench.cpp)
+target_link_libraries(ehb_bench PRIVATE ehctl::ehctl benchmark::benchmark)
+target_compile_options(ehb_bench PRIVATE ${EHCTL_WARNINGS})

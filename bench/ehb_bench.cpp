@@ -1,0 +1,84 @@
+// EHB costs: one controller step of the ECU chain (pedal filter + map + SMC + four-line
+// compensation) on double and float, one 1 ms tick of the full plant (50 RK4
+// sub-steps), and the real-time factor of a whole ehb-pedal run (plant + DAQ + chain).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "ehctl/control/ehb_pressure_controller.hpp"
+#include "ehctl/plant/ehb_plant.hpp"
+#include "ehctl/plant/ehb_sensors.hpp"
+#include "ehctl/reference/pedal_profile.hpp"
+
+namespace {
+
+using ehctl::control::EhbPressureController;
+using ehctl::control::EhbRequestSource;
+
+template <typename T>
+void BM_ControllerStep(benchmark::State& state) {
+  const EhbPressureController<T> chain(
+      EhbPressureController<T>::Params::from_plant(ehctl::plant::EhbParams<T>{}));
+  auto s = chain.initial_state();
+  typename EhbPressureController<T>::Input in;
+  in.source = EhbRequestSource::kPedal;
+  std::int64_t k = 0;
+  for (auto _ : state) {
+    // A moving pedal, encoder and pressure so every branch of the chain does work.
+    in.pedal_stroke = T(0.05) + T(0.03) * std::sin(T(k % 6283) * T(1e-3));
+    in.encoder_counts = 8000 + (k % 400);
+    in.master_pressure = T(3e6) + T(1e3) * T(k % 17);
+    benchmark::DoNotOptimize(chain.step(s, in));
+    ++k;
+  }
+}
+BENCHMARK(BM_ControllerStep<double>);
+BENCHMARK(BM_ControllerStep<float>);
+
+void BM_PlantTick(benchmark::State& state) {
+  const ehctl::plant::EhbPlant<double> plant;
+  auto s = plant.initial_state();
+  int k = 0;
+  for (auto _ : state) {
+    ehctl::plant::EhbInput<double> in;
+    in.motor_torque = 1.0 + 0.4 * std::sin(++k * 1e-2);
+    plant.step(s, in, 1e-3);
+    benchmark::DoNotOptimize(s.master_pressure);
+  }
+}
+BENCHMARK(BM_PlantTick);
+
+// One ehb-pedal run (4.5 s simulated = 4500 ticks); the real-time factor is simulated
+// time over wall time, reported as a counter.
+void BM_PedalScenarioRealTimeFactor(benchmark::State& state) {
+  const auto profile = ehctl::reference::paper_a_pedal_profile<double>();
+  for (auto _ : state) {
+    const ehctl::plant::EhbPlant<double> plant;
+    ehctl::plant::EhbSensors<double> sensors({}, 1);
+    const EhbPressureController<float> chain(
+        EhbPressureController<float>::Params::from_plant(ehctl::plant::EhbParams<float>{}));
+    auto ps = plant.initial_state();
+    auto cs = chain.initial_state();
+    for (int k = 0; k < 4500; ++k) {
+      const double pedal = profile.value(k * 1e-3);
+      const auto m = sensors.sample(ps, pedal, 1);
+      EhbPressureController<float>::Input in;
+      in.source = EhbRequestSource::kPedal;
+      in.pedal_stroke = float(m.pedal_stroke);
+      in.encoder_counts = m.encoder_counts;
+      in.master_pressure = float(m.master_pressure);
+      ehctl::plant::EhbInput<double> u;
+      u.motor_torque = chain.step(cs, in);
+      u.push_rod_stroke = pedal / 3.4;
+      plant.step(ps, u, 1e-3);
+    }
+    benchmark::DoNotOptimize(ps.master_pressure);
+  }
+  state.counters["real_time_factor"] =
+      benchmark::Counter(4.5 * double(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PedalScenarioRealTimeFactor)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
