@@ -18,8 +18,8 @@
 /// Real-time contract: `evaluate()` and `activate()` are const, allocate nothing,
 /// throw nothing and do no I/O; scratch lives on the stack in fixed-size arrays.
 /// Rules are compiled at construction into slots of a membership table and grouped
-/// by the term of input 0, so that an AND rule whose first antecedent does not fire
-/// is never visited (with a t-norm, μ = 0 makes h = 0, which changes no max).
+/// by the terms of inputs 0 and 1, so that an AND rule whose key antecedents do not
+/// fire is never visited (with a t-norm, μ = 0 makes h = 0, which changes no max).
 /// A non-finite input gives NaN outputs and `fault == kNonFiniteInput` (the engine has
 /// no state to hold; controllers built on it hold their last command, DESIGN §6).
 ///
@@ -59,6 +59,8 @@ template <typename T, std::size_t MaxInputs, std::size_t MaxOutputs, std::size_t
 class Engine {
   static_assert(MaxInputs >= 1 && MaxOutputs >= 1 && MaxRules >= 1, "capacities must be >= 1");
   static_assert(MaxOutputs <= 32, "Evaluation::defaulted is a 32-bit mask");
+  static_assert(MaxRules < 65535 && MaxInputs * (2 * MaxTerms + 2) < 65535,
+                "rule buckets and membership slots are 16-bit");
 
  public:
   using Scalar = T;
@@ -226,22 +228,31 @@ class Engine {
     bool is_or = false;
   };
 
+  // Rules are grouped by the terms of the first two inputs ("grid" key k0·MaxTerms + k1;
+  // k0 alone for a one-input system). A rule whose key terms do not fire cannot fire
+  // (t-norm with 0), so evaluate() visits only the cells of the fired terms: 4 of 49
+  // rules for a partition of unity. OR rules, NOT and "don't care" on a key input go
+  // to bucket 0, visited always.
+  static constexpr std::size_t kCells = MaxTerms * MaxTerms;
+  std::size_t key_inputs() const { return params_.input_count >= 2 ? 2 : 1; }
+  std::size_t bucket_of(const RuleType& r) const {
+    if (r.connective == Connective::kOr) return 0;
+    std::size_t cell = 0;
+    for (std::size_t i = 0; i < key_inputs(); ++i) {
+      if (r.negated[i] || r.antecedent[i] == RuleType::kAny) return 0;
+      cell = cell * MaxTerms + static_cast<std::size_t>(r.antecedent[i]);
+    }
+    return cell + 1;
+  }
+
   void compile() {
     const std::size_t ni = params_.input_count;
-    const std::size_t terms0 = params_.inputs[0].term_count;
-    // Order: rules that must always be visited (OR, NOT or "don't care" on input 0),
-    // then AND rules grouped by the term of input 0 (counting sort, stable).
-    auto bucket_of = [&](const RuleType& r) -> std::size_t {
-      const bool always =
-          r.connective == Connective::kOr || r.negated[0] || r.antecedent[0] == RuleType::kAny;
-      return always ? 0 : static_cast<std::size_t>(r.antecedent[0]) + 1;
-    };
-    std::array<std::size_t, MaxTerms + 2> start{};
-    for (std::size_t r = 0; r < params_.rule_count; ++r) ++start[bucket_of(params_.rules[r]) + 1];
-    for (std::size_t b = 1; b < start.size(); ++b) start[b] += start[b - 1];
-    for (std::size_t b = 0; b <= terms0; ++b) bucket_begin_[b] = start[b];
-    bucket_begin_[terms0 + 1] = start[terms0 + 1];
-    std::array<std::size_t, MaxTerms + 2> next = start;
+    // Counting sort into buckets (stable; max aggregation does not depend on order).
+    bucket_begin_.fill(0);
+    for (std::size_t r = 0; r < params_.rule_count; ++r)
+      ++bucket_begin_[bucket_of(params_.rules[r]) + 1];
+    for (std::size_t b = 1; b < bucket_begin_.size(); ++b) bucket_begin_[b] += bucket_begin_[b - 1];
+    std::array<std::uint16_t, kCells + 2> next = bucket_begin_;
     has_negation_ = false;
     for (std::size_t r = 0; r < params_.rule_count; ++r) {
       const RuleType& rule = params_.rules[r];
@@ -266,11 +277,26 @@ class Engine {
 
   template <typename And>
   void fire_all(const T* mu, Activations& activations) const {
-    fire_range<And>(0, bucket_begin_[1], mu, activations);
-    const std::size_t terms0 = params_.inputs[0].term_count;
-    for (std::size_t k = 0; k < terms0; ++k)
-      if (mu[k] > T(0))
-        fire_range<And>(bucket_begin_[k + 1], bucket_begin_[k + 2], mu, activations);
+    fire_range<And>(bucket_begin_[0], bucket_begin_[1], mu, activations);
+    // The fired terms of the key inputs, compacted without branches.
+    std::array<std::array<std::uint8_t, MaxTerms>, 2> fired;
+    std::array<std::size_t, 2> fired_count{0, 1};
+    fired[1][0] = 0;
+    for (std::size_t i = 0; i < key_inputs(); ++i) {
+      const std::size_t terms = params_.inputs[i].term_count;
+      std::size_t n = 0;
+      for (std::size_t k = 0; k < terms; ++k) {
+        fired[i][n] = static_cast<std::uint8_t>(k);
+        n += mu[i * kStride + k] > T(0) ? 1 : 0;
+      }
+      fired_count[i] = n;
+    }
+    const std::size_t columns = key_inputs() == 2 ? MaxTerms : 1;
+    for (std::size_t p = 0; p < fired_count[0]; ++p)
+      for (std::size_t q = 0; q < fired_count[1]; ++q) {
+        const std::size_t cell = fired[0][p] * columns + fired[1][q] + 1;
+        fire_range<And>(bucket_begin_[cell], bucket_begin_[cell + 1], mu, activations);
+      }
   }
 
   template <typename And>
@@ -299,7 +325,7 @@ class Engine {
   Params params_;
   Status status_;
   std::array<CompiledRule, MaxRules> compiled_{};
-  std::array<std::size_t, MaxTerms + 2> bucket_begin_{};
+  std::array<std::uint16_t, kCells + 2> bucket_begin_{};
   bool has_negation_ = false;
 };
 

@@ -11,8 +11,8 @@
 ///
 /// A vertical edge (`a == b` or `c == d`, a "shoulder") has μ = 1 at the corner, as
 /// MATLAB's trimf/trapmf. The inverse edge widths are computed once by the factory
-/// so that membership() is two compares and a multiply, no division (fuzzylite
-/// divides on every call).
+/// so that membership() is branch-free with no division (fuzzylite divides on every
+/// call).
 ///
 /// @code
 ///   const auto ps = ehctl::control::fuzzy::Term<float>::triangle(0.f, 1.f / 3, 2.f / 3);
@@ -53,10 +53,13 @@ class Term {
   T fall_gain() const { return fall_gain_; }
 
   T membership(T x) const {
-    if (x < a_ || x > d_) return T(0);
-    if (x < b_) return (x - a_) * rise_gain_;
-    if (x <= c_) return T(1);
-    return (d_ - x) * fall_gain_;
+    // Branch-free (the same values as the case analysis above): both edges as lines,
+    // a vertical edge as a step of height 1, then clip to [0, 1]. Inputs sweep across
+    // the terms, so branches here would be mispredicted on almost every call.
+    const T up = (x - a_) * rise_gain_ + (x >= a_ ? rise_step_ : T(0));
+    const T down = (d_ - x) * fall_gain_ + (x <= d_ ? fall_step_ : T(0));
+    const T m = up < down ? up : down;
+    return m < T(0) ? T(0) : (m > T(1) ? T(1) : m);
   }
 
   /// Finite corners in order a <= b <= c <= d with a < d (a term of zero width has no
@@ -78,7 +81,9 @@ class Term {
         c_(c),
         d_(d),
         rise_gain_(b > a ? T(1) / (b - a) : T(0)),
-        fall_gain_(d > c ? T(1) / (d - c) : T(0)) {}
+        fall_gain_(d > c ? T(1) / (d - c) : T(0)),
+        rise_step_(b > a ? T(0) : T(1)),
+        fall_step_(d > c ? T(0) : T(1)) {}
 
   TermShape shape_ = TermShape::kTriangle;
   T a_ = T(0);
@@ -87,6 +92,8 @@ class Term {
   T d_ = T(0);
   T rise_gain_ = T(0);
   T fall_gain_ = T(0);
+  T rise_step_ = T(0);  // 1 for a vertical rising edge
+  T fall_step_ = T(0);  // 1 for a vertical falling edge
 };
 
 using Termd = Term<double>;
