@@ -68,3 +68,7 @@ if(EHCTL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(test)
 endif()
+# After the tests block (enable_testing) and the tool (ehctl_cli_core).
+if(EHCTL_BUILD_BRIDGE)
+  add_subdirectory(bridge)
+endif()

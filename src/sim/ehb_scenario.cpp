@@ -16,7 +16,7 @@
 namespace ehctl::sim {
 namespace {
 
-constexpr double kTick = 1e-3;  // DSP and DAQ rate, 1 kHz (paper A §5)
+constexpr double kTick = kEhbTick;  // DSP and DAQ rate, 1 kHz (paper A §5)
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Scenario definitions (documented in `ehctl sim --help` and the README):
@@ -92,8 +92,127 @@ typename friction::FourLine<T>::Params identified_four_line(const EhbControllerC
   return q;
 }
 
+double duration_of(const std::string& scenario) { return ehb_scenario_duration(scenario); }
+
 template <typename T>
-control::EhbPressureController<T> make_controller(const EhbScenarioOptions& o) {
+EhbRunResult run(const EhbScenarioOptions& o) {
+  const plant::EhbPlant<double> ehb = make_ehb_plant(o);
+  plant::EhbSensors<double> sensors(o.sensors, o.seed);
+  const auto chain = make_ehb_controller<T>(o);
+  auto plant_state = ehb.initial_state();
+  auto chain_state = chain.initial_state();
+
+  const double duration = duration_of(o.scenario);
+  const auto ticks = static_cast<std::size_t>(std::llround(duration / kTick));
+  EhbMetricsAccumulator scoring(o.scenario);
+
+  EhbRunResult result;
+  auto& tr = result.trace;
+  for (std::size_t k = 0; k < ticks; ++k) {
+    const double t = double(k) * kTick;
+    const EhbReference ref = ehb_reference(o.scenario, t);
+
+    const auto m = sensors.sample(plant_state, ref.pedal_stroke_m, o.plant.circuit_count);
+    const double torque = double(chain.step(chain_state, ehb_controller_input<T>(ref, m)));
+
+    // The error is judged at the sampling instant t_k, where the DSP sees it: the
+    // true pressure then against the desired pressure computed from that sample.
+    const double p_des = double(chain_state.pressure_desired);
+    scoring.add(t, p_des, plant_state.master_pressure);
+    tr.t_s.push_back(t);
+    tr.pedal_stroke_m.push_back(ref.pedal_stroke_m);
+    tr.p_des_pa.push_back(p_des);
+    tr.p_m_pa.push_back(plant_state.master_pressure);
+    tr.p_m_measured_pa.push_back(m.master_pressure);
+    tr.p_w_pa.push_back(plant_state.wheel_pressure[0]);
+    tr.friction_torque_nm.push_back(plant_state.friction_torque);
+    tr.motor_speed_rad_s.push_back(plant_state.omega);
+    tr.piston_stroke_m.push_back(plant_state.piston_stroke);
+    tr.friction_compensation_nm.push_back(double(chain_state.friction_estimate));
+    tr.fault.push_back(chain_state.fault ? 1 : 0);
+
+    plant::EhbInput<double> u;
+    u.motor_torque = torque;
+    u.push_rod_stroke = ehb_push_rod_stroke(ref.pedal_stroke_m);
+    ehb.step(plant_state, u, kTick);
+    tr.motor_torque_nm.push_back(plant_state.motor_torque);  // applied over [t_k, t_k+1)
+  }
+
+  result.metrics = scoring.metrics();
+  result.duration_s = duration;
+  return result;
+}
+
+}  // namespace
+
+double ehb_scenario_duration(const std::string& scenario) {
+  if (scenario == "ehb-rect") return 1.5;
+  if (scenario == "ehb-step") return 5.0;
+  return 4.5;
+}
+
+EhbReference ehb_reference(const std::string& scenario, double t) {
+  static const auto profile = reference::paper_a_pedal_profile<double>();
+  EhbReference ref;
+  ref.pedal = scenario == "ehb-pedal";
+  ref.pedal_stroke_m = ref.pedal ? profile.value(t) : 0.0;
+  if (scenario == "ehb-rect") ref.pressure_request_pa = kRect.value(t);
+  if (scenario == "ehb-step") ref.pressure_request_pa = t < kPrefillTime ? 0.0 : kStairs.value(t);
+  return ref;
+}
+
+EhbMetricsAccumulator::EhbMetricsAccumulator(const std::string& scenario) : scenario_(scenario) {
+  const double duration = ehb_scenario_duration(scenario);
+  if (scenario == "ehb-rect") {
+    steps_.add_step({kRect.t_start, 0.0, kRect.amplitude, kRect.t_start + kRect.duration});
+    steps_.add_step({kRect.t_start + kRect.duration, kRect.amplitude, 0.0, duration});
+  } else if (scenario == "ehb-step") {
+    metrics::add_staircase_steps(steps_, kStairs, duration);
+  }
+}
+
+void EhbMetricsAccumulator::add(double t, double p_des, double p_true) {
+  steps_.add(t, p_des, p_true);
+  whole_run_.add(t, p_des, p_true);
+  if (t >= kStairs.t_start) scored_.add(t, p_des, p_true);
+}
+
+EhbMetrics EhbMetricsAccumulator::metrics() const {
+  EhbMetrics mx;
+  if (scenario_ == "ehb-pedal") {
+    mx = {whole_run_.rmse() * 1e-6, whole_run_.rmse() * 1e-6, whole_run_.max_abs_error() * 1e-6,
+          kNaN, kNaN, kNaN, kNaN};
+  } else {
+    const auto s = steps_.summary();
+    const bool stairs = scenario_ == "ehb-step";
+    mx.rmse_mpa = s.rmse_settled * 1e-6;
+    mx.rmse_total_mpa = (stairs ? scored_.rmse() : s.rmse_total) * 1e-6;
+    mx.max_abs_error_mpa = (stairs ? scored_.max_abs_error() : s.max_abs_error) * 1e-6;
+    mx.time_to_target_s = s.time_to_target;
+    mx.rise_time_10_90_s = s.rise_time_10_90;
+    mx.overshoot_mpa = s.overshoot * 1e-6;
+    mx.steady_state_error_mpa = s.steady_state_error * 1e-6;
+  }
+  return mx;
+}
+
+plant::EhbPlant<double> make_ehb_plant(const EhbScenarioOptions& o) {
+  if (const Status s = o.plant.validate(); !s) bad("plant", s);
+  if (const Status s = o.sensors.validate(); !s) bad("sensors", s);
+  if (!(std::isfinite(o.friction_scale) && o.friction_scale >= 0))
+    throw cli::InputError("plant.friction.scale: must be a finite number >= 0");
+  auto true_friction = o.plant_friction;
+  for (auto* b : {&true_friction.positive, &true_friction.negative}) {
+    b->f_c *= o.friction_scale;
+    b->f_s *= o.friction_scale;
+    b->f_v *= o.friction_scale;
+  }
+  if (const Status s = true_friction.validate(); !s) bad("plant.friction", s);
+  return plant::EhbPlant<double>(o.plant, friction::Tustin<double>(true_friction));
+}
+
+template <typename T>
+control::EhbPressureController<T> make_ehb_controller(const EhbScenarioOptions& o) {
   using Chain = control::EhbPressureController<T>;
   auto p = Chain::Params::from_plant(cast_plant<T>(o.plant));
   const auto& c = o.controller;
@@ -120,109 +239,11 @@ control::EhbPressureController<T> make_controller(const EhbScenarioOptions& o) {
   return chain;
 }
 
-double duration_of(const std::string& scenario) {
-  if (scenario == "ehb-rect") return 1.5;
-  if (scenario == "ehb-step") return 5.0;
-  return 4.5;
-}
+template control::EhbPressureController<double> make_ehb_controller<double>(
+    const EhbScenarioOptions&);
+template control::EhbPressureController<float> make_ehb_controller<float>(
+    const EhbScenarioOptions&);
 
-template <typename T>
-EhbRunResult run(const EhbScenarioOptions& o) {
-  if (const Status s = o.plant.validate(); !s) bad("plant", s);
-  if (const Status s = o.sensors.validate(); !s) bad("sensors", s);
-  if (!(std::isfinite(o.friction_scale) && o.friction_scale >= 0))
-    throw cli::InputError("plant.friction.scale: must be a finite number >= 0");
-  auto true_friction = o.plant_friction;
-  for (auto* b : {&true_friction.positive, &true_friction.negative}) {
-    b->f_c *= o.friction_scale;
-    b->f_s *= o.friction_scale;
-    b->f_v *= o.friction_scale;
-  }
-  if (const Status s = true_friction.validate(); !s) bad("plant.friction", s);
-
-  const plant::EhbPlant<double> ehb(o.plant, friction::Tustin<double>(true_friction));
-  plant::EhbSensors<double> sensors(o.sensors, o.seed);
-  const auto chain = make_controller<T>(o);
-  auto plant_state = ehb.initial_state();
-  auto chain_state = chain.initial_state();
-
-  const bool pedal = o.scenario == "ehb-pedal";
-  const auto profile = reference::paper_a_pedal_profile<double>();
-  const double duration = duration_of(o.scenario);
-  const auto ticks = static_cast<std::size_t>(std::llround(duration / kTick));
-
-  metrics::StepSequenceMetrics<double, 8> steps;
-  if (o.scenario == "ehb-rect") {
-    steps.add_step({kRect.t_start, 0.0, kRect.amplitude, kRect.t_start + kRect.duration});
-    steps.add_step({kRect.t_start + kRect.duration, kRect.amplitude, 0.0, duration});
-  } else if (o.scenario == "ehb-step") {
-    metrics::add_staircase_steps(steps, kStairs, duration);
-  }
-  metrics::ErrorStatistics<double> whole_run;  // ehb-pedal
-  metrics::ErrorStatistics<double> scored;     // ehb-step: from the first scored step on
-
-  EhbRunResult result;
-  auto& tr = result.trace;
-  for (std::size_t k = 0; k < ticks; ++k) {
-    const double t = double(k) * kTick;
-    const double pedal_stroke = pedal ? profile.value(t) : 0.0;
-    double request = 0.0;
-    if (o.scenario == "ehb-rect") request = kRect.value(t);
-    if (o.scenario == "ehb-step") request = t < kPrefillTime ? 0.0 : kStairs.value(t);
-
-    const auto m = sensors.sample(plant_state, pedal_stroke, o.plant.circuit_count);
-    typename control::EhbPressureController<T>::Input in;
-    in.source = pedal ? control::EhbRequestSource::kPedal : control::EhbRequestSource::kPressure;
-    in.pressure_request = T(request);
-    in.pedal_stroke = T(m.pedal_stroke);
-    in.encoder_counts = m.encoder_counts;
-    in.master_pressure = T(m.master_pressure);
-    const double torque = double(chain.step(chain_state, in));
-
-    // The error is judged at the sampling instant t_k, where the DSP sees it: the
-    // true pressure then against the desired pressure computed from that sample.
-    const double p_des = double(chain_state.pressure_desired);
-    steps.add(t, p_des, plant_state.master_pressure);
-    whole_run.add(t, p_des, plant_state.master_pressure);
-    if (t >= kStairs.t_start) scored.add(t, p_des, plant_state.master_pressure);
-    tr.t_s.push_back(t);
-    tr.pedal_stroke_m.push_back(pedal_stroke);
-    tr.p_des_pa.push_back(p_des);
-    tr.p_m_pa.push_back(plant_state.master_pressure);
-    tr.p_m_measured_pa.push_back(m.master_pressure);
-    tr.p_w_pa.push_back(plant_state.wheel_pressure[0]);
-    tr.friction_torque_nm.push_back(plant_state.friction_torque);
-    tr.motor_speed_rad_s.push_back(plant_state.omega);
-    tr.piston_stroke_m.push_back(plant_state.piston_stroke);
-    tr.friction_compensation_nm.push_back(double(chain_state.friction_estimate));
-    tr.fault.push_back(chain_state.fault ? 1 : 0);
-
-    plant::EhbInput<double> u;
-    u.motor_torque = torque;
-    u.push_rod_stroke = pedal_stroke / 3.4;
-    ehb.step(plant_state, u, kTick);
-    tr.motor_torque_nm.push_back(plant_state.motor_torque);  // applied over [t_k, t_k+1)
-  }
-
-  auto& mx = result.metrics;
-  if (pedal) {
-    mx = {whole_run.rmse() * 1e-6, whole_run.rmse() * 1e-6, whole_run.max_abs_error() * 1e-6,
-          kNaN, kNaN, kNaN, kNaN};
-  } else {
-    const auto s = steps.summary();
-    mx.rmse_mpa = s.rmse_settled * 1e-6;
-    mx.rmse_total_mpa = (o.scenario == "ehb-step" ? scored.rmse() : s.rmse_total) * 1e-6;
-    mx.max_abs_error_mpa = (o.scenario == "ehb-step" ? scored.max_abs_error() : s.max_abs_error) * 1e-6;
-    mx.time_to_target_s = s.time_to_target;
-    mx.rise_time_10_90_s = s.rise_time_10_90;
-    mx.overshoot_mpa = s.overshoot * 1e-6;
-    mx.steady_state_error_mpa = s.steady_state_error * 1e-6;
-  }
-  result.duration_s = duration;
-  return result;
-}
-
-}  // namespace
 
 const std::vector<std::string>& ehb_scenarios() {
   static const std::vector<std::string> names{"ehb-rect", "ehb-step", "ehb-pedal"};

@@ -1,0 +1,39 @@
+#include "lcm_interface.hpp"
+
+#include <poll.h>
+#include <time.h>
+
+#include <cerrno>
+#include <stdexcept>
+
+#include "rt_util.hpp"
+
+namespace ehctl::bridge {
+
+Lcm::Lcm(const std::string& url) : url_(url), lcm_(url) {
+  if (!lcm_.good()) throw std::runtime_error("cannot open LCM URL '" + url + "'");
+}
+
+void Lcm::publish(const std::string& channel, const void* data, int size) {
+  lcm_.publish(channel, data, static_cast<unsigned int>(size));
+}
+
+void Lcm::subscribe(const std::string& channel, Handler handler) {
+  subscriptions_.push_back(std::make_unique<Subscription>(Subscription{std::move(handler)}));
+  lcm_.subscribe(channel, &Subscription::on_message, subscriptions_.back().get());
+}
+
+int Lcm::handle_until(std::int64_t deadline_ns) {
+  const int fd = lcm_.getFileno();
+  std::int64_t remaining = deadline_ns - monotonic_ns();
+  if (remaining < 0) remaining = 0;
+  timespec timeout{static_cast<time_t>(remaining / 1000000000),
+                   static_cast<long>(remaining % 1000000000)};
+  pollfd p{fd, POLLIN, 0};
+  const int ready = ppoll(&p, 1, &timeout, nullptr);
+  if (ready < 0) return errno == EINTR ? 0 : -1;
+  if (ready == 0) return 0;
+  return lcm_.handle() == 0 ? 1 : -1;
+}
+
+}  // namespace ehctl::bridge

@@ -1,0 +1,111 @@
+#pragma once
+/// @file
+/// The receivers' acceptance rules, free of LCM so they can be tested alone.
+///
+/// Controller side (sensor messages): a message is accepted when its seq is above the
+/// last accepted one; equal is a duplicate, below is out of order (stale).
+/// Plant side (commands): only a command echoing the tick now in flight is applied;
+/// an older seq is stale, a second one for the same tick a duplicate, a seq the plant
+/// has not published yet out of order. The watchdog counts ticks without a valid
+/// command and trips to the fail-safe (EhbMode::kBackup) after `limit` of them.
+#include <cstdint>
+
+namespace ehctl::bridge {
+
+enum class Verdict { kAccept, kGarbage, kStale, kDuplicate, kOutOfOrder, kInvalid };
+
+struct RejectCounts {
+  std::int64_t garbage = 0, stale = 0, duplicate = 0, out_of_order = 0, invalid = 0;
+  void count(Verdict v) {
+    switch (v) {
+      case Verdict::kGarbage: ++garbage; break;
+      case Verdict::kStale: ++stale; break;
+      case Verdict::kDuplicate: ++duplicate; break;
+      case Verdict::kOutOfOrder: ++out_of_order; break;
+      case Verdict::kInvalid: ++invalid; break;
+      case Verdict::kAccept: break;
+    }
+  }
+  std::int64_t total() const { return garbage + stale + duplicate + out_of_order + invalid; }
+};
+
+/// Strictly increasing sequence numbers (controller side).
+class IncreasingSequence {
+ public:
+  Verdict check(std::int64_t seq) const {
+    if (!any_ || seq > last_) return Verdict::kAccept;
+    return seq == last_ ? Verdict::kDuplicate : Verdict::kStale;
+  }
+  void accept(std::int64_t seq) {
+    last_ = seq;
+    any_ = true;
+  }
+  std::int64_t last() const { return any_ ? last_ : -1; }
+
+ private:
+  std::int64_t last_ = -1;
+  bool any_ = false;
+};
+
+/// The one command the plant waits for: the echo of the tick in flight.
+class CommandSlot {
+ public:
+  /// A new sensor message `seq` with `utime` went out: expect its echo.
+  void expect(std::int64_t seq, std::int64_t utime) {
+    seq_ = seq;
+    utime_ = utime;
+    received_ = false;
+  }
+  Verdict check(std::int64_t seq, std::int64_t utime) const {
+    if (seq_ < 0 || seq > seq_) return Verdict::kOutOfOrder;
+    if (seq < seq_) return Verdict::kStale;
+    if (received_) return Verdict::kDuplicate;
+    if (utime != utime_) return Verdict::kInvalid;  // right seq, not our message's echo
+    return Verdict::kAccept;
+  }
+  void accept() { received_ = true; }
+  bool received() const { return received_; }
+  std::int64_t seq() const { return seq_; }
+
+ private:
+  std::int64_t seq_ = -1, utime_ = 0;
+  bool received_ = false;
+};
+
+/// No valid command for `limit` consecutive ticks → tripped (fail-safe) until the
+/// next valid command.
+class Watchdog {
+ public:
+  explicit Watchdog(int limit) : limit_(limit < 1 ? 1 : limit) {}
+  /// One tick ended; `valid_command` whether the tick's command arrived. Returns true
+  /// when this tick changed the tripped state.
+  bool tick(bool valid_command) {
+    if (valid_command) {
+      since_ = 0;
+      if (tripped_) {
+        tripped_ = false;
+        return true;
+      }
+      return false;
+    }
+    ++since_;
+    if (!tripped_ && since_ >= limit_) {
+      tripped_ = true;
+      ++trips_;
+      return true;
+    }
+    return false;
+  }
+  bool tripped() const { return tripped_; }
+  int ticks_since_command() const { return since_; }
+  std::int64_t trips() const { return trips_; }
+  int limit() const { return limit_; }
+
+ private:
+  int limit_;
+  int since_ = 0;
+  bool tripped_ = false;
+  std::int64_t trips_ = 0;
+};
+
+}  // namespace ehctl::bridge

@@ -1,0 +1,69 @@
+#include "node_main.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <numeric>
+
+#include "errors.hpp"
+
+namespace ehctl::bridge {
+
+void add_common_options(CLI::App& app, CommonNodeOptions& o) {
+  app.add_option("--scenario", o.scenario, "ehb-rect | ehb-step | ehb-pedal")
+      ->check(CLI::IsMember(sim::ehb_scenarios()));
+  app.add_option("--seed", o.seed, "seed of the sensor noise (default 1)");
+  cli::add_param_options(app, o.params);
+  app.add_option("--lcm-url", o.lcm_url,
+                 "LCM provider URL (default udpm://239.255.76.67:7667?ttl=0; memq:// in-process)");
+  app.add_flag("--rt", o.rt, "ask for SCHED_FIFO and mlockall (says when refused)");
+  app.add_option("--rt-priority", o.rt_priority, "SCHED_FIFO priority with --rt (default 80)");
+  app.add_option("--summary", o.summary, "write the node's summary JSON here")->type_name("OUT.json");
+}
+
+sim::EhbScenarioOptions scenario_options(const CommonNodeOptions& o) {
+  const auto store = cli::load_parameters(o.params, "ehb");
+  auto options = store->values().ehb.scenario_options();
+  options.scenario = o.scenario;
+  options.seed = o.seed;
+  options.scalar = sim::Scalar::kFloat;
+  return options;
+}
+
+nlohmann::json apply_rt(const CommonNodeOptions& o, const char* node) {
+  if (!o.rt) return {{"requested", false}};
+  const RtResult r = request_realtime(o.rt_priority);
+  std::fprintf(stderr, "[%s] --rt: %s\n", node, r.message.c_str());
+  return {{"requested", true}, {"sched_fifo", r.sched_fifo}, {"mlockall", r.mlockall},
+          {"message", r.message}};
+}
+
+nlohmann::json percentiles_json(std::vector<double>& s) {
+  if (s.empty()) return {{"p50", nullptr}, {"p99", nullptr}, {"p999", nullptr}, {"max", nullptr},
+                         {"mean", nullptr}, {"count", 0}};
+  const double mean = std::accumulate(s.begin(), s.end(), 0.0) / double(s.size());
+  return {{"p50", percentile(s, 50)},   {"p99", percentile(s, 99)},
+          {"p999", percentile(s, 99.9)}, {"max", percentile(s, 100)},
+          {"mean", mean},               {"count", s.size()}};
+}
+
+int run_node(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? cli::kExitOk : cli::kExitBadInput;
+  }
+  try {
+    return body();
+  } catch (const cli::InputError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return cli::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return cli::kExitRunFailure;
+  }
+}
+
+}  // namespace ehctl::bridge

@@ -1,0 +1,40 @@
+#pragma once
+/// @file
+/// What both node executables share: the parameter options of `ehctl sim`, the
+/// realtime request, the summary file, and the exit-status contract of DESIGN §8.
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "parameters.hpp"
+#include "rt_util.hpp"
+#include "sim/ehb_scenario.hpp"
+
+namespace CLI {
+class App;
+}
+
+namespace ehctl::bridge {
+
+struct CommonNodeOptions {
+  std::string scenario = "ehb-pedal";
+  std::uint64_t seed = 1;
+  cli::ParamOptions params;
+  std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";
+  bool rt = false;
+  int rt_priority = 80;
+  std::string summary;  ///< write the node's summary JSON here
+};
+
+void add_common_options(CLI::App& app, CommonNodeOptions& options);
+/// The `ehb` parameter set with --params/--set applied, scenario and seed set.
+sim::EhbScenarioOptions scenario_options(const CommonNodeOptions& options);
+/// `--rt` if asked (says on stderr what was refused), as JSON for the summary.
+nlohmann::json apply_rt(const CommonNodeOptions& options, const char* node);
+/// {"p50","p99","p999","max","mean"} of samples (reordered).
+nlohmann::json percentiles_json(std::vector<double>& samples);
+/// Parse and run `body`, mapping InputError → 2, anything else → 1.
+int run_node(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
+
+}  // namespace ehctl::bridge

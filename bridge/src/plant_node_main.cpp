@@ -1,0 +1,81 @@
+// plant_node: the EHB plant and its DAQ behind LCM (DESIGN §4). See --help.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+
+#include "commands/sim_output.hpp"
+#include "csv.hpp"
+#include "errors.hpp"
+#include "node_main.hpp"
+#include "plant_node.hpp"
+
+using namespace ehctl;
+using namespace ehctl::bridge;
+
+int main(int argc, char** argv) {
+  CLI::App app{"plant_node: EHB plant (double) + DAQ emulation, publishes EHCTL_SENSORS at 1 kHz, "
+               "applies EHCTL_COMMAND"};
+  CommonNodeOptions common;
+  PlantNodeOptions po;
+  std::string mode = "lockstep";
+  add_common_options(app, common);
+  app.add_option("--mode", mode,
+                 "lockstep: wait for tick k's command before tick k+1 (deterministic, equals "
+                 "`ehctl sim --scalar float`); realtime: absolute-deadline clock, a late "
+                 "command is a deadline miss")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  app.add_option("--duration", po.duration_s,
+                 "run length [s] (default: the scenario's; longer runs repeat it, metrics "
+                 "cover the first pass)");
+  app.add_option("--rate-hz", po.rate_hz,
+                 "wall-clock tick rate (default 1000; the model's tick stays 1 ms)")
+      ->check(CLI::Range(1.0, 20000.0));
+  app.add_option("--watchdog-ticks", po.watchdog_ticks,
+                 "ticks without a valid command before backup mode (default 5)")
+      ->check(CLI::Range(1, 100000));
+  app.add_option("--lockstep-timeout", po.lockstep_timeout_s,
+                 "lockstep: seconds to wait for a command before counting a miss (default 1)");
+  app.add_option("--wait-controller", po.wait_controller_s,
+                 "seconds to wait for a controller heartbeat before tick 0 (default 10; 0: "
+                 "start at once)");
+  app.add_flag("--progress", po.progress, "progress lines on stderr");
+
+  return run_node(app, argc, argv, [&]() -> int {
+    if (!(po.duration_s >= 0)) throw cli::InputError("--duration must be >= 0");
+    po.scenario = scenario_options(common);
+    po.mode = mode == "realtime" ? TimingMode::kRealtime : TimingMode::kLockstep;
+    install_stop_handlers();
+    Lcm lcm(common.lcm_url);
+    PlantNode node(lcm, po);
+    const nlohmann::json rt = apply_rt(common, "plant");
+    std::string error;
+    if (!node.run(error)) {
+      std::cerr << "error: " << error << '\n';
+      return cli::kExitRunFailure;
+    }
+    auto stats = node.stats();
+    const auto& r = stats.rejected;
+    nlohmann::json summary = {
+        {"ticks", stats.ticks},
+        {"deadline_misses", stats.deadline_misses},
+        {"rtt_us", percentiles_json(stats.rtt_us)},
+        {"jitter_us", percentiles_json(stats.jitter_us)},
+        {"watchdog_trips", stats.watchdog_trips},
+        {"rejected_messages", r.total()},
+        {"rejected", {{"garbage", r.garbage}, {"stale", r.stale}, {"duplicate", r.duplicate},
+                      {"out_of_order", r.out_of_order}, {"invalid", r.invalid}}},
+        {"commands_applied", stats.commands_applied},
+        {"overruns", stats.overruns},
+        {"final_mode", plant::to_string(stats.final_mode)},
+        {"interrupted", stats.interrupted},
+        {"scenario", common.scenario},
+        {"seed", common.seed},
+        {"mode", mode},
+        {"rate_hz", po.rate_hz},
+        {"rt", rt},
+        {"metrics", cli::ehb_metrics_json(stats.metrics)}};
+    if (!common.summary.empty()) cli::write_text_file(common.summary, summary.dump(2) + "\n");
+    return stats.interrupted ? cli::kExitRunFailure : cli::kExitOk;
+  });
+}

@@ -1,0 +1,202 @@
+// Both nodes over memq:// (in-process LCM, nothing on the network): decoding,
+// rejection counting, the safe command, and a lockstep run equal to `ehctl sim`.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "controller_node.hpp"
+#include "plant_node.hpp"
+#include "rt_util.hpp"
+
+namespace ehctl::bridge {
+namespace {
+
+using ehctl_lcm::lcmt_ehctl_actuator_command;
+using ehctl_lcm::lcmt_ehctl_plant_status;
+using ehctl_lcm::lcmt_ehctl_sensors;
+
+sim::EhbScenarioOptions rect() {
+  sim::EhbScenarioOptions o;
+  o.scenario = "ehb-rect";
+  o.seed = 3;
+  o.scalar = sim::Scalar::kFloat;
+  return o;
+}
+
+template <typename M>
+void publish(LcmInterface& lcm, const char* channel, const M& m) {
+  std::vector<std::uint8_t> buf;
+  publish_message(lcm, channel, m, buf);
+}
+
+void pump(LcmInterface& lcm) {
+  while (lcm.handle_until(monotonic_ns()) > 0) {
+  }
+}
+
+lcmt_ehctl_sensors sample(std::int64_t seq, double pressure = 1e6) {
+  lcmt_ehctl_sensors m{};
+  m.utime = seq * 1000;
+  m.seq = seq;
+  m.request_source = 0;
+  m.pressure_request_pa = 2e6;
+  m.master_pressure_pa = pressure;
+  m.encoder_counts = 100;
+  m.circuit_count = 2;
+  return m;
+}
+
+struct CommandSink {
+  std::vector<lcmt_ehctl_actuator_command> commands;
+  explicit CommandSink(LcmInterface& lcm) {
+    lcm.subscribe(kCommandChannel, [this](const void* d, int n) {
+      lcmt_ehctl_actuator_command c;
+      ASSERT_TRUE(decode_message(d, n, c));
+      commands.push_back(c);
+    });
+  }
+};
+
+TEST(ControllerNode, AnswersEachSampleEchoingSeqAndCountsRejects) {
+  Lcm lcm("memq://");
+  ControllerNode node(lcm, rect());
+  CommandSink sink(lcm);
+  publish(lcm, kSensorsChannel, sample(10));
+  pump(lcm);
+  ASSERT_EQ(sink.commands.size(), 1u);
+  EXPECT_EQ(sink.commands[0].seq, 10);
+  EXPECT_EQ(sink.commands[0].utime, 10000);
+  EXPECT_FALSE(sink.commands[0].fault);
+
+  publish(lcm, kSensorsChannel, sample(10));  // duplicate
+  publish(lcm, kSensorsChannel, sample(4));   // out of order
+  const char garbage[] = "not an lcm message at all";
+  lcm.publish(kSensorsChannel, garbage, sizeof garbage);
+  std::vector<std::uint8_t> buf;
+  const auto good = sample(11);
+  buf.resize(static_cast<std::size_t>(good.getEncodedSize()));
+  good.encode(buf.data(), 0, static_cast<int>(buf.size()));
+  lcm.publish(kSensorsChannel, buf.data(), static_cast<int>(buf.size()) - 3);  // truncated
+  publish(lcm, kSensorsChannel, lcmt_ehctl_plant_status{});  // foreign fingerprint
+  pump(lcm);
+  EXPECT_EQ(sink.commands.size(), 1u);
+  EXPECT_EQ(node.rejected().duplicate, 1);
+  EXPECT_EQ(node.rejected().stale, 1);
+  EXPECT_EQ(node.rejected().garbage, 3);
+
+  publish(lcm, kSensorsChannel, sample(11));
+  pump(lcm);
+  ASSERT_EQ(sink.commands.size(), 2u);
+  EXPECT_EQ(sink.commands[1].seq, 11);
+}
+
+TEST(ControllerNode, NonFiniteOrOutOfRangeSampleGivesTheSafeCommandAndAFault) {
+  Lcm lcm("memq://");
+  ControllerNode node(lcm, rect());
+  CommandSink sink(lcm);
+  const double bad[] = {std::numeric_limits<double>::quiet_NaN(),
+                        std::numeric_limits<double>::infinity(), -1e9, 1e12};
+  std::int64_t seq = 0;
+  publish(lcm, kSensorsChannel, sample(seq++));
+  for (double p : bad) {
+    publish(lcm, kSensorsChannel, sample(seq++, p));
+    publish(lcm, kSensorsChannel, sample(seq++));
+  }
+  pump(lcm);
+  ASSERT_EQ(sink.commands.size(), 9u);
+  for (std::size_t i = 0; i < sink.commands.size(); ++i) {
+    const auto& c = sink.commands[i];
+    EXPECT_TRUE(std::isfinite(c.motor_torque_nm)) << i;
+    EXPECT_TRUE(std::isfinite(c.pressure_desired_pa)) << i;
+    EXPECT_EQ(c.fault, i % 2 == 1) << i;
+    if (c.fault) {
+      EXPECT_EQ(c.motor_torque_nm, 0.0);
+    }
+  }
+  EXPECT_EQ(node.fault_count(), 4);
+}
+
+TEST(PlantNode, RejectsStaleDuplicateFutureAndGarbageCommands) {
+  Lcm lcm("memq://");
+  PlantNodeOptions po;
+  po.scenario = rect();
+  PlantNode plant(lcm, po);
+  plant.publish_sample(0);
+  lcmt_ehctl_actuator_command c{};
+  c.seq = 0;
+  c.utime = 0;
+  c.motor_torque_nm = 0.1;
+  publish(lcm, kCommandChannel, c);
+  publish(lcm, kCommandChannel, c);  // duplicate
+  auto future = c;
+  future.seq = 5;
+  publish(lcm, kCommandChannel, future);
+  auto nan = c;
+  nan.motor_torque_nm = std::numeric_limits<double>::quiet_NaN();
+  pump(lcm);
+  EXPECT_TRUE(plant.slot().received());
+  plant.finish_tick(0);
+  plant.publish_sample(1);
+  publish(lcm, kCommandChannel, c);  // now stale
+  nan.seq = 1;
+  nan.utime = 1000;
+  publish(lcm, kCommandChannel, nan);  // non-finite: invalid, not applied
+  const char junk[3] = {1, 2, 3};
+  lcm.publish(kCommandChannel, junk, 3);
+  pump(lcm);
+  EXPECT_FALSE(plant.slot().received());
+  const auto& r = plant.stats().rejected;
+  EXPECT_EQ(r.duplicate, 1);
+  EXPECT_EQ(r.out_of_order, 1);
+  EXPECT_EQ(r.stale, 1);
+  EXPECT_EQ(r.invalid, 1);
+  EXPECT_EQ(r.garbage, 1);
+}
+
+TEST(PlantNode, WatchdogFallsBackToBackupAndRecovers) {
+  Lcm lcm("memq://");
+  PlantNodeOptions po;
+  po.scenario = rect();
+  po.watchdog_ticks = 5;
+  PlantNode plant(lcm, po);
+  std::int64_t k = 0;
+  for (; k < 5; ++k) {
+    plant.publish_sample(k);
+    plant.finish_tick(k);
+    EXPECT_EQ(plant.mode(), k < 4 ? plant::EhbMode::kActive : plant::EhbMode::kBackup) << k;
+  }
+  plant.publish_sample(k);
+  lcmt_ehctl_actuator_command c{};
+  c.seq = k;
+  c.utime = k * 1000;
+  publish(lcm, kCommandChannel, c);
+  pump(lcm);
+  plant.finish_tick(k);
+  EXPECT_EQ(plant.mode(), plant::EhbMode::kActive);
+}
+
+TEST(Lockstep, BothNodesOverMemqEqualTheOfflineSimulation) {
+  Lcm lcm("memq://");
+  PlantNodeOptions po;
+  po.scenario = rect();
+  po.wait_controller_s = 0;
+  PlantNode plant(lcm, po);
+  ControllerNode controller(lcm, po.scenario);
+  std::string error;
+  ASSERT_TRUE(plant.run(error)) << error;
+  const auto offline = sim::run_ehb_scenario(po.scenario).metrics;
+  const auto& hil = plant.stats().metrics;
+  EXPECT_EQ(plant.stats().deadline_misses, 0);
+  EXPECT_EQ(hil.rmse_mpa, offline.rmse_mpa);
+  EXPECT_EQ(hil.rmse_total_mpa, offline.rmse_total_mpa);
+  EXPECT_EQ(hil.max_abs_error_mpa, offline.max_abs_error_mpa);
+  EXPECT_EQ(hil.time_to_target_s, offline.time_to_target_s);
+  EXPECT_EQ(hil.rise_time_10_90_s, offline.rise_time_10_90_s);
+  EXPECT_EQ(hil.overshoot_mpa, offline.overshoot_mpa);
+  EXPECT_EQ(hil.steady_state_error_mpa, offline.steady_state_error_mpa);
+}
+
+}  // namespace
+}  // namespace ehctl::bridge
