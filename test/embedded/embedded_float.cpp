@@ -82,3 +82,34 @@ extern "C" float ehctl_embedded_fuzzy_task(const float* force_error, const float
   for (int k = 0; k < n; ++k) sum += controller.step(state, force_error[k], friction[k], dt);
   return sum;
 }
+
+// EHB plant, sensors, PID, sliding-mode controller and the ECU chain (issue 3), for
+// float: the chain is what paper A's DSP runs each millisecond.
+#include "ehctl/control/ehb_pressure_controller.hpp"
+#include "ehctl/control/pid.hpp"
+#include "ehctl/control/sliding_mode.hpp"
+#include "ehctl/plant/ehb_plant.hpp"
+#include "ehctl/plant/ehb_sensors.hpp"
+
+template class ehctl::control::Pid<float>;
+template class ehctl::control::SlidingModePressureController<float>;
+template class ehctl::control::EhbPressureController<float>;
+template class ehctl::plant::EhbPlant<float>;
+template class ehctl::plant::EhbSensors<float>;
+
+extern "C" float ehctl_embedded_ehb_task(const float* pedal_stroke, const long long* counts,
+                                         const float* pressure, int n) {
+  using Chain = ehctl::control::EhbPressureController<float>;
+  const Chain chain(Chain::Params::from_plant(ehctl::plant::EhbParams<float>{}));
+  auto state = chain.initial_state();
+  float sum = 0.0f;
+  for (int k = 0; k < n; ++k) {
+    Chain::Input in;
+    in.source = ehctl::control::EhbRequestSource::kPedal;
+    in.pedal_stroke = pedal_stroke[k];
+    in.encoder_counts = counts[k];
+    in.master_pressure = pressure[k];
+    sum += chain.step(state, in);
+  }
+  return sum;
+}
