@@ -145,6 +145,7 @@ CentroidResult<T> exact_centroid(const ImpliedTerm<T>* shapes, std::size_t count
     if (!(x1 > x0)) continue;
     const T mid = (x0 + x1) / T(2);
     std::size_t w0 = 0, w1 = 0;
+    T l0 = T(-1), l1 = T(-1), r0 = T(-1), r1 = T(-1);  // below any value: i = 0 leads
     for (std::size_t i = 0; i < count; ++i) {
       const ImpliedTerm<T>& s = shapes[i];
       T v0, v1;
@@ -162,8 +163,18 @@ CentroidResult<T> exact_centroid(const ImpliedTerm<T>* shapes, std::size_t count
       y0[i] = v0;
       y1[i] = v1;
       // Highest at the left end, ties to the one that rises; mirror at the right end.
-      if (v0 > y0[w0] || (v0 == y0[w0] && v1 > y1[w0])) w0 = i;
-      if (v1 > y1[w1] || (v1 == y1[w1] && v0 > y0[w1])) w1 = i;
+      // The leaders' values stay in registers (reading y0[w0] back would wait on the
+      // store just made).
+      if (v0 > l0 || (v0 == l0 && v1 > l1)) {
+        w0 = i;
+        l0 = v0;
+        l1 = v1;
+      }
+      if (v1 > r1 || (v1 == r1 && v0 > r0)) {
+        w1 = i;
+        r0 = v0;
+        r1 = v1;
+      }
     }
     const T u0 = x0 - center;
     const T u1 = x1 - center;
