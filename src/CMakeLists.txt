@@ -25,6 +25,7 @@ add_library(ehctl_cli_core STATIC
   commands/fuzzy.cpp
   commands/reproduce.cpp
   commands/sim.cpp
+  commands/hil.cpp
   commands/sim_output.cpp
   ehb_params_yaml.cpp
   sim/ehb_scenario.cpp)

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   register_fuzzy_command(app);
   register_sim_command(app);
   register_reproduce_command(app);
+  register_hil_command(app);
 
   try {
     app.parse(argc, argv);

@@ -16,5 +16,6 @@ void register_identify_command(CLI::App& app);
 void register_fuzzy_command(CLI::App& app);
 void register_sim_command(CLI::App& app);
 void register_reproduce_command(CLI::App& app);
+void register_hil_command(CLI::App& app);
 
 }  // namespace ehctl::cli
