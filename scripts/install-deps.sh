@@ -30,6 +30,7 @@ python_packages=(
   "matplotlib:matplotlib"
   "pytest:pytest"
   "pyyaml:yaml"
+  "lcm:lcm"
 )
 
 # ---- 1. Debian packages ------------------------------------------------------

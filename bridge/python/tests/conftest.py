@@ -1,0 +1,94 @@
+"""Fixtures for the bridge's process tests: the built executables, and a private
+network namespace per test (created and removed here) so LCM multicast stays on its
+loopback (DESIGN §4). Needs root for `ip netns`."""
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+REPO = Path(os.environ.get("EHCTL_REPO_ROOT", Path(__file__).resolve().parents[3]))
+BUILD = Path(os.environ.get("EHCTL_BUILD_DIR", REPO / "build"))
+BRIDGE = BUILD / "bridge"
+EHCTL = Path(os.environ.get("EHCTL_BIN", BUILD / "src" / "ehctl"))
+AGENT = Path(__file__).with_name("lcm_agent.py")
+URL = "udpm://239.255.76.67:7667?ttl=0"
+
+
+def _ip(*args):
+    subprocess.run(["ip", *args], check=True, capture_output=True, text=True)
+
+
+class Namespace:
+    def __init__(self, name):
+        self.name = name
+        self.procs = []
+
+    def popen(self, *argv, **kw):
+        kw.setdefault("stdout", subprocess.PIPE)
+        kw.setdefault("stderr", subprocess.PIPE)
+        kw.setdefault("text", True)
+        p = subprocess.Popen(["ip", "netns", "exec", self.name, *map(str, argv)], **kw)
+        self.procs.append(p)
+        return p
+
+    def node(self, name, *args):
+        return self.popen(BRIDGE / name, "--lcm-url", URL, *args)
+
+    def agent(self, *args):
+        env = dict(os.environ, PYTHONPATH=str(BRIDGE / "python"))
+        return self.popen(sys.executable, AGENT, "--lcm-url", URL, *args, env=env)
+
+    def stop(self, p, sig=signal.SIGINT, timeout=5):
+        """Stop one process this test started (by PID) and return its output."""
+        if p.poll() is None:
+            p.send_signal(sig)
+        try:
+            out, err = p.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            out, err = p.communicate()
+        return out, err
+
+
+@pytest.fixture
+def netns(request):
+    name = f"ehctl-t{os.getpid()}-{abs(hash(request.node.name)) % 100000}"
+    try:
+        _ip("netns", "add", name)
+    except (subprocess.CalledProcessError, FileNotFoundError) as e:
+        pytest.fail(f"cannot create network namespace {name} (needs root): {e}")
+    try:
+        _ip("-n", name, "link", "set", "lo", "up")
+        _ip("-n", name, "link", "set", "lo", "multicast", "on")
+        _ip("-n", name, "route", "add", "224.0.0.0/4", "dev", "lo")
+        ns = Namespace(name)
+        yield ns
+    finally:
+        for p in getattr(locals().get("ns"), "procs", []):
+            if p.poll() is None:
+                p.kill()
+                p.wait()
+        subprocess.run(["ip", "netns", "del", name], capture_output=True)
+
+
+@pytest.fixture
+def ehctl():
+    def run(*args, **kw):
+        return subprocess.run([str(EHCTL), *map(str, args)], capture_output=True, text=True,
+                              timeout=kw.pop("timeout", 120), **kw)
+    return run
+
+
+def wait_ready(p, timeout=5.0):
+    """Agents print 'ready' once subscribed."""
+    line = p.stdout.readline()
+    assert line.strip() == "ready", (line, p.stderr.read() if p.poll() is not None else "")
+
+
+def read_json(path):
+    return json.loads(Path(path).read_text(encoding="utf-8"))

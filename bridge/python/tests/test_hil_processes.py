@@ -1,0 +1,135 @@
+"""The HIL bridge's real processes (issue 5 acceptance), each test inside its own
+network namespace: lockstep equals `ehctl sim`, the watchdog on kill -9 and restart,
+hostile traffic counted and survived, NaN never reaching the motor, and a third-party
+Python client (PyPI `lcm` + the generated types) driving plant_node."""
+import json
+import re
+import signal
+import subprocess
+import time
+
+import pytest
+
+from conftest import read_json, wait_ready
+
+
+def metric_lines(text):
+    keep = ("scenario", "controller", "friction_comp", "scalar", "seed", "rmse", "max_abs",
+            "time_to", "rise_time", "overshoot", "steady_state")
+    return [l for l in text.splitlines() if l.startswith(keep)]
+
+
+@pytest.mark.parametrize("scenario", ["ehb-rect", "ehb-step", "ehb-pedal"])
+def test_lockstep_hil_equals_sim_to_every_printed_digit(ehctl, tmp_path, scenario):
+    hil = ehctl("hil", "--scenario", scenario, "--mode", "lockstep", "--seed", "3",
+                "--summary", tmp_path / "hil.json")
+    assert hil.returncode == 0, hil.stderr
+    sim = ehctl("sim", scenario, "--scalar", "float", "--seed", "3", "--json", tmp_path / "sim.json")
+    assert sim.returncode == 0, sim.stderr
+    assert metric_lines(hil.stdout) == metric_lines(sim.stdout)
+    h, s = read_json(tmp_path / "hil.json"), read_json(tmp_path / "sim.json")
+    assert h["metrics"] == s["metrics"]  # the JSON numbers too, all 17 digits
+    assert h["deadline_misses"] == 0 and h["watchdog_trips"] == 0 and h["rejected_messages"] == 0
+    assert h["ticks"] == {"ehb-rect": 1500, "ehb-step": 5000, "ehb-pedal": 4500}[scenario]
+    assert set(h["rtt_us"]) == {"p50", "p99", "p999", "max"}
+    # ehctl hil removed its namespace
+    ns = subprocess.run(["ip", "netns", "list"], capture_output=True, text=True).stdout
+    assert not re.search(r"\behctl-\d+\b", ns), ns
+
+
+def test_hil_bad_input_exits_2(ehctl):
+    r = ehctl("hil", "--set", "plant.nope=1")
+    assert r.returncode == 2 and "plant.nope" in r.stderr
+    r = ehctl("hil", "--scenario", "ehb-nope")
+    assert r.returncode == 2
+
+
+def test_kill_9_controller_gives_backup_within_watchdog_and_restart_gives_active(netns, tmp_path):
+    watcher = netns.agent("watch", 3.5)
+    wait_ready(watcher)
+    controller = netns.node("controller_node", "--scenario", "ehb-pedal")
+    plant = netns.node("plant_node", "--scenario", "ehb-pedal", "--mode", "realtime", "--rt",
+                       "--duration", "3", "--watchdog-ticks", "5",
+                       "--summary", tmp_path / "plant.json")
+    time.sleep(1.2)  # braking: the pedal is pressed from 0.2 s on
+    controller.send_signal(signal.SIGKILL)
+    t_kill = time.monotonic()
+    controller.wait()
+    time.sleep(0.6)
+    t_restart = time.monotonic()
+    again = netns.node("controller_node", "--scenario", "ehb-pedal")
+    out, err = plant.communicate(timeout=10)
+    assert plant.returncode == 0, err
+    netns.stop(again)
+    seen = json.loads(watcher.communicate(timeout=10)[0].splitlines()[-1])
+    status, sensors = seen["status"], seen["sensor_times"]
+    before = [s for s in status if s["t"] < t_kill]
+    assert before and before[-1]["mode"] == 0  # active while the controller ran
+    backup = [s for s in status if s["t"] >= t_kill and s["mode"] == 3]
+    assert backup, "no backup status after kill -9"
+    first = backup[0]
+    assert first["tripped"] and first["since"] == 5
+    assert first["t"] - t_kill < 0.05, "backup later than the watchdog time (5 ms) + slack"
+    # the plant kept publishing sensors while the controller was dead
+    dead = [t for t in sensors if t_kill + 0.05 < t < t_restart]
+    assert len(dead) > 400
+    resumed = [s for s in status if s["t"] > t_restart and s["mode"] == 0]
+    assert resumed, "not active again after the restart"
+    summary = read_json(tmp_path / "plant.json")
+    assert summary["watchdog_trips"] >= 1 and summary["final_mode"] == "active"
+
+
+def test_hostile_traffic_is_counted_and_ignored(netns, tmp_path):
+    controller = netns.node("controller_node", "--scenario", "ehb-rect",
+                            "--summary", tmp_path / "controller.json")
+    injector = netns.agent("inject", 1.0)
+    wait_ready(injector)
+    plant = netns.node("plant_node", "--scenario", "ehb-rect", "--mode", "realtime", "--rt",
+                       "--summary", tmp_path / "plant.json")
+    out, err = plant.communicate(timeout=20)
+    assert plant.returncode == 0, err
+    sent = json.loads(injector.communicate(timeout=10)[0].splitlines()[-1])
+    netns.stop(controller)
+    assert controller.returncode == 0
+    p, c = read_json(tmp_path / "plant.json"), read_json(tmp_path / "controller.json")
+    assert sent["command"]["garbage"] > 50
+    assert p["rejected"]["garbage"] == sent["command"]["garbage"]
+    assert p["rejected"]["stale"] >= sent["command"]["stale"]
+    assert p["rejected"]["out_of_order"] >= sent["command"]["out_of_order"]
+    assert c["rejected"]["garbage"] == sent["sensors"]["garbage"]
+    assert c["rejected"]["out_of_order"] >= sent["sensors"]["stale"]
+    assert c["faults"] == 0  # the NaN in the stale samples never reached the chain
+    assert p["ticks"] == 1500 and p["commands_applied"] > 1200  # timing is not the point here
+
+
+def test_nan_sensor_values_never_reach_the_motor_command(netns):
+    controller = netns.node("controller_node", "--scenario", "ehb-rect")
+    agent = netns.agent("nan", 200)
+    wait_ready(agent)
+    result = json.loads(agent.communicate(timeout=30)[0].splitlines()[-1])
+    netns.stop(controller)
+    commands = {int(k): v for k, v in result["commands"].items()}
+    bad = {int(k) for k in result["bad"]}
+    assert len(commands) == 200 and len(bad) == 50
+    for seq, c in commands.items():
+        assert c["torque"] == c["torque"] and abs(c["torque"]) < 1e3, (seq, c)
+        assert c["p_des"] == c["p_des"], (seq, c)
+        assert c["fault"] == (seq in bad), (seq, c)
+        if seq in bad:
+            assert c["torque"] == 0.0
+
+
+def test_third_party_python_client_drives_plant_node(netns, tmp_path):
+    client = netns.agent("client", 2.5)
+    wait_ready(client)
+    plant = netns.node("plant_node", "--scenario", "ehb-rect", "--mode", "realtime", "--rt",
+                       "--wait-controller", "0", "--summary", tmp_path / "plant.json")
+    out, err = plant.communicate(timeout=20)
+    assert plant.returncode == 0, err
+    got = json.loads(client.communicate(timeout=10)[0].splitlines()[-1])
+    p = read_json(tmp_path / "plant.json")
+    assert got["sensors"] == 1500
+    assert p["commands_applied"] > 1200
+    # a late answer is stale (counted); nothing it sent was malformed
+    assert p["rejected"]["garbage"] == p["rejected"]["invalid"] == p["rejected"]["duplicate"] == 0
+    assert got["max_pressure"] > 3e6  # its commands moved the piston
