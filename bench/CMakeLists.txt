@@ -14,3 +14,12 @@ target_compile_options(fuzzy_bench PRIVATE ${EHCTL_WARNINGS})
 add_executable(ehb_bench ehb_bench.cpp)
 target_link_libraries(ehb_bench PRIVATE ehctl::ehctl benchmark::benchmark)
 target_compile_options(ehb_bench PRIVATE ${EHCTL_WARNINGS})
+
+# Raw-LCM ping-pong with the bridge's message sizes: the floor under `ehctl hil
+# --mode realtime`'s round trip (run inside a network namespace: bench/hil_vs_floor.sh).
+find_library(EHCTL_LCM_LIBRARY lcm)
+if(EHCTL_LCM_LIBRARY)
+  add_executable(lcm_pingpong lcm_pingpong.cpp)
+  target_link_libraries(lcm_pingpong PRIVATE ${EHCTL_LCM_LIBRARY})
+  target_compile_options(lcm_pingpong PRIVATE ${EHCTL_WARNINGS})
+endif()
