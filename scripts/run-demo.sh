@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# The main job. Until the HIL exists this is the friction demo: install what is
-# missing, build the ehctl tool (Release, Ninja, into build/), then run
-# scripts/friction_demo.py, which feeds one velocity trajectory with reversals and
-# stick phases through `ehctl friction` for lugre, lugre-steady, tustin and
-# four-line, prints a table and writes CSVs and a PNG to out/demo/.
+# The main job: the HIL demo. Install what is missing, build the ehctl tool and the
+# LCM bridge (Release, Ninja, into build/), then run `ehctl hil --scenario ehb-pedal`
+# (plant_node and controller_node in a private network namespace, realtime, 4.5 s)
+# and print its summary (out/demo/hil_summary.json); then the friction demo
+# (scripts/friction_demo.py: CSVs and a PNG to out/demo/).
 #
 # Environment: EHCTL_BUILD_DIR (default <repo>/build), EHCTL_JOBS (default 2),
 # EHCTL_SKIP_DEPS=1, EHCTL_DEMO_OUT (default <repo>/out/demo).
@@ -30,8 +30,13 @@ if [ -f "$build_dir/CMakeCache.txt" ] &&
 fi
 
 log "build the ehctl tool in $build_dir"
-cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DEHCTL_BUILD_TOOLS=ON >/dev/null
-cmake --build "$build_dir" -j "$jobs" --target ehctl
+cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DEHCTL_BUILD_TOOLS=ON -DEHCTL_BUILD_BRIDGE=ON >/dev/null
+cmake --build "$build_dir" -j "$jobs" --target ehctl plant_node controller_node
+
+log "HIL demo: ehctl hil --scenario ehb-pedal --mode realtime -> $out_dir/hil_summary.json"
+mkdir -p "$out_dir"
+"$build_dir/src/ehctl" hil --scenario ehb-pedal --mode realtime --rt \
+  --summary "$out_dir/hil_summary.json"
 
 log "friction demo -> $out_dir"
 MPLBACKEND=Agg "$venv/bin/python" scripts/friction_demo.py --ehctl "$build_dir/src/ehctl" --out "$out_dir"
