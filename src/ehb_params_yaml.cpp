@@ -143,7 +143,8 @@ void register_ehb_parameters(ParamSchema& schema, EhbParameters& params) {
 
   auto& k = o.controller;
   schema.add_section_comment("controller", "ECU chain, paper A Fig. 6 (tuned, see README)");
-  schema.add_number("controller.lambda", k.lambda, "sliding surface slope lambda [1/s]");
+  schema.add_number("controller.lambda", k.lambda,
+                    "sliding surface slope lambda [1/s], active braking requests");
   schema.add_number("controller.reaching_rate", k.reaching_rate,
                     "proportional reaching rate eta [1/s]");
   schema.add_number("controller.switching_gain", k.switching_gain,
@@ -155,6 +156,15 @@ void register_ehb_parameters(ParamSchema& schema, EhbParameters& params) {
                     "at-rest compensation fade-in [m/s]");
   schema.add_number("controller.prefill", params.prefill,
                     "virtual pressure in the idle stroke, 1 on / 0 off [-]");
+  schema.add_section_comment("controller.pedal",
+                             "SMC gains under the driver's pedal (brake-by-wire): soft");
+  schema.add_number("controller.pedal.lambda", k.pedal_lambda, "sliding surface slope [1/s]");
+  schema.add_number("controller.pedal.reaching_rate", k.pedal_reaching_rate,
+                    "proportional reaching rate [1/s]");
+  schema.add_number("controller.pedal.switching_gain", k.pedal_switching_gain,
+                    "switching gain [N*m], above breakaway minus compensation");
+  schema.add_number("controller.pedal.boundary_layer", k.pedal_boundary_layer,
+                    "boundary layer [Pa/s]");
   schema.add_section_comment("controller.pid", "PID baseline, pressure error -> torque");
   schema.add_number("controller.pid.kp", k.pid_kp, "proportional gain [N*m/Pa]");
   schema.add_number("controller.pid.ki", k.pid_ki, "integral gain [N*m/(Pa*s)]");
@@ -174,6 +184,10 @@ void register_ehb_parameters(ParamSchema& schema, EhbParameters& params) {
     EHCTL_RETURN_IF_ERROR(check::non_negative(ctl.reaching_rate, "reaching_rate"));
     EHCTL_RETURN_IF_ERROR(check::non_negative(ctl.switching_gain, "switching_gain"));
     EHCTL_RETURN_IF_ERROR(check::positive(ctl.boundary_layer, "boundary_layer"));
+    EHCTL_RETURN_IF_ERROR(check::positive(ctl.pedal_lambda, "pedal.lambda"));
+    EHCTL_RETURN_IF_ERROR(check::non_negative(ctl.pedal_reaching_rate, "pedal.reaching_rate"));
+    EHCTL_RETURN_IF_ERROR(check::non_negative(ctl.pedal_switching_gain, "pedal.switching_gain"));
+    EHCTL_RETURN_IF_ERROR(check::positive(ctl.pedal_boundary_layer, "pedal.boundary_layer"));
     EHCTL_RETURN_IF_ERROR(check::non_negative(ctl.speed_filter_time_constant, "speed_filter_time_constant"));
     EHCTL_RETURN_IF_ERROR(check::non_negative(ctl.rest_speed_band, "rest_speed_band"));
     EHCTL_RETURN_IF_ERROR(check::finite(ctl.pid_kp, "pid.kp"));

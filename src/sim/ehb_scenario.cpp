@@ -222,6 +222,10 @@ control::EhbPressureController<T> make_ehb_controller(const EhbScenarioOptions& 
   p.smc.reaching_rate = T(c.reaching_rate);
   p.smc.switching_gain = T(c.switching_gain);
   p.smc.boundary_layer = T(c.boundary_layer);
+  p.pedal_smc.lambda = T(c.pedal_lambda);
+  p.pedal_smc.reaching_rate = T(c.pedal_reaching_rate);
+  p.pedal_smc.switching_gain = T(c.pedal_switching_gain);
+  p.pedal_smc.boundary_layer = T(c.pedal_boundary_layer);
   p.pid.kp = T(c.pid_kp);
   p.pid.ki = T(c.pid_ki);
   p.pid.kd = T(c.pid_kd);

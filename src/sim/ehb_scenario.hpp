@@ -25,6 +25,9 @@ struct EhbControllerConfig {
   double reaching_rate = 100;    // η [1/s]
   double switching_gain = 0.2;   // K [N·m]
   double boundary_layer = 2e7;   // Φ [Pa/s]
+  // Brake-by-wire pedal gain set (see ehb_pressure_controller.hpp).
+  double pedal_lambda = 15, pedal_reaching_rate = 1, pedal_switching_gain = 0.5,
+         pedal_boundary_layer = 8e6;
   double pid_kp = 4e-6, pid_ki = 5e-5, pid_kd = 1e-7, pid_derivative_filter = 2e-3;  // [N·m/Pa...]
   bool prefill = true;
   double speed_filter_time_constant = 2e-3;  // [s]

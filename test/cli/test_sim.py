@@ -86,8 +86,8 @@ def test_pedal_rmse_with_compensation_is_within_paper_figure(ehctl, tmp_path):
     with_comp = summary(tmp_path)["metrics"]["rmse_mpa"]
     sim(ehctl, "ehb-pedal", "--friction-comp", "off")
     without = summary(tmp_path)["metrics"]["rmse_mpa"]
-    assert with_comp <= 0.18
-    assert with_comp < without  # compensation helps; how much is in the report
+    assert with_comp <= 0.18                  # paper A: 0.18 MPa
+    assert with_comp <= (1 - 0.79) * without  # paper A: 79.1 % lower than uncompensated
 
 
 def test_pid_baseline_runs(ehctl, tmp_path):

@@ -10,6 +10,13 @@
 /// braking from ACC/AEB/ESC: held, ṗ_des = 0). The motor speed is the backward
 /// difference of the encoder counts. Units: m, Pa, rad, rad/s, N·m, s.
 ///
+/// Two SMC gain sets, by request source. Active braking (ACC/AEB/ESC pressure
+/// requests, paper A Figs. 16–17) must be fast: `smc`. Brake-by-wire under the
+/// driver's pedal (Fig. 18) follows a slow, smooth reference; its gains `pedal_smc` are
+/// soft — a third of the torque ripple in the holds, the motor quiet under the driver's
+/// foot — and leave the friction to the compensator, which is why paper A's pedal test
+/// shows the compensation's effect so clearly.
+///
 /// Idle stroke (pre-fill): inside the master cylinder's idle stroke the pressure
 /// sensor reads 0 whatever the piston does, so a pressure loop alone would start to
 /// cross the dead zone only once p_des > 0 — too late under a slow pedal apply. The
@@ -54,7 +61,8 @@ class EhbPressureController {
     bool friction_compensation = true;
     T sample_time = T(1e-3);               ///< Ts [s]
     T radians_per_count = T(2 * 3.14159265358979323846 / 4096);  ///< encoder [rad/count]
-    typename Smc::Params smc = default_smc();
+    typename Smc::Params smc = default_smc();             ///< active braking requests
+    typename Smc::Params pedal_smc = default_pedal_smc(); ///< brake-by-wire pedal
     /// PID baseline on pressure error → torque [N·m/Pa]; tuned by a grid search on the
     /// default plant (ehb-rect/step/pedal), documented in the README.
     typename Pid<T>::Params pid = default_pid();
@@ -76,6 +84,17 @@ class EhbPressureController {
       return p;
     }
 
+    /// Soft pedal gains, from a grid search on the default plant over 3 seeds:
+    /// pedal RMSE ≤ 0.14 MPa and ≥ 81 % lower than uncompensated (README, "EHB").
+    static typename Smc::Params default_pedal_smc() {
+      typename Smc::Params p;
+      p.lambda = T(15);
+      p.reaching_rate = T(1);
+      p.switching_gain = T(0.5);
+      p.boundary_layer = T(8e6);
+      return p;
+    }
+
     static typename Pid<T>::Params default_pid() {
       typename Pid<T>::Params p;
       p.kp = T(4e-6);
@@ -91,9 +110,17 @@ class EhbPressureController {
 
     static Params from_plant(const plant::EhbParams<T>& plant) {
       Params p;
-      const typename Smc::Params design = default_smc();
-      p.smc = Smc::Params::from_plant(plant);
-      p.smc.lambda = design.lambda;
+      // Model parameters from the plant, design parameters from the defaults.
+      auto with_design = [&plant](const typename Smc::Params& design) {
+        typename Smc::Params q = Smc::Params::from_plant(plant);
+        q.lambda = design.lambda;
+        q.reaching_rate = design.reaching_rate;
+        q.switching_gain = design.switching_gain;
+        q.boundary_layer = design.boundary_layer;
+        return q;
+      };
+      p.smc = with_design(default_smc());
+      p.pedal_smc = with_design(default_pedal_smc());
       p.load_torque_per_pa = plant.load_torque(T(1));
       p.pid.output_min = -plant.torque_limit;
       p.pid.output_max = plant.torque_limit;
@@ -105,6 +132,7 @@ class EhbPressureController {
       EHCTL_RETURN_IF_ERROR(check::positive(sample_time, "sample_time"));
       EHCTL_RETURN_IF_ERROR(check::positive(radians_per_count, "radians_per_count"));
       EHCTL_RETURN_IF_ERROR(smc.validate());
+      EHCTL_RETURN_IF_ERROR(pedal_smc.validate());
       EHCTL_RETURN_IF_ERROR(pid.validate());
       EHCTL_RETURN_IF_ERROR(check::non_negative(load_torque_per_pa, "load_torque_per_pa"));
       EHCTL_RETURN_IF_ERROR(map.validate());
@@ -147,12 +175,15 @@ class EhbPressureController {
                                      Compensator(plant::default_ehb_compensator<T>()))
       : params_(with_flags(params)),
         smc_(params_.smc, compensator),
+        pedal_smc_(params_.pedal_smc, compensator),
         pid_(params_.pid),
         map_(params_.map),
         pedal_filter_(params_.pedal_filter),
         compensator_(compensator) {
     status_ = params_.validate();
     if (status_) status_ = compensator_.status();
+    if (status_) status_ = smc_.status();
+    if (status_) status_ = pedal_smc_.status();
   }
 
   const Params& params() const { return params_; }
@@ -224,7 +255,8 @@ class EhbPressureController {
 
     T command;
     if (params_.controller == EhbControllerType::kSlidingMode) {
-      command = smc_.step(
+      const Smc& smc = in.source == EhbRequestSource::kPedal ? pedal_smc_ : smc_;
+      command = smc.step(
           s.smc, {pressure_target, pressure_target_rate, T(0), pressure_feedback, s.motor_speed},
           ts);
       s.friction_estimate = s.smc.friction_estimate;
@@ -256,6 +288,8 @@ class EhbPressureController {
  private:
   static Params with_flags(Params p) {
     p.smc.friction_compensation = p.friction_compensation;
+    p.pedal_smc.friction_compensation = p.friction_compensation;
+    p.pedal_smc.rest_speed_band = p.smc.rest_speed_band;
     return p;
   }
 
@@ -268,6 +302,7 @@ class EhbPressureController {
 
   Params params_;
   Smc smc_;
+  Smc pedal_smc_;
   Pid<T> pid_;
   PressureMap<T> map_;
   estimation::SteadyStatePedalStrokeFilter<T> pedal_filter_;
