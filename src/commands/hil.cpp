@@ -240,8 +240,33 @@ void run_hil(const HilOptions& o) {
   {
     Children children;
     pid_t logger = -1;
-    if (!o.log.empty())
-      logger = children.start(net.exec({"lcm-logger", "-f", "-q", std::string("--lcm-url=") + kHilLcmUrl, o.log}));
+    if (!o.log.empty()) {
+      // A 4 MiB receive buffer (capped by net.core.rmem_max): lockstep runs publish as
+      // fast as the loop closes, and a descheduled logger must not drop samples.
+      // lcm-logger keeps LCM's default subscription queue (30 messages): starved for a
+      // few ms on a loaded machine it drops samples. So it runs SCHED_FIFO 50 (below
+      // the nodes' --rt 80) where permitted.
+      std::error_code ec;
+      fs::remove(o.log, ec);
+      std::vector<std::string> log_cmd{"lcm-logger", "-f", "-q", "--flush-interval=50",
+                                       std::string("--lcm-url=") + kHilLcmUrl +
+                                           "&recv_buf_size=4194304",
+                                       o.log};
+      std::string chrt_err;
+      if (run_quiet({"chrt", "-f", "50", "true"}, chrt_err) == 0)
+        log_cmd.insert(log_cmd.begin(), {"chrt", "-f", "50"});
+      else
+        std::cerr << "[hil] lcm-logger runs SCHED_OTHER (chrt -f refused: " << chrt_err
+                  << "); on a loaded machine it may drop messages\n";
+      logger = children.start(net.exec(log_cmd));
+      // Subscribed once it has created its file; the plant starts after the controller's
+      // first heartbeat, so tick 0 is in the log.
+      const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+      while (!fs::exists(o.log) && std::chrono::steady_clock::now() < give_up && !g_interrupted)
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      if (!fs::exists(o.log)) throw RunError("lcm-logger did not create " + o.log);
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
     std::vector<std::string> c{controller_bin.string()};
     c.insert(c.end(), common.begin(), common.end());
     c.insert(c.end(), {"--summary", (work / "controller.json").string()});
