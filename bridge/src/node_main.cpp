@@ -19,6 +19,11 @@ void add_common_options(CLI::App& app, CommonNodeOptions& o) {
                  "LCM provider URL (default udpm://239.255.76.67:7667?ttl=0; memq:// in-process)");
   app.add_flag("--rt", o.rt, "ask for SCHED_FIFO and mlockall (says when refused)");
   app.add_option("--rt-priority", o.rt_priority, "SCHED_FIFO priority with --rt (default 80)");
+  app.add_option("--controller", o.controller, "smc (paper A, default) | pid (baseline), as `ehctl sim`")
+      ->check(CLI::IsMember({"smc", "pid"}));
+  app.add_option("--friction-comp", o.friction_comp,
+                 "on (default) | off: the controller's friction compensation, as `ehctl sim`")
+      ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--summary", o.summary, "write the node's summary JSON here")->type_name("OUT.json");
 }
 
@@ -28,6 +33,9 @@ sim::EhbScenarioOptions scenario_options(const CommonNodeOptions& o) {
   options.scenario = o.scenario;
   options.seed = o.seed;
   options.scalar = sim::Scalar::kFloat;
+  options.controller.friction_compensation = o.friction_comp == "on";
+  options.controller.type = o.controller == "pid" ? control::EhbControllerType::kPid
+                                                  : control::EhbControllerType::kSlidingMode;
   return options;
 }
 

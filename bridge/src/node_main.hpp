@@ -25,6 +25,8 @@ struct CommonNodeOptions {
   bool rt = false;
   int rt_priority = 80;
   std::string summary;  ///< write the node's summary JSON here
+  std::string controller = "smc";     ///< smc (paper A) | pid (baseline), as `ehctl sim`
+  std::string friction_comp = "on";   ///< on | off, as `ehctl sim`
 };
 
 void add_common_options(CLI::App& app, CommonNodeOptions& options);

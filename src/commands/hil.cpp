@@ -1,4 +1,5 @@
 // ehctl hil [--scenario S] [--duration SEC] [--mode lockstep|realtime] [--rt] [--seed N]
+//   [--controller smc|pid] [--friction-comp on|off]
 //   [--summary OUT.json] [--log OUT.lcmlog] [--params F] [--set k=v]...
 //
 // Launcher of the HIL bridge (DESIGN §4, §8): a private network namespace so LCM's
@@ -49,6 +50,8 @@ struct HilOptions {
   std::string summary;
   std::string log;
   int watchdog_ticks = 5;
+  std::string controller = "smc";
+  std::string friction_comp = "on";
   ParamOptions params;
 };
 
@@ -228,7 +231,8 @@ void run_hil(const HilOptions& o) {
   } remove_work{work};
 
   std::vector<std::string> common{"--scenario", o.scenario, "--seed", std::to_string(o.seed),
-                                  "--lcm-url", kHilLcmUrl};
+                                  "--lcm-url", kHilLcmUrl, "--controller", o.controller,
+                                  "--friction-comp", o.friction_comp};
   if (!o.params.file.empty()) common.insert(common.end(), {"--params", o.params.file});
   for (const auto& s : o.params.sets) common.insert(common.end(), {"--set", s});
   if (o.rt) common.push_back("--rt");
@@ -295,8 +299,8 @@ void run_hil(const HilOptions& o) {
   auto rtt = plant["rtt_us"];
   nlohmann::json summary = {
       {"scenario", o.scenario},
-      {"controller", "smc"},
-      {"friction_comp", "on"},
+      {"controller", o.controller},
+      {"friction_comp", o.friction_comp},
       {"scalar", "float"},
       {"seed", o.seed},
       {"mode", o.mode},
@@ -355,6 +359,12 @@ void register_hil_command(CLI::App& app) {
   command->add_option("--watchdog-ticks", o->watchdog_ticks,
                       "ticks without a valid command before backup mode (default 5)")
       ->check(CLI::Range(1, 100000));
+  command->add_option("--controller", o->controller,
+                      "smc (paper A, default) | pid (baseline), as `ehctl sim`")
+      ->check(CLI::IsMember({"smc", "pid"}));
+  command->add_option("--friction-comp", o->friction_comp,
+                      "on (default) | off: the controller's friction compensation, as `ehctl sim`")
+      ->check(CLI::IsMember({"on", "off"}));
   add_param_options(*command, o->params);
   command->footer(
       "Needs root (or CAP_SYS_ADMIN) for the private network namespace ehctl-<pid>; LCM\n"

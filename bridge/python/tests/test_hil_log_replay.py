@@ -54,7 +54,7 @@ def recorded(tmp_path_factory):
     return get
 
 
-@pytest.mark.parametrize("controller", ["smc"])
+@pytest.mark.parametrize("controller", ["smc", "pid"])
 def test_replayed_sensors_give_the_recorded_commands(netns, tmp_path, recorded, controller):
     rec_path, rec = recorded(controller)
     # the recording is complete: every sample of ehb-rect and its command

@@ -37,11 +37,33 @@ def test_lockstep_hil_equals_sim_to_every_printed_digit(ehctl, tmp_path, scenari
     assert not re.search(r"\behctl-\d+\b", ns), ns
 
 
+@pytest.mark.parametrize("flags", [("--controller", "pid"), ("--friction-comp", "off"),
+                                   ("--controller", "pid", "--friction-comp", "off")])
+def test_lockstep_hil_equals_sim_with_controller_and_friction_comp(ehctl, tmp_path, flags):
+    hil = ehctl("hil", "--scenario", "ehb-rect", "--mode", "lockstep", "--seed", "2", *flags,
+                "--summary", tmp_path / "hil.json")
+    assert hil.returncode == 0, hil.stderr
+    sim = ehctl("sim", "ehb-rect", "--scalar", "float", "--seed", "2", *flags,
+                "--json", tmp_path / "sim.json")
+    assert sim.returncode == 0, sim.stderr
+    assert metric_lines(hil.stdout) == metric_lines(sim.stdout)
+    h, s = read_json(tmp_path / "hil.json"), read_json(tmp_path / "sim.json")
+    assert h["metrics"] == s["metrics"]
+    assert (h["controller"], h["friction_comp"]) == (s["controller"], s["friction_comp"])
+    # and it is not the default chain's result
+    default = ehctl("sim", "ehb-rect", "--scalar", "float", "--seed", "2", "--json",
+                    tmp_path / "default.json")
+    assert default.returncode == 0 and read_json(tmp_path / "default.json")["metrics"] != h["metrics"]
+
+
 def test_hil_bad_input_exits_2(ehctl):
     r = ehctl("hil", "--set", "plant.nope=1")
     assert r.returncode == 2 and "plant.nope" in r.stderr
     r = ehctl("hil", "--scenario", "ehb-nope")
     assert r.returncode == 2
+    for bad in (("--controller", "fuzzy"), ("--friction-comp", "steady")):
+        r = ehctl("hil", *bad)
+        assert r.returncode == 2, (bad, r.stderr)
 
 
 def test_kill_9_controller_gives_backup_within_watchdog_and_restart_gives_active(netns, tmp_path):
