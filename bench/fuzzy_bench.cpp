@@ -1,6 +1,7 @@
 // ns per evaluation of the 7×7, 49-rule PD table (the two-module controller's module
 // 2: seven triangles per variable, min–max inference, exact centroid), double and
-// float, and ns per step of the whole two-module controller (two such evaluations).
+// float, on the engine's fast path and (…General) on its general path, and ns per step
+// of the whole two-module controller (two such evaluations).
 //
 // The inputs are a precomputed pseudo-random sequence over the universes (4096
 // points, 10 % beyond the edges to exercise the clamp), so the benchmark measures the
@@ -27,10 +28,14 @@ std::vector<T> input_sequence(unsigned seed, double span) {
 }
 
 template <typename T>
-void BM_PdTableEvaluation(benchmark::State& bench, ehctl::control::fuzzy::TNorm conjunction) {
+void BM_PdTableEvaluation(benchmark::State& bench, ehctl::control::fuzzy::TNorm conjunction,
+                          bool fast_path = true) {
   using Controller = ehctl::control::FuzzyFrictionController<T>;
-  const typename Controller::Engine engine(
-      Controller::module_params(ehctl::control::kFuzzyPdRules, conjunction));
+  auto params = Controller::module_params(ehctl::control::kFuzzyPdRules, conjunction);
+  params.fast_path = fast_path;
+  const typename Controller::Engine engine(params);
+  if (engine.fast_rules() != fast_path || engine.fast_centroid(0) != fast_path)
+    bench.SkipWithError("the engine did not take the expected path");
   const std::vector<T> e = input_sequence<T>(1, 1.1);
   const std::vector<T> de = input_sequence<T>(2, 1.1);
   std::size_t k = 0;
@@ -59,10 +64,19 @@ void BM_PdTableMinDouble(benchmark::State& b) { BM_PdTableEvaluation<double>(b, 
 void BM_PdTableMinFloat(benchmark::State& b) { BM_PdTableEvaluation<float>(b, TNorm::kMinimum); }
 void BM_PdTableProdDouble(benchmark::State& b) { BM_PdTableEvaluation<double>(b, TNorm::kProduct); }
 void BM_PdTableProdFloat(benchmark::State& b) { BM_PdTableEvaluation<float>(b, TNorm::kProduct); }
+// The general path (fast_path off): sorted breakpoints and envelope search.
+void BM_PdTableMinDoubleGeneral(benchmark::State& b) {
+  BM_PdTableEvaluation<double>(b, TNorm::kMinimum, false);
+}
+void BM_PdTableMinFloatGeneral(benchmark::State& b) {
+  BM_PdTableEvaluation<float>(b, TNorm::kMinimum, false);
+}
 BENCHMARK(BM_PdTableMinDouble);
 BENCHMARK(BM_PdTableMinFloat);
 BENCHMARK(BM_PdTableProdDouble);
 BENCHMARK(BM_PdTableProdFloat);
+BENCHMARK(BM_PdTableMinDoubleGeneral);
+BENCHMARK(BM_PdTableMinFloatGeneral);
 BENCHMARK_TEMPLATE(BM_TwoModuleControllerStep, double);
 BENCHMARK_TEMPLATE(BM_TwoModuleControllerStep, float);
 

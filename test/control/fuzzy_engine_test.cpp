@@ -176,6 +176,33 @@ TEST_P(FuzzyPdTableExactness, MatchesAnExactCentroidTo1e9On49RulePdTable) {
   EXPECT_LT(worst, 1e-12);  // in fact both are exact up to rounding
 }
 
+// The same against the general path (fast_path off: sorted breakpoints, envelope
+// search), which non-partition term sets take.
+TEST_P(FuzzyPdTableExactness, GeneralPathMatchesAnExactCentroidTo1e9On49RulePdTable) {
+  const Case c = GetParam();
+  auto p = FuzzyFrictionController<double>::module_params(kFuzzyPdRules, c.conjunction);
+  p.implication = c.implication;
+  p.fast_path = false;
+  const PdEngine<double> engine(p);
+  ASSERT_TRUE(engine.status());
+  ASSERT_FALSE(engine.fast_rules());
+  ASSERT_FALSE(engine.fast_centroid(0));
+  Reference ref;
+  ref.product_and = c.conjunction == TNorm::kProduct;
+  ref.product_implication = c.implication == Implication::kProduct;
+  double worst = 0;
+  for (const auto& x : test_inputs(5000)) {
+    ref.fire(x[0], x[1]);
+    const auto r = engine.evaluate({x[0], x[1]});
+    ASSERT_TRUE(r.ok());
+    const double expected = ref.symbolic_centroid();
+    worst = std::max(worst, std::abs(r.outputs[0] - expected));
+    ASSERT_NEAR(r.outputs[0], expected, 1e-9) << x[0] << ", " << x[1];
+  }
+  RecordProperty("worst_abs_error_vs_symbolic", scientific(worst));
+  EXPECT_LT(worst, 1e-12);
+}
+
 INSTANTIATE_TEST_SUITE_P(AllMethods, FuzzyPdTableExactness,
                          ::testing::Values(Case{TNorm::kMinimum, Implication::kMinimum},
                                            Case{TNorm::kProduct, Implication::kMinimum},

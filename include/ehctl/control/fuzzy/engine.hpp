@@ -20,6 +20,20 @@
 /// Rules are compiled at construction into slots of a membership table and grouped
 /// by the terms of inputs 0 and 1, so that an AND rule whose key antecedents do not
 /// fire is never visited (with a t-norm, μ = 0 makes h = 0, which changes no max).
+///
+/// Fast path (checked at construction, `Params::fast_path` to turn it off; the general
+/// path stays for every other system and gives the same results to rounding):
+///  - rules: with two inputs whose terms, sorted by position, let at most W = 2 (or 3)
+///    neighbours be non-zero at any x, and only plain AND rules at most one per grid
+///    cell, an input's interval is located once (a count of term feet <= x) and only
+///    the W×W cells around it fire — 4 memberships and 4 rules for a partition of
+///    unity, bit for bit the general path's activations;
+///  - centroid: for an output whose terms are an ordered partition inside the universe
+///    (PartitionCentroid in centroid.hpp lists the conditions), ∫μ and ∫x·μ are summed
+///    as per-term and per-overlap polynomials in the clip levels, precomputed, with no
+///    breakpoints, sort or branches.
+/// The 7×7 PD table takes both: ≈ 50 ns and ≈ 540 instructions per evaluation
+/// (double; float ≈ 60 ns, 730) against ≈ 230 ns and 2500 on the general path.
 /// A non-finite input gives NaN outputs and `fault == kNonFiniteInput` (the engine has
 /// no state to hold; controllers built on it hold their last command, DESIGN §6).
 ///
@@ -87,6 +101,9 @@ class Engine {
     TNorm conjunction = TNorm::kMinimum;  ///< AND
     SNorm disjunction = SNorm::kMaximum;  ///< OR
     Implication implication = Implication::kMinimum;
+    /// Use the closed-form fast paths where their preconditions hold (see the file
+    /// comment); false forces the general path everywhere (same results to rounding).
+    bool fast_path = true;
 
     Status add_input(const VariableType& v) {
       if (input_count >= MaxInputs)
@@ -145,13 +162,23 @@ class Engine {
   };
 
   explicit Engine(const Params& params) : params_(params), status_(params.validate()) {
-    if (status_) compile();
+    if (status_) {
+      compile();
+      compile_fast();
+    }
   }
 
   const Params& params() const { return params_; }
   Status status() const { return status_; }
   std::size_t input_count() const { return params_.input_count; }
   std::size_t output_count() const { return params_.output_count; }
+  /// Whether fuzzification and rule firing take the partition fast path.
+  bool fast_rules() const { return fast_rules_; }
+  /// Whether output `j`'s centroid is taken in closed form (PartitionCentroid).
+  bool fast_centroid(std::size_t j) const {
+    // (j % MaxOutputs == j here; the modulo lets GCC see the index in bounds.)
+    return j < params_.output_count && fast_centroid_[j % MaxOutputs].valid();
+  }
 
   /// Fuzzify and fire the rules: the aggregated clip level of every output term.
   /// Inputs beyond input_count() are ignored. Non-finite inputs or an invalid engine
@@ -162,8 +189,15 @@ class Engine {
     const std::size_t ni = params_.input_count;
     for (std::size_t i = 0; i < ni; ++i)
       if (!std::isfinite(inputs[i])) return false;
+    if (fast_rules_) {
+      if (params_.conjunction == TNorm::kProduct)
+        fast_fire<Product>(inputs, activations);
+      else
+        fast_fire<Minimum>(inputs, activations);
+      return true;
+    }
 
-    std::array<T, MaxInputs * kStride> mu;
+    std::array<T, MaxInputs * kStride> mu{};  // (zeroed: GCC cannot see every slot set)
     for (std::size_t i = 0; i < ni; ++i) {
       const VariableType& var = params_.inputs[i];
       const T x = var.clamp(inputs[i]);
@@ -194,9 +228,19 @@ class Engine {
       return result;
     }
     result.outputs.fill(std::numeric_limits<T>::quiet_NaN());
-    std::array<ImpliedTerm<T>, MaxTerms> shapes;
     for (std::size_t j = 0; j < params_.output_count; ++j) {
       const VariableType& var = params_.outputs[j];
+      if (fast_centroid_[j].valid()) {
+        const CentroidResult<T> c = fast_centroid_[j].evaluate(activations[j].data());
+        if (c.area > T(0)) {
+          result.outputs[j] = c.value;
+        } else {
+          result.outputs[j] = var.fallback();
+          result.defaulted |= std::uint32_t(1) << j;
+        }
+        continue;
+      }
+      std::array<ImpliedTerm<T>, MaxTerms> shapes;
       std::size_t count = 0;
       for (std::size_t k = 0; k < var.term_count; ++k) {
         const T h = activations[j][k];
@@ -322,11 +366,165 @@ class Engine {
     }
   }
 
+  // ---- fast path -------------------------------------------------------------------
+  // An input whose terms, sorted by (a, d), let at most W consecutive ones be non-zero
+  // at any x: with k = the number of sorted terms whose a <= x, only sorted terms
+  // k−W … k−1 can be (term s is silent from a_s+W on when d_s <= a_s+W, and at d_s
+  // itself unless its falling edge is vertical). W = 2 for a partition; W = 3 when
+  // corners rounded in float overlap the next-but-one term by an ulp. The memberships
+  // are computed by the same Term::membership(), so they are bit for bit those of the
+  // general path.
+  struct FastInput {
+    std::array<T, MaxTerms> foot{};  // a of the sorted terms, +inf past the end
+    std::array<Term<T>, MaxTerms> term{};
+    std::array<std::uint8_t, MaxTerms> original{};  // sorted position -> term index
+    std::size_t last_first = 0;                      // term_count − W
+  };
+  // The rule of a grid cell (sorted term of input 0, sorted term of input 1), if any:
+  // per output the consequent term and the weight (0 for no rule or no consequent,
+  // which makes h = 0 and changes no max).
+  struct FastCell {
+    std::array<std::uint8_t, MaxOutputs> term{};
+    std::array<T, MaxOutputs> weight{};
+  };
+
+  // The window W (2 or 3) of an input, 0 when neither holds.
+  static std::size_t build_fast_input(const VariableType& var, FastInput& in) {
+    const std::size_t n = var.term_count;
+    if (n < 2 || n > MaxTerms) return 0;
+    std::array<std::size_t, MaxTerms> order;
+    for (std::size_t k = 0; k < n; ++k) order[k] = k;
+    for (std::size_t i = 1; i < n; ++i)
+      for (std::size_t j = i; j > 0; --j) {
+        const Term<T>& l = var.terms[order[j - 1]];
+        const Term<T>& r = var.terms[order[j]];
+        if (!(r.a() < l.a() || (r.a() == l.a() && r.d() < l.d()))) break;
+        const std::size_t t = order[j];
+        order[j] = order[j - 1];
+        order[j - 1] = t;
+      }
+    auto silent_from = [&](std::size_t w) {
+      for (std::size_t s = 0; s + w < n; ++s) {
+        const Term<T>& t = var.terms[order[s]];
+        const T foot = var.terms[order[s + w]].a();
+        if (!(t.d() < foot || (t.d() == foot && t.d() > t.c()))) return false;
+      }
+      return true;
+    };
+    const std::size_t window = silent_from(2) ? 2 : (n >= 3 && silent_from(3) ? 3 : 0);
+    if (window == 0) return 0;
+    in.foot.fill(std::numeric_limits<T>::infinity());
+    for (std::size_t s = 0; s < n; ++s) {
+      in.term[s] = var.terms[order[s]];
+      in.foot[s] = in.term[s].a();
+      in.original[s] = static_cast<std::uint8_t>(order[s]);
+    }
+    in.last_first = n - window;
+    return window;
+  }
+
+  void compile_fast() {
+    fast_rules_ = false;
+    fast_window_ = 0;
+    for (auto& c : fast_centroid_) c = PartitionCentroid<T, MaxTerms>{};
+    if (!params_.fast_path) return;
+    for (std::size_t j = 0; j < params_.output_count; ++j) {
+      const VariableType& var = params_.outputs[j];
+      fast_centroid_[j].build(var.terms.data(), var.term_count, var.minimum, var.maximum,
+                              params_.implication);
+    }
+    if (params_.input_count != 2) return;
+    std::size_t window = 0;
+    for (std::size_t i = 0; i < 2; ++i) {
+      const std::size_t w = build_fast_input(params_.inputs[i], fast_inputs_[i]);
+      if (w == 0) return;
+      window = w > window ? w : window;
+    }
+    for (std::size_t i = 0; i < 2; ++i) {  // the wider window for both
+      if (params_.inputs[i].term_count < window) return;
+      fast_inputs_[i].last_first = params_.inputs[i].term_count - window;
+    }
+    std::array<std::uint8_t, MaxTerms> sorted0{}, sorted1{};  // term index -> position
+    for (std::size_t s = 0; s < params_.inputs[0].term_count; ++s)
+      sorted0[fast_inputs_[0].original[s]] = static_cast<std::uint8_t>(s);
+    for (std::size_t s = 0; s < params_.inputs[1].term_count; ++s)
+      sorted1[fast_inputs_[1].original[s]] = static_cast<std::uint8_t>(s);
+    for (auto& cell : fast_cells_) cell = FastCell{};
+    std::array<bool, kCells> taken{};
+    for (std::size_t r = 0; r < params_.rule_count; ++r) {
+      const RuleType& rule = params_.rules[r];
+      if (rule.connective != Connective::kAnd) return;
+      for (std::size_t i = 0; i < 2; ++i)
+        if (rule.negated[i] || rule.antecedent[i] == RuleType::kAny) return;
+      const std::size_t cell = sorted0[static_cast<std::size_t>(rule.antecedent[0])] * MaxTerms +
+                               sorted1[static_cast<std::size_t>(rule.antecedent[1])];
+      if (taken[cell]) return;  // two rules in one cell: the general path
+      taken[cell] = true;
+      for (std::size_t j = 0; j < params_.output_count; ++j) {
+        const int k = rule.consequent[j];
+        fast_cells_[cell].term[j] = static_cast<std::uint8_t>(k >= 0 ? k : 0);
+        fast_cells_[cell].weight[j] = k >= 0 ? rule.weight : T(0);
+      }
+    }
+    fast_window_ = window;
+    fast_rules_ = true;
+  }
+
+  // The first of the W sorted terms that can be non-zero at x.
+  template <std::size_t W>
+  static std::size_t fast_first(const FastInput& in, T x) {
+    std::size_t n = 0;
+    for (std::size_t s = 0; s < MaxTerms; ++s) n += in.foot[s] <= x ? 1 : 0;
+    const std::size_t first = n >= W ? n - W : 0;
+    return first < in.last_first ? first : in.last_first;
+  }
+
+  template <typename And>
+  void fast_fire(const Inputs& inputs, Activations& activations) const {
+    if (fast_window_ == 2)
+      fast_fire_window<And, 2>(inputs, activations);
+    else
+      fast_fire_window<And, 3>(inputs, activations);
+  }
+
+  template <typename And, std::size_t W>
+  void fast_fire_window(const Inputs& inputs, Activations& activations) const {
+    const FastInput& in0 = fast_inputs_[0];
+    const FastInput& in1 = fast_inputs_[1];
+    const T x0 = params_.inputs[0].clamp(inputs[0]);
+    const T x1 = params_.inputs[1].clamp(inputs[1]);
+    const std::size_t s0 = fast_first<W>(in0, x0);
+    const std::size_t s1 = fast_first<W>(in1, x1);
+    T m0[W], m1[W];
+    for (std::size_t w = 0; w < W; ++w) {
+      m0[w] = in0.term[s0 + w].membership(x0);
+      m1[w] = in1.term[s1 + w].membership(x1);
+    }
+    const FastCell* cell = &fast_cells_[s0 * MaxTerms + s1];
+    for (std::size_t p = 0; p < W; ++p)
+      for (std::size_t q = 0; q < W; ++q)
+        fast_apply(cell[p * MaxTerms + q], And{}(m0[p], m1[q]), activations);
+  }
+
+  void fast_apply(const FastCell& cell, T strength, Activations& activations) const {
+    const std::size_t outputs = MaxOutputs == 1 ? 1 : params_.output_count;
+    for (std::size_t j = 0; j < outputs; ++j) {
+      const T h = strength * cell.weight[j];
+      T& alpha = activations[j][cell.term[j]];
+      alpha = h > alpha ? h : alpha;
+    }
+  }
+
   Params params_;
   Status status_;
   std::array<CompiledRule, MaxRules> compiled_{};
   std::array<std::uint16_t, kCells + 2> bucket_begin_{};
   bool has_negation_ = false;
+  bool fast_rules_ = false;
+  std::size_t fast_window_ = 0;
+  std::array<FastInput, 2> fast_inputs_{};
+  std::array<FastCell, kCells> fast_cells_{};
+  std::array<PartitionCentroid<T, MaxTerms>, MaxOutputs> fast_centroid_{};
 };
 
 }  // namespace ehctl::control::fuzzy
