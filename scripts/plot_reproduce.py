@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""Plots of `ehctl reproduce`: reads the 1 kHz traces DIR/ehb-*.csv and writes the
-counterparts of paper A's Figs. 16-18 as PNGs next to them.
+"""Plots of `ehctl reproduce`: reads the 1 kHz traces DIR/ehb-*.csv and DIR/ehs-*.csv and
+writes the counterparts of paper A's Figs. 16-18 and paper B's Figs. 5, 15-18 as PNGs
+next to them.
 
 usage: plot_reproduce.py DIR
 """
@@ -64,6 +65,73 @@ def pedal_figure(trace, title, out):
     plt.close(fig)
 
 
+def ehs_figure(traces, title, out):
+    """Paper B Figs. 15-18: (a) command and load-cell force, (b) error against the load
+    cell, (c) true friction and its estimate, (d) valve command; one line per trace."""
+    fig, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
+    a, b, c, d = axes
+    first = next(iter(traces.values()))
+    a.plot(first["t_s"], first["force_command_n"], "k--", lw=1.2, label="command")
+    for i, (name, tr) in enumerate(traces.items()):
+        t = tr["t_s"]
+        a.plot(t, tr["load_cell_n"], f"C{i}", lw=1.0, label=f"load cell, {name}")
+        b.plot(t, tr["error_n"], f"C{i}", lw=0.9, label=name)
+        c.plot(t, tr["friction_estimate_n"], f"C{i}", lw=0.8, label=f"estimate, {name}")
+        d.plot(t, tr["valve_command"], f"C{i}", lw=0.8, label=name)
+    c.plot(first["t_s"], first["friction_n"], "k", lw=0.8, alpha=0.6, label="true friction")
+    a.set_ylabel("force [N]")
+    a.set_title(title)
+    b.set_ylabel("command − load cell [N]")
+    c.set_ylabel("friction [N]")
+    d.set_ylabel("valve command [-]")
+    d.set_xlabel("time [s]")
+    for ax, tag in zip(axes, "abcd"):
+        ax.grid(alpha=0.3)
+        ax.legend(loc="upper right", fontsize=7)
+        ax.text(0.005, 0.9, f"({tag})", transform=ax.transAxes, fontweight="bold")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def ehs_identification_figure(trace, out):
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    v = [x * 1e3 for x in trace["v_m_s"]]
+    for used, style, label in ((1.0, "o", "steady run (fitted)"), (0.0, "x", "limit cycle (left out)")):
+        ax.plot([vi for vi, u in zip(v, trace["used"]) if u == used],
+                [f for f, u in zip(trace["friction_n"], trace["used"]) if u == used],
+                style, label=label)
+    ax.set_xlabel("velocity [mm/s]")
+    ax.set_ylabel("friction (p1 − p2)·A − m·a [N]")
+    ax.set_title("Constant-velocity friction (cf. paper B Fig. 5)")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def ehs_figures(out, made):
+    figs = [("fig15_pid_sine.png", "sine", "pid", "PID on the sine (cf. paper B Fig. 15)"),
+            ("fig16_pid_square.png", "square", "pid", "PID on the square (cf. paper B Fig. 16)"),
+            ("fig17_fuzzy_sine.png", "sine", "fuzzy", "Fuzzy on the sine (cf. paper B Fig. 17)"),
+            ("fig18_fuzzy_square.png", "square", "fuzzy",
+             "Fuzzy on the square (cf. paper B Fig. 18)")]
+    for name, cmd, ctl, title in figs:
+        traces = {}
+        for comp in ("steady", "dynamic"):
+            path = out / f"ehs-{cmd}-{ctl}-{comp}.csv"
+            if path.exists():
+                traces[comp] = read(path)
+        if traces:
+            ehs_figure(traces, title, out / name)
+            made.append(name)
+    if (out / "ehs-identification.csv").exists():
+        ehs_identification_figure(read(out / "ehs-identification.csv"),
+                                  out / "ehs_identification.png")
+        made.append("ehs_identification.png")
+
+
 def main(argv):
     if len(argv) != 2:
         print(__doc__, file=sys.stderr)
@@ -89,6 +157,7 @@ def main(argv):
                      "Driver pedal test, friction compensation off",
                      out / "fig18_pedal_nocomp.png")
         made.append("fig18_pedal_nocomp.png")
+    ehs_figures(out, made)
     print("plots:", ", ".join(made))
     return 0
 

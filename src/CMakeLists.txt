@@ -28,7 +28,9 @@ add_library(ehctl_cli_core STATIC
   commands/hil.cpp
   commands/sim_output.cpp
   ehb_params_yaml.cpp
-  sim/ehb_scenario.cpp)
+  sim/ehb_scenario.cpp
+  ehs_params_yaml.cpp
+  sim/ehs_scenario.cpp)
 target_include_directories(ehctl_cli_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ehctl_cli_core PUBLIC ehctl::ehctl CLI11::CLI11 ${EHCTL_YAML_TARGET}
                       nlohmann_json::nlohmann_json)

@@ -7,6 +7,8 @@ namespace ehctl::cli {
 ParameterStore::ParameterStore(const std::string& set) {
   if (set == "ehb")
     register_ehb_parameters(schema_, values_.ehb);
+  else if (set == "ehs")
+    register_ehs_parameters(schema_, values_.ehs);
   else
     register_friction_parameters(schema_, values_.friction);
 }
@@ -43,7 +45,10 @@ const std::vector<ParameterSetInfo>& parameter_sets() {
        "EHB plant, true friction, sensors and controller (paper A); keys plant.*, sensors.*, "
        "controller.* of `ehctl sim ehb-*`",
        &ehb_parameter_header},
-      {"ehs", "ehs", false, "EHS plant (paper B) - not available yet", nullptr},
+      {"ehs", "", true,
+       "EHS plant, true friction, sensors and controllers (paper B); keys plant.*, sensors.*, "
+       "controller.* of `ehctl sim ehs-*`",
+       &ehs_parameter_header},
   };
   return sets;
 }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "ehb_params_yaml.hpp"
+#include "ehs_params_yaml.hpp"
 #include "friction_params_yaml.hpp"
 #include "param_schema.hpp"
 
@@ -25,6 +26,7 @@ namespace ehctl::cli {
 struct Parameters {
   FrictionParameters friction{};
   EhbParameters ehb{};
+  EhsParameters ehs{};
 };
 
 /// Parameters plus the schema that points into them (hence not copyable or movable).

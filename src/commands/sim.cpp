@@ -24,17 +24,22 @@ struct SimOptions {
   ParamOptions params;
   std::uint64_t seed = 1;
   std::string scalar = "double";
-  std::string friction_comp = "on";
-  std::string controller = "smc";
+  std::string friction_comp;  // empty: the scenario's default (EHB on, EHS steady)
+  std::string controller;     // empty: the scenario's default (EHB smc, EHS pid)
   std::string csv;
   std::string json;
 };
 
-void run_sim(const SimOptions& o) {
+void run_ehs_sim(const SimOptions& o);
+
+void run_sim(const SimOptions& given) {
+  if (sim::is_ehs_scenario(given.scenario)) return run_ehs_sim(given);
+  SimOptions o = given;
+  if (o.friction_comp.empty()) o.friction_comp = "on";
+  if (o.controller.empty()) o.controller = "smc";
   if (!sim::is_ehb_scenario(o.scenario)) {
     throw InputError("unknown scenario '" + o.scenario +
-                     "' (available: ehb-rect, ehb-step, ehb-pedal; the EHS scenarios ehs-sine "
-                     "and ehs-square come with the EHS plant)");
+                     "' (available: ehb-rect, ehb-step, ehb-pedal, ehs-sine, ehs-square)");
   }
   if (o.friction_comp != "on" && o.friction_comp != "off") {
     throw InputError("--friction-comp " + o.friction_comp +
@@ -65,6 +70,43 @@ void run_sim(const SimOptions& o) {
   print_metrics(std::cout, summary);
 }
 
+// EHS (paper B): --friction-comp none|steady|dynamic (off = none), --controller pid|fuzzy|smc.
+void run_ehs_sim(const SimOptions& given) {
+  SimOptions o = given;
+  if (o.friction_comp.empty()) o.friction_comp = "steady";
+  if (o.controller.empty()) o.controller = "pid";
+  if (o.friction_comp == "off") o.friction_comp = "none";
+  if (o.friction_comp != "none" && o.friction_comp != "steady" && o.friction_comp != "dynamic") {
+    throw InputError("--friction-comp " + o.friction_comp +
+                     ": the EHS scenarios take none|steady|dynamic (off = none): steady is the "
+                     "LuGre steady-state curve F_ss(v), dynamic the LuGre model integrated with "
+                     "the measured velocity; 'on' is ambiguous here");
+  }
+  if (o.controller != "pid" && o.controller != "fuzzy" && o.controller != "smc") {
+    throw InputError("--controller " + o.controller + ": the EHS scenarios take pid|fuzzy|smc");
+  }
+  const auto store = load_parameters(o.params, "ehs");
+  auto options = store->values().ehs.scenario_options();
+  options.scenario = o.scenario;
+  options.seed = o.seed;
+  options.scalar = o.scalar == "float" ? sim::Scalar::kFloat : sim::Scalar::kDouble;
+  options.controller.compensation = o.friction_comp == "steady"
+                                        ? control::EhsFrictionCompensation::kSteady
+                                        : o.friction_comp == "dynamic"
+                                              ? control::EhsFrictionCompensation::kDynamic
+                                              : control::EhsFrictionCompensation::kNone;
+  options.controller.type = o.controller == "fuzzy" ? control::EhsControllerType::kFuzzy
+                            : o.controller == "smc" ? control::EhsControllerType::kSlidingMode
+                                                    : control::EhsControllerType::kPid;
+  const sim::EhsRunResult result = sim::run_ehs_scenario(options);
+  nlohmann::json summary = {{"scenario", o.scenario},           {"seed", o.seed},
+                            {"scalar", o.scalar},               {"controller", o.controller},
+                            {"friction_comp", o.friction_comp}, {"metrics", ehs_metrics_json(result.metrics)}};
+  if (!o.json.empty()) write_text_file(o.json, summary.dump(2) + "\n");
+  if (!o.csv.empty()) write_ehs_trace_csv(o.csv, result.trace);
+  print_metrics(std::cout, summary);
+}
+
 }  // namespace
 
 void register_sim_command(CLI::App& app) {
@@ -74,15 +116,20 @@ void register_sim_command(CLI::App& app) {
       ->add_option("scenario", options->scenario,
                    "ehb-rect: 0 -> 10 MPa request at 0.1 s held 1 s (1.5 s run)\n"
                    "ehb-step: 1 MPa pre-fill, then 1 MPa steps 1->5->1 MPa every 0.5 s (5 s)\n"
-                   "ehb-pedal: paper A Fig. 18 driver test, pedal ramps with reversals (4.5 s)")
+                   "ehb-pedal: paper A Fig. 18 driver test, pedal ramps with reversals (4.5 s)\n"
+                   "ehs-sine: paper B force command 300-3000 N sine, period 6 s (12 s)\n"
+                   "ehs-square: paper B 300/3000 N square wave, period 6 s, starts low (12 s)")
       ->required()
       ->type_name("SCENARIO");
   add_param_options(*command, options->params);
   command->add_option("--seed", options->seed, "seed of the sensor noise (default 1)");
   command->add_option("--scalar", options->scalar, "controller scalar, as on the DSP: double|float")
       ->check(CLI::IsMember({"double", "float"}));
-  command->add_option("--friction-comp", options->friction_comp, "friction compensation: on|off");
-  command->add_option("--controller", options->controller, "smc (paper A) | pid (baseline)");
+  command->add_option("--friction-comp", options->friction_comp,
+                      "friction compensation: EHB on|off (default on); EHS none|steady|dynamic "
+                      "(off = none; default steady)");
+  command->add_option("--controller", options->controller,
+                      "EHB smc (paper A, default) | pid; EHS pid (default) | fuzzy (paper B) | smc");
   command->add_option("--csv", options->csv, "write the 1 kHz trace here")->type_name("OUT.csv");
   command->add_option("--json", options->json, "write the summary here")->type_name("OUT.json");
   command->footer(
@@ -93,7 +140,10 @@ void register_sim_command(CLI::App& app) {
       "over the whole run (ehb-pedal); rmse_total_mpa includes the transients;\n"
       "time_to_target_s is the worst step's first entry into 2 % of the step size;\n"
       "steady_state_error_mpa is the mean |error| over the last 20 % of the worst hold.\n"
-      "The error is judged at each 1 ms sampling instant: true p_m minus p_des.");
+      "The error is judged at each 1 ms sampling instant: true p_m minus p_des.\n"
+      "EHS (`ehctl params ehs`): rmse_n and max_abs_error_n over the run, error_at_max_force_n\n"
+      "(sine: mean |error| within 50 ms of each maximum; square: last 10 % of each high\n"
+      "plateau), all of F_cmd minus the LOAD-CELL force; the controllers feed back (p1-p2)*A.");
   command->callback([options] { run_sim(*options); });
 }
 

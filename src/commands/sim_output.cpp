@@ -33,6 +33,29 @@ void write_ehb_trace_csv(const std::string& path, const sim::EhbTrace& tr) {
   out.close();
 }
 
+nlohmann::json ehs_metrics_json(const sim::EhsMetrics& m) {
+  auto value = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
+  return {{"rmse_n", value(m.rmse_n)},
+          {"error_at_max_force_n", value(m.error_at_max_force_n)},
+          {"max_abs_error_n", value(m.max_abs_error_n)}};
+}
+
+void write_ehs_trace_csv(const std::string& path, const sim::EhsTrace& tr) {
+  CsvWriter out(path, {"t_s", "force_command_n", "load_cell_n", "error_n", "pressure_force_n",
+                       "spring_force_n", "friction_n", "friction_estimate_n", "valve_command",
+                       "spool", "position_mm", "velocity_mm_s", "velocity_estimate_mm_s",
+                       "p1_mpa", "p2_mpa", "supply_mpa", "fault"});
+  for (std::size_t k = 0; k < tr.t_s.size(); ++k) {
+    out.row({tr.t_s[k], tr.force_command_n[k], tr.load_cell_n[k],
+             tr.force_command_n[k] - tr.load_cell_n[k], tr.pressure_force_n[k],
+             tr.spring_force_n[k], tr.friction_n[k], tr.friction_estimate_n[k],
+             tr.valve_command[k], tr.spool[k], tr.position_m[k] * 1e3, tr.velocity_m_s[k] * 1e3,
+             tr.velocity_estimate_m_s[k] * 1e3, tr.p1_pa[k] * 1e-6, tr.p2_pa[k] * 1e-6,
+             tr.supply_pa[k] * 1e-6, double(tr.fault[k])});
+  }
+  out.close();
+}
+
 void print_metrics(std::ostream& out, const nlohmann::json& summary) {
   for (const char* key : {"scenario", "controller", "friction_comp", "scalar", "seed"}) {
     if (!summary.contains(key)) continue;

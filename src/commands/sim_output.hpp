@@ -6,11 +6,14 @@
 #include <string>
 
 #include "sim/ehb_scenario.hpp"
+#include "sim/ehs_scenario.hpp"
 
 namespace ehctl::cli {
 
 nlohmann::json ehb_metrics_json(const sim::EhbMetrics& m);
 void write_ehb_trace_csv(const std::string& path, const sim::EhbTrace& trace);
+nlohmann::json ehs_metrics_json(const sim::EhsMetrics& m);
+void write_ehs_trace_csv(const std::string& path, const sim::EhsTrace& trace);
 /// "scenario ... seed ..." then one "key value" line per metric, 6 significant digits.
 void print_metrics(std::ostream& out, const nlohmann::json& summary);
 

@@ -89,11 +89,9 @@ def test_full_precision_values_round_trip(ehctl, tmp_path):
     assert float(doc["friction"]["lugre"]["positive"]["v_s"]) == value
 
 
-def test_ehs_set_is_announced_but_not_available(ehctl):
-    r = ehctl("params", "ehs")
-    assert r.returncode == 2
-    assert "parameter set 'ehs' is not available yet (available: friction, ehb)" in r.stderr
+def test_unknown_set_names_the_available_ones(ehctl):
     r = ehctl("params", "nonsense")
+    assert "available: friction, ehb, ehs" in r.stderr
     assert r.returncode == 2 and "nonsense" in r.stderr
 
 

@@ -114,5 +114,35 @@ extern "C" float ehctl_embedded_ehb_task(const float* pedal_stroke, const long l
   return sum;
 }
 
+// EHS plant, sensors and the force-control chain (PID / fuzzy / SMC with LuGre
+// compensation, paper B), for float.
+#include "ehctl/control/ehs_force_controller.hpp"
+#include "ehctl/control/ehs_force_smc.hpp"
+#include "ehctl/plant/ehs_plant.hpp"
+#include "ehctl/plant/ehs_sensors.hpp"
+
+template class ehctl::plant::EhsPlant<float>;
+template class ehctl::plant::EhsSensors<float>;
+template class ehctl::control::EhsForceSmc<float>;
+template class ehctl::control::EhsForceController<float>;
+
+extern "C" float ehctl_embedded_ehs_task(const float* p1, const float* p2, const float* position,
+                                         int n) {
+  using Chain = ehctl::control::EhsForceController<float>;
+  const Chain chain(Chain::Params::from_plant(ehctl::plant::EhsParams<float>{}));
+  auto state = chain.initial_state();
+  float sum = 0.0f;
+  for (int k = 0; k < n; ++k) {
+    Chain::Input in;
+    in.force_command = 3000.0f;
+    in.p1 = p1[k];
+    in.p2 = p2[k];
+    in.supply_pressure = 10e6f;
+    in.position = position[k];
+    sum += chain.step(state, in, 1e-3f);
+  }
+  return sum;
+}
+
 #include "ehctl/plant/ehb_control_model.hpp"
 template class ehctl::plant::EhbControlModel<float>;

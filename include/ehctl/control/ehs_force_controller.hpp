@@ -1,0 +1,223 @@
+#pragma once
+/// @file
+/// The EHS force-control computer of paper B (Figs. 10 and 11): from the DAQ sample
+/// (chamber and pump pressures, encoder position) and the force command to the
+/// proportional valve command. Force is fed back from the pressures only,
+/// `F_p = (p1 − p2)·A`; the load cell is never seen.
+///
+/// Velocity for the friction estimate, from the encoder (position y_k [m]):
+///   `v̂_k = (τ_v·v̂_{k−1} + y_k − y_{k−1})/(τ_v + dt)`  (filtered difference).
+/// Friction estimate F̂ [N] (paper B §3): none, steady-state LuGre `F_ss(v̂)` (eq. 6,
+/// a lookup, no state) or dynamic LuGre (eqs. 1–4, integrated from z = 0 with v̂).
+/// Controllers, all on the valve command u ∈ [−1, 1]:
+/// - PID (paper B §4.1, eq. 8): `u = PID(F_cmd + F̂ − F_p)`, derivative on the
+///   measurement, output limits ±1 with anti-windup (control/pid.hpp);
+/// - fuzzy (paper B §4.2): the two-module controller, module 1 taking
+///   `e = F_cmd − F_p` and F̂ (control/fuzzy_friction_controller.hpp);
+/// - SMC: control/ehs_force_smc.hpp with `F_ref = F_cmd + F̂`.
+/// A non-finite input or dt ≤ 0 holds the last command and raises State::fault.
+/// step() allocates nothing.
+///
+/// @code
+///   using Chain = ehctl::control::EhsForceController<float>;
+///   Chain::Params p = Chain::Params::from_plant(ehctl::plant::EhsParams<float>{});
+///   p.type = ehctl::control::EhsControllerType::kFuzzy;
+///   p.compensation = ehctl::control::EhsFrictionCompensation::kSteady;
+///   const Chain chain(p);
+///   auto state = chain.initial_state();
+///   const float u = chain.step(state, {f_cmd, f_cmd_rate, p1, p2, p_s, y}, 1e-3f);
+/// @endcode
+
+#include <cmath>
+#include <limits>
+
+#include "ehctl/control/ehs_force_smc.hpp"
+#include "ehctl/control/fuzzy_friction_controller.hpp"
+#include "ehctl/control/pid.hpp"
+#include "ehctl/core/status.hpp"
+#include "ehctl/friction/lugre.hpp"
+#include "ehctl/friction/lugre_steady.hpp"
+#include "ehctl/plant/ehs_params.hpp"
+
+namespace ehctl::control {
+
+enum class EhsControllerType : int { kPid = 0, kFuzzy = 1, kSlidingMode = 2 };
+enum class EhsFrictionCompensation : int { kNone = 0, kSteady = 1, kDynamic = 2 };
+
+constexpr const char* to_string(EhsControllerType type) {
+  switch (type) {
+    case EhsControllerType::kPid: return "pid";
+    case EhsControllerType::kFuzzy: return "fuzzy";
+    case EhsControllerType::kSlidingMode: return "smc";
+  }
+  return "unknown";
+}
+constexpr const char* to_string(EhsFrictionCompensation c) {
+  switch (c) {
+    case EhsFrictionCompensation::kNone: return "none";
+    case EhsFrictionCompensation::kSteady: return "steady";
+    case EhsFrictionCompensation::kDynamic: return "dynamic";
+  }
+  return "unknown";
+}
+
+template <typename T>
+class EhsForceController {
+ public:
+  using Scalar = T;
+
+  struct Params {
+    EhsControllerType type = EhsControllerType::kPid;
+    EhsFrictionCompensation compensation = EhsFrictionCompensation::kSteady;
+    T area = T(6.4088e-4);              ///< A [m²] of the pressure-calculated force
+    T velocity_filter = T(0.005);       ///< τ_v [s] of the encoder velocity, >= 0
+    friction::LugreParams<T> compensator{};  ///< estimated friction (paper B Table 2)
+    typename Pid<T>::Params pid{};
+    typename FuzzyFrictionController<T>::Params fuzzy{};
+    typename EhsForceSmc<T>::Params smc{};
+
+    /// Plant-derived fields (area, SMC model) and the tuned defaults (README, EHS):
+    /// PID kp = 2.5e-4 1/N, ki = 2.5e-3 1/(N·s) — about half of Ziegler–Nichols'
+    /// (K_u ≈ 8e-4 1/N, T_u ≈ 20 ms on the sim plant gives kp 4.8e-4, ki 0.048, whose
+    /// integral makes the compensated loop chase the noisy friction estimate).
+    static Params from_plant(const plant::EhsParams<T>& plant) {
+      Params p;
+      p.area = plant.area();
+      p.smc = EhsForceSmc<T>::Params::from_plant(plant);
+      p.pid.kp = T(2.5e-4);
+      p.pid.ki = T(2.5e-3);
+      p.pid.kd = T(0);
+      p.pid.derivative_filter = T(0.002);
+      p.pid.output_min = T(-1);
+      p.pid.output_max = T(1);
+      p.pid.anti_windup = AntiWindup::kBackCalculation;
+      p.pid.tracking_time = T(0.05);
+      // Fuzzy scales tuned against the load cell, as paper B tuned its modules
+      // (sine and square, steady and dynamic compensation; README, EHS).
+      p.fuzzy.error_scale = T(2000);
+      p.fuzzy.friction_scale = T(2000);
+      p.fuzzy.error_rate_scale = T(4e5);
+      p.fuzzy.output_scale = T(0.15);
+      p.smc.lambda = T(5);
+      p.smc.reaching_rate = T(10);
+      p.smc.switching_gain = T(200);
+      p.smc.boundary_layer = T(200);
+      return p;
+    }
+
+    Status validate() const {
+      EHCTL_RETURN_IF_ERROR(check::positive(area, "area"));
+      EHCTL_RETURN_IF_ERROR(check::non_negative(velocity_filter, "velocity_filter"));
+      EHCTL_RETURN_IF_ERROR(compensator.validate());
+      EHCTL_RETURN_IF_ERROR(pid.validate());
+      EHCTL_RETURN_IF_ERROR(fuzzy.validate());
+      return smc.validate();
+    }
+  };
+
+  struct Input {
+    T force_command = T(0);       ///< F_cmd [N]
+    T force_command_rate = T(0);  ///< Ḟ_cmd [N/s] (SMC feedforward; 0 if unknown)
+    T p1 = T(0), p2 = T(0);       ///< chamber pressures [Pa]
+    T supply_pressure = T(0);     ///< pump pressure [Pa]
+    T position = T(0);            ///< encoder position [m]
+  };
+
+  struct State {
+    typename Pid<T>::State pid{};
+    typename FuzzyFrictionController<T>::State fuzzy{};
+    typename EhsForceSmc<T>::State smc{};
+    typename friction::Lugre<T>::State lugre{};
+    T last_position = T(0);
+    T velocity = T(0);           ///< v̂ [m/s]
+    T friction_estimate = T(0);  ///< F̂ [N]
+    T pressure_force = T(0);     ///< F_p [N]
+    T command = T(0);            ///< u [-]
+    bool initialized = false;
+    bool fault = false;
+  };
+
+  explicit EhsForceController(const Params& params)
+      : params_(params),
+        status_(params.validate()),
+        steady_(params.compensator),
+        dynamic_(params.compensator),
+        pid_(params.pid),
+        fuzzy_(params.fuzzy),
+        smc_(params.smc) {
+    if (status_) status_ = fuzzy_.status();
+  }
+
+  const Params& params() const { return params_; }
+  Status status() const { return status_; }
+  State initial_state() const { return {}; }
+
+  T step(State& state, const Input& in, T dt) const {
+    if (!status_ || !(dt > T(0)) || !std::isfinite(dt) || !std::isfinite(in.force_command) ||
+        !std::isfinite(in.force_command_rate) || !std::isfinite(in.p1) || !std::isfinite(in.p2) ||
+        !std::isfinite(in.supply_pressure) || !std::isfinite(in.position)) {
+      state.fault = true;
+      return state.command;
+    }
+    state.fault = false;
+    if (!state.initialized) {
+      state.last_position = in.position;
+      state.velocity = T(0);
+      state.initialized = true;
+    }
+    const T tau = params_.velocity_filter;
+    state.velocity = (tau * state.velocity + (in.position - state.last_position)) / (tau + dt);
+    state.last_position = in.position;
+    const T v = state.velocity;
+
+    T estimate = T(0);
+    switch (params_.compensation) {
+      case EhsFrictionCompensation::kNone: break;
+      case EhsFrictionCompensation::kSteady: estimate = steady_.force({}, v); break;
+      case EhsFrictionCompensation::kDynamic:
+        estimate = dynamic_.force(state.lugre, v);
+        dynamic_.step(state.lugre, v, dt);
+        break;
+    }
+    state.friction_estimate = estimate;
+    const T force = (in.p1 - in.p2) * params_.area;
+    state.pressure_force = force;
+
+    T u = state.command;
+    switch (params_.type) {
+      case EhsControllerType::kPid:
+        u = pid_.step(state.pid, in.force_command + estimate, force, dt);
+        break;
+      case EhsControllerType::kFuzzy:
+        u = clamp(fuzzy_.step(state.fuzzy, in.force_command - force, estimate, dt), T(-1), T(1));
+        break;
+      case EhsControllerType::kSlidingMode: {
+        typename EhsForceSmc<T>::Input s;
+        s.force_reference = in.force_command + estimate;
+        s.force_reference_rate = in.force_command_rate;
+        s.force = force;
+        s.load_pressure = in.p1 - in.p2;
+        s.supply_pressure = in.supply_pressure;
+        s.velocity = v;
+        u = smc_.step(state.smc, s, dt);
+        break;
+      }
+    }
+    state.command = u;
+    return u;
+  }
+
+ private:
+  Params params_;
+  Status status_;
+  friction::LugreSteady<T> steady_;
+  friction::Lugre<T> dynamic_;
+  Pid<T> pid_;
+  FuzzyFrictionController<T> fuzzy_;
+  EhsForceSmc<T> smc_;
+};
+
+using EhsForceControllerd = EhsForceController<double>;
+using EhsForceControllerf = EhsForceController<float>;
+
+}  // namespace ehctl::control

@@ -1,0 +1,142 @@
+#pragma once
+/// @file
+/// Sliding-mode force controller for the valve-controlled cylinder: paper A's SMC idea
+/// (control/sliding_mode.hpp: equivalent control from a control-oriented model plus a
+/// boundary-layer switching term) carried over to paper B's EHS.
+///
+/// Control-oriented model (spool lag neglected, V1 ≈ V2 ≈ V0, p1 + p2 ≈ p_s):
+///   `F = A·p_L`,  p_L = p1 − p2,
+///   `dF/dt = (2βA/V0)·(Q_L − A·ẏ − C_l·p_L)`,
+///   `Q_L = K·x_v·√((p_s − sgn(x_v)·p_L)/2)`   (K = C_d·w·x_max·√(2/ρ), one land).
+/// Force has relative degree 1 in the spool opening x_v, so the surface carries the
+/// integral of the error (which removes the leakage/model offset):
+///   `e = F_ref − F`,  `s = e + λ·∫e dt`,
+/// and the reaching law `ṡ = −η·s − K_s·sat(s/Φ)` gives the demanded force rate
+///   `Ḟ* = Ḟ_ref + λ·e + η·s + K_s·sat(s/Φ)`,
+/// from which the model returns the load flow and the opening:
+///   `Q_L* = Ḟ*·V0/(2βA) + A·ẏ + C_l·p_L`,  `x_v = Q_L*/(K·√(max((p_s − sgn(Q_L*)·p_L)/2, p_min)))`,
+/// clamped to [−1, 1]. F_ref is the force command plus the friction estimate (the
+/// same compensation as the PID's). Units: N, N/s, m/s, Pa; x_v normalised.
+/// Non-finite inputs or dt ≤ 0 hold the last command and raise State::fault.
+///
+/// @code
+///   ehctl::control::EhsForceSmcd smc(ehctl::control::EhsForceSmcd::Params::from_plant(
+///       ehctl::plant::EhsParams<double>{}));
+///   auto state = smc.initial_state();
+///   const double x_v = smc.step(state, {f_ref, f_ref_rate, f_meas, p1 - p2, p_s, v_hat}, 1e-3);
+/// @endcode
+
+#include <algorithm>
+#include <cmath>
+
+#include "ehctl/core/math.hpp"
+#include "ehctl/core/status.hpp"
+#include "ehctl/plant/ehs_params.hpp"
+
+namespace ehctl::control {
+
+template <typename T>
+class EhsForceSmc {
+ public:
+  using Scalar = T;
+
+  struct Params {
+    // Control-oriented model (from_plant copies these from the plant parameter set).
+    T area = T(6.4088e-4);            ///< A [m²]
+    T chamber_volume = T(2.052e-4);   ///< V0 [m³]
+    T bulk_modulus = T(1e9);          ///< β [Pa]
+    T orifice_coefficient = T(2.757e-7);  ///< K [m³/(s·√Pa)]
+    T leakage = T(2e-13);             ///< C_l [m³/(s·Pa)]
+    T min_pressure_drop = T(2e5);     ///< p_min [Pa]: floor of the orifice drop (no 1/0)
+    // Design.
+    T lambda = T(20);                 ///< integral weight λ [1/s]
+    T reaching_rate = T(60);          ///< η [1/s]
+    T switching_gain = T(2000);       ///< K_s [N/s]
+    T boundary_layer = T(100);        ///< Φ [N]
+
+    static Params from_plant(const plant::EhsParams<T>& p) {
+      Params out;
+      out.area = p.area();
+      out.chamber_volume = p.chamber_volume_mid();
+      out.bulk_modulus = p.bulk_modulus;
+      out.orifice_coefficient = p.orifice_coefficient();
+      out.leakage = p.leakage;
+      return out;
+    }
+
+    Status validate() const {
+      EHCTL_RETURN_IF_ERROR(check::positive(area, "area"));
+      EHCTL_RETURN_IF_ERROR(check::positive(chamber_volume, "chamber_volume"));
+      EHCTL_RETURN_IF_ERROR(check::positive(bulk_modulus, "bulk_modulus"));
+      EHCTL_RETURN_IF_ERROR(check::positive(orifice_coefficient, "orifice_coefficient"));
+      EHCTL_RETURN_IF_ERROR(check::non_negative(leakage, "leakage"));
+      EHCTL_RETURN_IF_ERROR(check::positive(min_pressure_drop, "min_pressure_drop"));
+      EHCTL_RETURN_IF_ERROR(check::non_negative(lambda, "lambda"));
+      EHCTL_RETURN_IF_ERROR(check::non_negative(reaching_rate, "reaching_rate"));
+      EHCTL_RETURN_IF_ERROR(check::non_negative(switching_gain, "switching_gain"));
+      return check::positive(boundary_layer, "boundary_layer");
+    }
+  };
+
+  struct Input {
+    T force_reference = T(0);       ///< F_ref [N]
+    T force_reference_rate = T(0);  ///< Ḟ_ref [N/s]
+    T force = T(0);                 ///< pressure-calculated F = A·p_L [N]
+    T load_pressure = T(0);         ///< p_L = p1 − p2 [Pa]
+    T supply_pressure = T(0);       ///< p_s [Pa]
+    T velocity = T(0);              ///< estimated ẏ [m/s]
+  };
+
+  struct State {
+    T error_integral = T(0);  ///< ∫e dt [N·s]
+    T surface = T(0);         ///< s [N]
+    T command = T(0);         ///< last x_v [-]
+    bool fault = false;
+  };
+
+  explicit EhsForceSmc(const Params& params = Params{})
+      : params_(params), status_(params.validate()) {}
+
+  const Params& params() const { return params_; }
+  Status status() const { return status_; }
+  State initial_state() const { return {}; }
+
+  T step(State& state, const Input& in, T dt) const {
+    if (!status_ || !(dt > T(0)) || !std::isfinite(dt) || !std::isfinite(in.force_reference) ||
+        !std::isfinite(in.force_reference_rate) || !std::isfinite(in.force) ||
+        !std::isfinite(in.load_pressure) || !std::isfinite(in.supply_pressure) ||
+        !std::isfinite(in.velocity)) {
+      state.fault = true;
+      return state.command;
+    }
+    state.fault = false;
+    const Params& p = params_;
+    const T e = in.force_reference - in.force;
+    T integral = state.error_integral + e * dt;
+    const T s = e + p.lambda * integral;
+    const T rate = in.force_reference_rate + p.lambda * e + p.reaching_rate * s +
+                   p.switching_gain * sat(s, p.boundary_layer);
+    const T flow = rate * p.chamber_volume / (T(2) * p.bulk_modulus * p.area) +
+                   p.area * in.velocity + p.leakage * in.load_pressure;
+    const T drop = std::max((in.supply_pressure - sgn(flow) * in.load_pressure) / T(2),
+                            p.min_pressure_drop);
+    const T unsaturated = flow / (p.orifice_coefficient * std::sqrt(drop));
+    const T command = clamp(unsaturated, T(-1), T(1));
+    // Conditional integration: the integral stops while the valve is saturated and
+    // the error pushes it further (the surface would otherwise wind up).
+    if (command != unsaturated && e * unsaturated > T(0)) integral = state.error_integral;
+    state.error_integral = integral;
+    state.surface = s;
+    state.command = command;
+    return command;
+  }
+
+ private:
+  Params params_;
+  Status status_;
+};
+
+using EhsForceSmcd = EhsForceSmc<double>;
+using EhsForceSmcf = EhsForceSmc<float>;
+
+}  // namespace ehctl::control

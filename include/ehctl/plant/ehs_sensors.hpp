@@ -1,0 +1,95 @@
+#pragma once
+/// @file
+/// The EHS rig's transducers as the control computer samples them (paper B §2,
+/// Table 1): chamber and pump pressures (Wika A-10, 0–400 bar), piston position from an
+/// incremental encoder (Omron E6B2-CW6C, 1000 pulses/rev), and the load cell in series
+/// with the spring (used for judging only, never fed back). Noise is seeded
+/// (`ehctl::Random`), so a seed reproduces a run exactly.
+///
+/// Defaults and sources:
+/// - pressure: 0–40 MPa (paper B Table 1), 16-bit DAQ (610 Pa/LSB), 10 kPa rms noise
+///   (0.025 % FS; the A-10's 0.5 % accuracy is mostly static offset, not noise) —
+///   9 N rms on the pressure-calculated force (p1 − p2)·A;
+/// - encoder: 1000 pulses/rev (paper B Table 1) with ×4 quadrature decoding on a
+///   measuring pulley of 0.04 m per revolution (chosen; the paper does not say how the
+///   encoder sees the rod) = 10 µm per count;
+/// - load cell: 0–10 kN class, 3 N rms noise (0.03 % FS, strain-gauge amplifier typical).
+///
+/// Units: Pa, m, N.
+
+#include <cmath>
+#include <cstdint>
+
+#include "ehctl/core/math.hpp"
+#include "ehctl/core/random.hpp"
+#include "ehctl/core/status.hpp"
+
+namespace ehctl::plant {
+
+template <typename T>
+struct EhsSensorParams {
+  T pressure_range = T(40e6);     ///< full scale [Pa]
+  int pressure_bits = 16;         ///< DAQ resolution [bit]
+  T pressure_noise = T(10e3);     ///< noise before quantisation [Pa rms]
+  T encoder_resolution = T(1e-5); ///< position per count [m]
+  T load_cell_noise = T(3.0);     ///< [N rms]
+
+  Status validate() const {
+    EHCTL_RETURN_IF_ERROR(check::positive(pressure_range, "pressure_range"));
+    if (pressure_bits < 1 || pressure_bits > 24)
+      return Status::error(StatusCode::kOutOfRange, "pressure_bits", "must be in 1..24");
+    EHCTL_RETURN_IF_ERROR(check::non_negative(pressure_noise, "pressure_noise"));
+    EHCTL_RETURN_IF_ERROR(check::positive(encoder_resolution, "encoder_resolution"));
+    return check::non_negative(load_cell_noise, "load_cell_noise");
+  }
+  T pressure_quantum() const { return pressure_range / std::ldexp(T(1), pressure_bits); }
+};
+
+/// One DAQ sample.
+template <typename T>
+struct EhsMeasurement {
+  T p1 = T(0), p2 = T(0), supply_pressure = T(0);  ///< [Pa], quantised
+  std::int64_t encoder_counts = 0;                 ///< piston position [counts]
+  T position = T(0);                               ///< counts × resolution [m]
+  T load_cell = T(0);                              ///< spring force [N], noisy
+};
+
+template <typename T>
+class EhsSensors {
+ public:
+  using Params = EhsSensorParams<T>;
+
+  explicit EhsSensors(const Params& params = Params{}, std::uint64_t seed = 1)
+      : params_(params), status_(params.validate()), random_(seed) {}
+
+  const Params& params() const { return params_; }
+  Status status() const { return status_; }
+  void reseed(std::uint64_t seed) { random_.reseed(seed); }
+
+  /// Sample a plant state; `spring_force` is the true spring force [N].
+  template <typename PlantState>
+  EhsMeasurement<T> sample(const PlantState& s, T spring_force) {
+    EhsMeasurement<T> m;
+    m.p1 = adc(T(s.p1));
+    m.p2 = adc(T(s.p2));
+    m.supply_pressure = adc(T(s.supply_pressure));
+    m.encoder_counts =
+        static_cast<std::int64_t>(std::floor(T(s.position) / params_.encoder_resolution));
+    m.position = T(m.encoder_counts) * params_.encoder_resolution;
+    m.load_cell = spring_force + params_.load_cell_noise * T(random_.gaussian());
+    return m;
+  }
+
+  T adc(T pressure) {
+    const T q = params_.pressure_quantum();
+    const T noisy = pressure + params_.pressure_noise * T(random_.gaussian());
+    return clamp(std::round(noisy / q) * q, T(0), params_.pressure_range);
+  }
+
+ private:
+  Params params_;
+  Status status_;
+  Random random_;
+};
+
+}  // namespace ehctl::plant
