@@ -23,9 +23,9 @@ int main(int argc, char** argv) {
   return run_node(app, argc, argv, [&]() -> int {
     const auto options = scenario_options(common);
     install_stop_handlers();
+    const nlohmann::json rt = apply_rt(common, "controller");  // before LCM's threads exist
     Lcm lcm(common.lcm_url);
     ControllerNode node(lcm, options);
-    const nlohmann::json rt = apply_rt(common, "controller");
     const std::int64_t heartbeat_ns = 100000000;
     const std::int64_t end_ns =
         duration > 0 ? monotonic_ns() + static_cast<std::int64_t>(duration * 1e9) : INT64_MAX;

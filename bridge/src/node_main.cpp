@@ -19,6 +19,7 @@ void add_common_options(CLI::App& app, CommonNodeOptions& o) {
                  "LCM provider URL (default udpm://239.255.76.67:7667?ttl=0; memq:// in-process)");
   app.add_flag("--rt", o.rt, "ask for SCHED_FIFO and mlockall (says when refused)");
   app.add_option("--rt-priority", o.rt_priority, "SCHED_FIFO priority with --rt (default 80)");
+  app.add_option("--cpu", o.cpu, "with --rt: pin the node (and LCM's receive thread) to this CPU");
   app.add_option("--controller", o.controller, "smc (paper A, default) | pid (baseline), as `ehctl sim`")
       ->check(CLI::IsMember({"smc", "pid"}));
   app.add_option("--friction-comp", o.friction_comp,
@@ -41,10 +42,10 @@ sim::EhbScenarioOptions scenario_options(const CommonNodeOptions& o) {
 
 nlohmann::json apply_rt(const CommonNodeOptions& o, const char* node) {
   if (!o.rt) return {{"requested", false}};
-  const RtResult r = request_realtime(o.rt_priority);
+  const RtResult r = request_realtime(o.rt_priority, o.cpu);
   std::fprintf(stderr, "[%s] --rt: %s\n", node, r.message.c_str());
   return {{"requested", true}, {"sched_fifo", r.sched_fifo}, {"mlockall", r.mlockall},
-          {"message", r.message}};
+          {"cpu", r.cpu}, {"message", r.message}};
 }
 
 nlohmann::json percentiles_json(std::vector<double>& s) {

@@ -24,6 +24,7 @@ struct CommonNodeOptions {
   std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";
   bool rt = false;
   int rt_priority = 80;
+  int cpu = -1;         ///< --cpu: pin to this CPU with --rt
   std::string summary;  ///< write the node's summary JSON here
   std::string controller = "smc";     ///< smc (paper A) | pid (baseline), as `ehctl sim`
   std::string friction_comp = "on";   ///< on | off, as `ehctl sim`
@@ -32,7 +33,8 @@ struct CommonNodeOptions {
 void add_common_options(CLI::App& app, CommonNodeOptions& options);
 /// The `ehb` parameter set with --params/--set applied, scenario and seed set.
 sim::EhbScenarioOptions scenario_options(const CommonNodeOptions& options);
-/// `--rt` if asked (says on stderr what was refused), as JSON for the summary.
+/// `--rt` if asked (says on stderr what was refused), as JSON for the summary. Call it
+/// before creating the Lcm: its receive thread inherits SCHED_FIFO and the CPU mask.
 nlohmann::json apply_rt(const CommonNodeOptions& options, const char* node);
 /// {"p50","p99","p999","max","mean"} of samples (reordered).
 nlohmann::json percentiles_json(std::vector<double>& samples);

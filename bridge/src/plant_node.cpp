@@ -144,8 +144,9 @@ bool PlantNode::run(std::string& error) {
   const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / options_.rate_hz));
   const auto lockstep_timeout_ns = static_cast<std::int64_t>(options_.lockstep_timeout_s * 1e9);
   const std::int64_t progress_every = std::max<std::int64_t>(1, stats_.ticks / 10);
+  const auto spin_ns = static_cast<std::int64_t>(options_.spin_us * 1e3);
   const std::int64_t start_ns = monotonic_ns() + 2 * period_ns;
-  if (realtime) sleep_until(start_ns);
+  if (realtime) sleep_until_spinning(start_ns, spin_ns);
 
   for (std::int64_t k = 0; k < stats_.ticks; ++k) {
     if (stop_requested()) {
@@ -164,7 +165,7 @@ bool PlantNode::run(std::string& error) {
       }  // drain what else is queued (late duplicates, injected traffic)
       finish_tick(k);
       if (monotonic_ns() > deadline) ++stats_.overruns;
-      sleep_until(deadline);
+      sleep_until_spinning(deadline, spin_ns);
       stats_.jitter_us.push_back(double(monotonic_ns() - deadline) * 1e-3);
     } else {
       const std::int64_t give_up = monotonic_ns() + lockstep_timeout_ns;

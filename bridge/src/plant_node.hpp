@@ -28,6 +28,7 @@ struct PlantNodeOptions {
   double lockstep_timeout_s = 1.0; ///< lockstep: wait this long for a command, then miss
   double wait_controller_s = 10;   ///< wait for a controller heartbeat first (0: don't)
   bool progress = false;           ///< progress lines on stderr
+  double spin_us = 80;             ///< realtime: busy-wait the last spin_us before a deadline
 };
 
 struct PlantRunStats {

@@ -40,15 +40,19 @@ int main(int argc, char** argv) {
                  "seconds to wait for a controller heartbeat before tick 0 (default 10; 0: "
                  "start at once)");
   app.add_flag("--progress", po.progress, "progress lines on stderr");
+  app.add_option("--spin-us", po.spin_us,
+                 "realtime: busy-wait this long before each deadline instead of sleeping "
+                 "through it (default 80; 0: sleep only)")
+      ->check(CLI::Range(0.0, 900.0));
 
   return run_node(app, argc, argv, [&]() -> int {
     if (!(po.duration_s >= 0)) throw cli::InputError("--duration must be >= 0");
     po.scenario = scenario_options(common);
     po.mode = mode == "realtime" ? TimingMode::kRealtime : TimingMode::kLockstep;
     install_stop_handlers();
+    const nlohmann::json rt = apply_rt(common, "plant");  // before LCM's threads exist
     Lcm lcm(common.lcm_url);
     PlantNode node(lcm, po);
-    const nlohmann::json rt = apply_rt(common, "plant");
     std::string error;
     if (!node.run(error)) {
       std::cerr << "error: " << error << '\n';

@@ -1,6 +1,8 @@
 #include "rt_util.hpp"
 
 #include <sched.h>
+#include <sys/prctl.h>
+#include <unistd.h>
 #include <signal.h>
 #include <sys/mman.h>
 #include <time.h>
@@ -34,9 +36,17 @@ bool sleep_until(std::int64_t deadline_ns) {
   }
 }
 
-RtResult request_realtime(int priority) {
+bool sleep_until_spinning(std::int64_t deadline_ns, std::int64_t spin_ns) {
+  if (spin_ns > 0 && !sleep_until(deadline_ns - spin_ns)) return false;
+  while (monotonic_ns() < deadline_ns) {
+  }
+  return true;
+}
+
+RtResult request_realtime(int priority, int cpu) {
   RtResult r;
   r.requested = true;
+  prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
   sched_param sp{};
   sp.sched_priority = priority;
   if (sched_setscheduler(0, SCHED_FIFO, &sp) == 0) {
@@ -51,6 +61,17 @@ RtResult request_realtime(int priority) {
     r.message += ", memory locked";
   } else {
     r.message += std::string(", mlockall refused (") + std::strerror(errno) + ")";
+  }
+  if (cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(cpu, &set);
+    if (cpu < sysconf(_SC_NPROCESSORS_ONLN) && sched_setaffinity(0, sizeof set, &set) == 0) {
+      r.cpu = cpu;
+      r.message += ", pinned to CPU " + std::to_string(cpu);
+    } else {
+      r.message += ", CPU " + std::to_string(cpu) + " refused (" + std::strerror(errno) + ")";
+    }
   }
   return r;
 }

@@ -274,12 +274,17 @@ void run_hil(const HilOptions& o) {
     std::vector<std::string> c{controller_bin.string()};
     c.insert(c.end(), common.begin(), common.end());
     c.insert(c.end(), {"--summary", (work / "controller.json").string()});
+    // --rt on two or more CPUs: plant on CPU 0, controller (and their LCM receive
+    // threads) on CPU 1, so neither waits for the other's core.
+    const bool pin = o.rt && sysconf(_SC_NPROCESSORS_ONLN) >= 2;
+    if (pin) c.insert(c.end(), {"--cpu", "1"});
     const pid_t controller_pid = children.start(net.exec(c));
 
     std::vector<std::string> p{plant_bin.string()};
     p.insert(p.end(), common.begin(), common.end());
     p.insert(p.end(), {"--mode", o.mode, "--summary", (work / "plant.json").string(), "--progress",
                        "--watchdog-ticks", std::to_string(o.watchdog_ticks)});
+    if (pin) p.insert(p.end(), {"--cpu", "0"});
     if (o.duration > 0) p.insert(p.end(), {"--duration", std::to_string(o.duration)});
     const pid_t plant_pid = children.start(net.exec(p));
     if (!children.wait(plant_pid, plant_rc)) {
