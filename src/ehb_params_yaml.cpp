@@ -8,12 +8,6 @@
 namespace ehctl::cli {
 namespace {
 
-Status whole_number(double value, double lo, double hi, const char* field) {
-  if (!(std::isfinite(value) && value == std::floor(value) && value >= lo && value <= hi))
-    return Status::error(StatusCode::kOutOfRange, field, "must be a whole number in range");
-  return Status::ok();
-}
-
 void register_tustin(ParamSchema& schema, const std::string& prefix,
                      friction::Tustin<double>::Params& p, const std::string& source) {
   schema.add_choice(
@@ -109,7 +103,7 @@ void register_ehb_parameters(ParamSchema& schema, EhbParameters& params) {
   schema.add_number("plant.circuit.wheel_stiffness", c.wheel_stiffness,
                     "k_w [N/m]: 3.6 cm^3 of caliper volume at 10 MPa (catalogue)");
   schema.add_validator("plant", [&params] { return params.scenario_options().plant.validate(); });
-  schema.add_validator("plant", [&params] { return whole_number(params.substeps, 1, 100000, "substeps"); });
+  schema.add_validator("plant", [&params] { return check_whole_number(params.substeps, 1, 100000, "substeps"); });
 
   schema.add_section_comment("plant.friction", "true actuator friction, Tustin (paper A eq. 22)");
   schema.add_number("plant.friction.scale", o.friction_scale,
@@ -136,9 +130,9 @@ void register_ehb_parameters(ParamSchema& schema, EhbParameters& params) {
                     "pressure noise before quantisation [Pa rms]: 0.04 % of full scale");
   schema.add_validator("sensors", [&params] { return params.scenario_options().sensors.validate(); });
   schema.add_validator("sensors", [&params] {
-    EHCTL_RETURN_IF_ERROR(whole_number(params.pedal_bits, 1, 24, "pedal_bits"));
-    EHCTL_RETURN_IF_ERROR(whole_number(params.pressure_bits, 1, 24, "pressure_bits"));
-    return whole_number(params.encoder_counts_per_rev, 1, 1 << 24, "encoder_counts_per_rev");
+    EHCTL_RETURN_IF_ERROR(check_whole_number(params.pedal_bits, 1, 24, "pedal_bits"));
+    EHCTL_RETURN_IF_ERROR(check_whole_number(params.pressure_bits, 1, 24, "pressure_bits"));
+    return check_whole_number(params.encoder_counts_per_rev, 1, 1 << 24, "encoder_counts_per_rev");
   });
 
   auto& k = o.controller;
@@ -195,7 +189,7 @@ void register_ehb_parameters(ParamSchema& schema, EhbParameters& params) {
     EHCTL_RETURN_IF_ERROR(check::finite(ctl.pid_kd, "pid.kd"));
     EHCTL_RETURN_IF_ERROR(check::non_negative(ctl.pid_derivative_filter, "pid.derivative_filter"));
     EHCTL_RETURN_IF_ERROR(check::positive(ctl.compensator_v_max, "compensator.v_max"));
-    return whole_number(params.prefill, 0, 1, "prefill");
+    return check_whole_number(params.prefill, 0, 1, "prefill");
   });
 }
 

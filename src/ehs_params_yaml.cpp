@@ -8,12 +8,6 @@
 namespace ehctl::cli {
 namespace {
 
-Status whole_number(double value, double lo, double hi, const char* field) {
-  if (!(std::isfinite(value) && value == std::floor(value) && value >= lo && value <= hi))
-    return Status::error(StatusCode::kOutOfRange, field, "must be a whole number in range");
-  return Status::ok();
-}
-
 void register_lugre(ParamSchema& schema, const std::string& prefix,
                     friction::LugreParams<double>& p, const std::string& source) {
   for (bool positive : {true, false}) {
@@ -119,8 +113,8 @@ void register_ehs_parameters(ParamSchema& schema, EhsParameters& params) {
                     "compression at which stiffness reaches max [m]: 4000 N there, " + chosen);
   schema.add_validator("plant", [&params] { return params.scenario_options().plant.validate(); });
   schema.add_validator("plant", [&params] {
-    EHCTL_RETURN_IF_ERROR(whole_number(params.substeps, 1, 100000, "substeps"));
-    return whole_number(params.spring_connected, 0, 1, "spring.connected");
+    EHCTL_RETURN_IF_ERROR(check_whole_number(params.substeps, 1, 100000, "substeps"));
+    return check_whole_number(params.spring_connected, 0, 1, "spring.connected");
   });
 
   schema.add_section_comment("plant.friction", "TRUE piston friction, LuGre (paper B eqs. 1-4)");
@@ -143,7 +137,7 @@ void register_ehs_parameters(ParamSchema& schema, EhsParameters& params) {
                     "load-cell noise [N rms]: strain-gauge amplifier, " + chosen);
   schema.add_validator("sensors", [&params] { return params.scenario_options().sensors.validate(); });
   schema.add_validator("sensors", [&params] {
-    return whole_number(params.pressure_bits, 1, 24, "pressure_bits");
+    return check_whole_number(params.pressure_bits, 1, 24, "pressure_bits");
   });
 
   auto& k = o.controller;

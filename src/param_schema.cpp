@@ -1,5 +1,7 @@
 #include "param_schema.hpp"
 
+#include <cmath>
+
 // yaml-cpp 0.7's node/impl.h trips GCC 12's -Wdangling-pointer (a false positive
 // reported at the header's lines once inlined here); silence it for that header only.
 #if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 12
@@ -314,6 +316,12 @@ std::string ParamSchema::to_yaml(
     out += '\n';
   }
   return out;
+}
+
+Status check_whole_number(double value, double lo, double hi, const char* field) {
+  if (!(std::isfinite(value) && value == std::floor(value) && value >= lo && value <= hi))
+    return Status::error(StatusCode::kOutOfRange, field, "must be a whole number in range");
+  return Status::ok();
 }
 
 }  // namespace ehctl::cli

@@ -24,6 +24,10 @@ class Node;
 
 namespace ehctl::cli {
 
+/// Validation of an integer parameter held in a double (the schema stores numbers as
+/// double): finite, whole and within [lo, hi]; otherwise kOutOfRange on `field`.
+Status check_whole_number(double value, double lo, double hi, const char* field);
+
 class ParamSchema {
  public:
   struct Field {

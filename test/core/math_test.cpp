@@ -41,6 +41,14 @@ TYPED_TEST(CoreMathTest, BoundaryLayerSatIsLinearInsideAndSignOutside) {
   EXPECT_EQ(ehctl::sat(T(-3), T(0.5)), T(-1));
 }
 
+TYPED_TEST(CoreMathTest, QuantiseRoundsToTheNearestStepAndClampsToTheRange) {
+  using T = TypeParam;
+  EXPECT_EQ(ehctl::quantise(T(0.26), T(0.1), T(0), T(1)), T(3) * T(0.1));
+  EXPECT_EQ(ehctl::quantise(T(0.24), T(0.1), T(0), T(1)), T(2) * T(0.1));
+  EXPECT_EQ(ehctl::quantise(T(-0.3), T(0.1), T(0), T(1)), T(0));
+  EXPECT_EQ(ehctl::quantise(T(7), T(0.5), T(0), T(2)), T(2));
+}
+
 TYPED_TEST(CoreMathTest, SmoothSignApproachesSign) {
   using T = TypeParam;
   EXPECT_EQ(ehctl::smooth_sign(T(0), T(0.1)), T(0));

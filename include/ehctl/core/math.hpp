@@ -20,6 +20,13 @@ constexpr T saturate(T x, T limit) {
   return clamp(x, -limit, limit);
 }
 
+/// Quantise `x` to the nearest multiple of `quantum` (> 0), clamped to [lo, hi]: an
+/// ADC or position sensor with range [lo, hi] and resolution `quantum`.
+template <typename T>
+T quantise(T x, T quantum, T lo, T hi) {
+  return clamp(std::round(x / quantum) * quantum, lo, hi);
+}
+
 /// Sign with sgn(0) = 0 (friction at rest is decided by the model, not by the sign).
 template <typename T>
 constexpr T sgn(T x) {

@@ -80,7 +80,7 @@ class EhbSensors {
     EhbMeasurement<T> m;
     const T q_pedal = params_.pedal_quantum();
     const T pedal = true_pedal_stroke + q_pedal * params_.pedal_noise_lsb * T(random_.gaussian());
-    m.pedal_stroke = clamp(std::round(pedal / q_pedal) * q_pedal, T(0), params_.pedal_span);
+    m.pedal_stroke = quantise(pedal, q_pedal, T(0), params_.pedal_span);
     m.encoder_counts =
         static_cast<std::int64_t>(std::floor(T(s.theta) / params_.radians_per_count()));
     m.master_pressure = adc(T(s.master_pressure));
@@ -91,7 +91,7 @@ class EhbSensors {
   T adc(T pressure) {
     const T q = params_.pressure_quantum();
     const T noisy = pressure + params_.pressure_noise * T(random_.gaussian());
-    return clamp(std::round(noisy / q) * q, T(0), params_.pressure_range);
+    return quantise(noisy, q, T(0), params_.pressure_range);
   }
 
  private:

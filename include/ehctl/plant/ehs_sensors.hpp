@@ -83,7 +83,7 @@ class EhsSensors {
   T adc(T pressure) {
     const T q = params_.pressure_quantum();
     const T noisy = pressure + params_.pressure_noise * T(random_.gaussian());
-    return clamp(std::round(noisy / q) * q, T(0), params_.pressure_range);
+    return quantise(noisy, q, T(0), params_.pressure_range);
   }
 
  private:
