@@ -13,7 +13,7 @@
 /// Two SMC gain sets, by request source. Active braking (ACC/AEB/ESC pressure
 /// requests, paper A Figs. 16–17) must be fast: `smc`. Brake-by-wire under the
 /// driver's pedal (Fig. 18) follows a slow, smooth reference; its gains `pedal_smc` are
-/// soft — a third of the torque ripple in the holds, the motor quiet under the driver's
+/// soft — less torque ripple in the holds, the motor quiet under the driver's
 /// foot — and leave the friction to the compensator, which is why paper A's pedal test
 /// shows the compensation's effect so clearly.
 ///
