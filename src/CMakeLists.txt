@@ -24,13 +24,17 @@ add_library(ehctl_cli_core STATIC
   fis_parser.cpp
   commands/fuzzy.cpp
   commands/reproduce.cpp
+  commands/reproduce_ehb.cpp
+  commands/reproduce_ehs.cpp
+  commands/reproduce_ehs_identification.cpp
   commands/sim.cpp
   commands/hil.cpp
   commands/sim_output.cpp
   ehb_params_yaml.cpp
   sim/ehb_scenario.cpp
   ehs_params_yaml.cpp
-  sim/ehs_scenario.cpp)
+  sim/ehs_scenario.cpp
+  sim/ehs_identification.cpp)
 target_include_directories(ehctl_cli_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ehctl_cli_core PUBLIC ehctl::ehctl CLI11::CLI11 ${EHCTL_YAML_TARGET}
                       nlohmann_json::nlohmann_json)

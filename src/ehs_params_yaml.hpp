@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/ehs_identification.hpp"
 #include "sim/ehs_scenario.hpp"
 
 namespace ehctl::cli {

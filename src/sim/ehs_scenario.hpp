@@ -1,13 +1,11 @@
 #pragma once
-// Offline closed-loop EHS scenarios of `ehctl sim` (DESIGN §8) and paper B's
-// identification experiments: the plant in double with the DAQ emulation, the force
-// controller on double or float.
+// Offline closed-loop EHS scenarios of `ehctl sim` (DESIGN §8): the plant in double
+// with the DAQ emulation, the force controller on double or float.
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "ehctl/control/ehs_force_controller.hpp"
-#include "ehctl/friction/four_line.hpp"
 #include "ehctl/friction/lugre.hpp"
 #include "ehctl/plant/ehs_params.hpp"
 #include "ehctl/plant/ehs_plant.hpp"
@@ -56,42 +54,12 @@ double ehs_force_command(const EhsScenarioOptions& o, double t, double* rate = n
 /// Runs one scenario. Throws InputError (exit 2) for invalid parameters.
 EhsRunResult run_ehs_scenario(const EhsScenarioOptions& options);
 
-// ---- identification experiments (paper B §3.2, paper A §5.2) ----------------------
-
-/// Velocity-loop settings of the identification runs (spring disconnected).
-struct EhsIdentificationOptions {
-  std::uint64_t seed = 1;
-  plant::EhsParams<double> plant{};
-  friction::LugreParams<double> plant_friction{};
-  double friction_scale = 1.0;
-  plant::EhsSensorParams<double> sensors{};
-  double velocity_kp = 0.3;  // [1/(m/s)]: valve command per velocity error
-  double velocity_ki = 30;   // [1/m]: per position error, ≈ 30 rad/s loop bandwidth
-  double feedforward = 1.0;  // flow feedforward on (1) / off (0)
-  int four_line_repetitions = 5;
-};
-
-struct EhsIdentificationResult {
-  // steady-state LuGre (constant velocities −0.1…0.1 m/s)
-  std::vector<double> steady_v, steady_f, steady_ripple;  // ripple: rms of (p1 − p2)·A [N]
-  std::vector<int> steady_used;  // 1: steady run, fitted; 0: limit cycle, left out
-  friction::LugreParams<double> lugre_steady{};
-  bool lugre_steady_ok = false;
-  std::string lugre_steady_error;
-  // dynamic (constant accelerations 0.001…0.1 m/s²)
-  friction::LugreParams<double> lugre_dynamic{};
-  bool lugre_dynamic_ok = false;
-  std::string lugre_dynamic_error;
-  // four-line (−100…100 mm/s, 5 mm/s steps, repetitions averaged)
-  std::vector<double> four_line_v, four_line_f;
-  friction::FourLine<double>::Params four_line{};
-  friction::FourLine<double>::Params four_line_true{};  // same fit on the true curve
-  bool four_line_ok = false;
-  std::string four_line_error;
-};
-
-/// Runs all three experiments on the plant with the spring disconnected; friction is
-/// (p1 − p2)·A − m·a from the sensors alone (no load cell).
-EhsIdentificationResult run_ehs_identification(const EhsIdentificationOptions& options);
+/// The plant's true friction with the mismatch scale applied to every force term.
+friction::LugreParams<double> scaled_lugre(friction::LugreParams<double> p, double scale);
+/// The EHS plant with its true friction; throws InputError for invalid parameters.
+plant::EhsPlant<double> make_ehs_plant(const plant::EhsParams<double>& params,
+                                       const friction::LugreParams<double>& truth, double scale);
+/// Throws InputError "what.field: rule".
+[[noreturn]] void bad_input(const std::string& what, const Status& s);
 
 }  // namespace ehctl::sim

@@ -1,0 +1,97 @@
+// `ehctl reproduce ehs`, identification section: the friction parameters recovered
+// by the simulated rig experiments beside the plant's true ones.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "commands/reproduce_report.hpp"
+#include "commands/sim_output.hpp"
+#include "csv.hpp"
+#include "errors.hpp"
+#include "parameters.hpp"
+#include "sim/ehs_identification.hpp"
+
+namespace ehctl::cli {
+
+void reproduce_ehs_identification(const ReproduceOptions& opt, const std::filesystem::path& dir,
+                                  std::ostream& md, const EhsParameters& values,
+                                  const sim::EhsScenarioOptions& base) {
+  // Identification experiments.
+  auto id_opt = values.identification_options();
+  id_opt.seed = opt.seed;
+  const sim::EhsIdentificationResult id = sim::run_ehs_identification(id_opt);
+  md << "### Identification on the simulated rig (spring unhooked, no load cell)\n\n"
+     << "Friction from the force balance (p1 − p2)·A − m·a with the pressure sensors and the "
+     << "encoder only; a PI velocity loop with flow feedforward drives the piston. "
+     << "Steady state: 17 speeds per direction, 0.5–100 mm/s; runs whose pressure-force "
+     << "ripple exceeds 1.3 × the quietest run's are left out of the fit ("
+     << std::count(id.steady_used.begin(), id.steady_used.end(), 0) << " of "
+     << id.steady_used.size() << ": the hydraulic resonance turns into a limit cycle in the "
+     << "Stribeck band, where LuGre's σ1 term damps negatively). Dynamic: constant "
+     << "accelerations 0.001–0.1 m/s², each direction. Four lines: ±5…100 mm/s in 5 mm/s "
+     << "steps, " << id_opt.four_line_repetitions << " repetitions averaged, all runs used.\n\n"
+     << "| model | parameter | true (plant) | recovered | error |\n|---|---|---|---|---|\n";
+  const auto& truth = base.plant_friction;
+  const double scale = base.friction_scale;
+  auto lugre_rows = [&](const char* what, const friction::LugreParams<double>& got, bool ok,
+                        const std::string& err, bool dynamic_part) {
+    if (!ok) {
+      md << "| " << what << " | fit failed | | " << err << " | |\n";
+      return;
+    }
+    for (bool positive : {true, false}) {
+      const auto& t = positive ? truth.positive : truth.negative;
+      const auto& g = positive ? got.positive : got.negative;
+      const std::string dir_name = positive ? "+" : "−";
+      auto row = [&](const char* name, double tv, double gv, const char* f) {
+        md << "| " << what << " | " << name << " (" << dir_name << ") | " << fmt(tv, f) << " | "
+           << fmt(gv, f) << " | " << pct(gv, tv) << " |\n";
+      };
+      if (!dynamic_part) {
+        row("F_c [N]", t.f_c * scale, g.f_c, "%.2f");
+        row("F_s [N]", t.f_s * scale, g.f_s, "%.2f");
+        row("v_s [mm/s]", t.v_s * 1e3, g.v_s * 1e3, "%.3f");
+        row("σ2 [N·s/m]", t.sigma2 * scale, g.sigma2, "%.2f");
+      } else {
+        row("σ0 [N/m]", t.sigma0 * scale, g.sigma0, "%.4g");
+        row("σ1 [N·s/m]", t.sigma1 * scale, g.sigma1, "%.4g");
+      }
+    }
+  };
+  lugre_rows("LuGre steady", id.lugre_steady, id.lugre_steady_ok, id.lugre_steady_error, false);
+  lugre_rows("LuGre dynamic", id.lugre_dynamic, id.lugre_dynamic_ok, id.lugre_dynamic_error, true);
+  if (id.four_line_ok) {
+    for (bool positive : {true, false}) {
+      const auto& t = positive ? id.four_line_true.positive : id.four_line_true.negative;
+      const auto& g = positive ? id.four_line.positive : id.four_line.negative;
+      const std::string d = positive ? " (+)" : " (−)";
+      auto row = [&](const std::string& name, double tv, double gv, const char* f) {
+        md << "| four-line | " << name << d << " | " << fmt(tv, f) << " | " << fmt(gv, f) << " | "
+           << pct(gv, tv) << " |\n";
+      };
+      row("f_zero [N]", t.f_zero, g.f_zero, "%.2f");
+      row("v_min [mm/s]", t.v_min * 1e3, g.v_min * 1e3, "%.2f");
+      row("f_min [N]", t.f_min, g.f_min, "%.2f");
+      row("f_max [N]", t.f_max, g.f_max, "%.2f");
+    }
+  } else {
+    md << "| four-line | fit failed | | " << id.four_line_error << " | |\n";
+  }
+  md << "\nThe four-line reference (\"true\") is the same least-squares fit to the plant's "
+     << "exact F_ss on the same 5 mm/s grid. Its low-speed points (5–15 mm/s) fall in the "
+     << "limit-cycle band, where the measured mean friction lies below F_ss; f_zero and v_min "
+     << "inherit that, f_min and f_max do not.\n\n";
+  {
+    CsvWriter out((dir / "ehs-identification.csv").string(), {"v_m_s", "friction_n", "used"});
+    for (std::size_t i = 0; i < id.steady_v.size(); ++i)
+      out.row({id.steady_v[i], id.steady_f[i], double(id.steady_used[i])});
+    out.close();
+  }
+}
+
+}  // namespace ehctl::cli
