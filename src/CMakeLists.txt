@@ -25,6 +25,7 @@ add_library(ehctl_cli_core STATIC
   commands/fuzzy.cpp
   commands/reproduce.cpp
   commands/reproduce_ehb.cpp
+  commands/reproduce_ehb_float.cpp
   commands/reproduce_ehs.cpp
   commands/reproduce_ehs_identification.cpp
   commands/sim.cpp

@@ -95,26 +95,10 @@ void reproduce_ehb(const ReproduceOptions& opt, const std::filesystem::path& dir
      << " s; settled RMSE " << fmt(step_off.metrics.rmse_mpa, "%.4f")
      << " MPa): the piston sticks short of the target.\n\n";
 
-  // Float (as on the DSP) against double.
-  md << "### Controller on float (as on paper A's DSP) against double\n\n"
-     << "| scenario | metric | double | float | difference |\n|---|---|---|---|---|\n";
-  for (const char* name : {"ehb-rect", "ehb-step", "ehb-pedal"}) {
-    const auto d = run(base, name, true);
-    const auto f = run(base, name, true, EhbControllerType::kSlidingMode, sim::Scalar::kFloat);
-    const nlohmann::json dj = ehb_metrics_json(d.metrics), fj = ehb_metrics_json(f.metrics);
-    for (const auto& [key, value] : dj.items()) {
-      if (value.is_null() || fj[key].is_null()) continue;
-      const double a = value.get<double>(), b = fj[key].get<double>();
-      md << "| " << name << " | " << key << " | " << fmt(a, "%.6g") << " | " << fmt(b, "%.6g")
-         << " | "
-         << (a == 0.0 ? fmt(std::abs(b), "%.2g abs")
-                      : fmt(100.0 * std::abs(b - a) / std::abs(a), "%.2f %%"))
-         << " |\n";
-    }
-  }
+  reproduce_ehb_float(base, md);
 
   // Robustness: the plant's true friction scaled, the compensator left nominal.
-  md << "\n### Robustness: true friction × scale, compensator nominal\n\n"
+  md << "### Robustness: true friction × scale, compensator nominal\n\n"
      << "| scale | pedal RMSE comp [MPa] | pedal RMSE no comp [MPa] | reduction | "
         "steps: worst time to target [s] | steps: settled RMSE [MPa] |\n"
      << "|---|---|---|---|---|---|\n";

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "parameters.hpp"
+#include "sim/ehb_scenario.hpp"
 #include "sim/ehs_scenario.hpp"
 
 namespace ehctl::cli {
@@ -28,6 +29,10 @@ std::string pct(double recovered, double truth);
 
 /// Paper A (EHB): Figs. 16–18 and the robustness and float tables.
 void reproduce_ehb(const ReproduceOptions& opt, const std::filesystem::path& dir, std::ostream& md);
+/// Paper A's DSP runs the controller on float: float against double, beside the
+/// metrics' own sensitivity (double with the plant perturbed at float's resolution)
+/// and the same comparison with a DAQ that does not quantise.
+void reproduce_ehb_float(const sim::EhbScenarioOptions& base, std::ostream& md);
 /// Paper B (EHS): the identification section, Table 3 and the conclusions.
 void reproduce_ehs(const ReproduceOptions& opt, const std::filesystem::path& dir, std::ostream& md);
 /// Paper B §3.2 / paper A §5.2 identification on the simulated rig.
