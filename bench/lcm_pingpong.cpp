@@ -9,6 +9,7 @@
 #include <sched.h>
 #include <signal.h>
 #include <sys/mman.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -33,11 +34,20 @@ std::int64_t now_ns() {
   return std::int64_t(ts.tv_sec) * 1000000000 + ts.tv_nsec;
 }
 
-void rt() {
+// As `ehctl hil --rt` sets up its nodes: SCHED_FIFO 80, memory locked, 1 ns timer
+// slack, the plant side (ping) on CPU 0 and the controller side (pong) on CPU 1.
+void rt(int cpu) {
+  prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
   sched_param sp{};
   sp.sched_priority = 80;
   if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) std::perror("SCHED_FIFO");
   if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) std::perror("mlockall");
+  if (cpu < sysconf(_SC_NPROCESSORS_ONLN)) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(cpu, &set);
+    if (sched_setaffinity(0, sizeof set, &set) != 0) std::perror("sched_setaffinity");
+  }
 }
 
 struct Pong {
@@ -77,7 +87,7 @@ int main(int argc, char** argv) {
   }
   const pid_t child = fork();
   if (child == 0) {
-    if (want_rt) rt();
+    if (want_rt) rt(1);
     lcm::LCM lcm(url);
     Pong pong{&lcm};
     lcm.subscribe("PING", &Pong::on, &pong);
@@ -86,7 +96,7 @@ int main(int argc, char** argv) {
     }
     _exit(0);
   }
-  if (want_rt) rt();
+  if (want_rt) rt(0);
   lcm::LCM lcm(url);
   if (!lcm.good()) return 1;
   Ping ping;
@@ -104,8 +114,8 @@ int main(int argc, char** argv) {
     ping.expect = k;
     ping.rtt_ns = -1;
     std::memcpy(msg.data(), &k, 8);
+    ping.sent_ns = now_ns();  // before the send, as the bridge: the RTT includes it
     lcm.publish("PING", msg.data(), kPingSize);
-    ping.sent_ns = now_ns();
     next += period;
     while (ping.rtt_ns < 0 && now_ns() < next) {
       pollfd p{lcm.getFileno(), POLLIN, 0};

@@ -76,8 +76,8 @@ void PlantNode::publish_sample(std::int64_t k) {
   msg.circuit_count = static_cast<std::int8_t>(options_.scenario.plant.circuit_count);
   for (int i = 0; i < 4; ++i) msg.wheel_pressure_pa[i] = m.wheel_pressure[i];
   slot_.expect(k, msg.utime);
+  publish_ns_ = monotonic_ns();  // before the send: the round trip includes it
   publish_message(lcm_, kSensorsChannel, msg, buffer_);
-  publish_ns_ = monotonic_ns();
 }
 
 // Apply tick k's command (or hold the last one; backup once the watchdog trips)

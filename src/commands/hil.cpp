@@ -198,6 +198,27 @@ fs::path find_node(const std::string& name) {
                         "ehctl); build with -DEHCTL_BUILD_BRIDGE=ON");
 }
 
+// Host CPU time from /proc/stat's "cpu" line [s]: total and stolen by the hypervisor.
+// On a VM, stolen bursts stall even a pinned SCHED_FIFO node: the summary reports
+// them beside the deadline misses so a run can be judged. Zero where unreadable.
+struct HostCpuTime {
+  double total_s = 0, steal_s = 0;
+};
+
+HostCpuTime host_cpu_time() {
+  std::ifstream in("/proc/stat");
+  std::string label;
+  HostCpuTime t;
+  if (!(in >> label) || label != "cpu") return t;
+  const double tick = double(sysconf(_SC_CLK_TCK));
+  long long v[8] = {};  // user nice system idle iowait irq softirq steal
+  for (auto& x : v)
+    if (!(in >> x)) return t;
+  for (long long x : v) t.total_s += double(x) / tick;
+  t.steal_s = double(v[7]) / tick;
+  return t;
+}
+
 nlohmann::json read_json(const fs::path& path, const char* what) {
   std::ifstream in(path);
   if (!in) throw RunError(std::string(what) + " wrote no summary (" + path.string() + ")");
@@ -238,6 +259,7 @@ void run_hil(const HilOptions& o) {
   if (o.rt) common.push_back("--rt");
 
   PrivateNetwork net;
+  const HostCpuTime cpu_before = host_cpu_time();
   nlohmann::json plant, controller;
   int plant_rc = 0;
   bool interrupted = false;
@@ -301,6 +323,9 @@ void run_hil(const HilOptions& o) {
     controller = read_json(work / "controller.json", "controller_node");
   }
 
+  const HostCpuTime cpu_after = host_cpu_time();
+  const double cpu_total = cpu_after.total_s - cpu_before.total_s;
+  const double steal = cpu_after.steal_s - cpu_before.steal_s;
   auto rtt = plant["rtt_us"];
   nlohmann::json summary = {
       {"scenario", o.scenario},
@@ -319,6 +344,9 @@ void run_hil(const HilOptions& o) {
       {"rejected", {{"plant", plant["rejected"]}, {"controller", controller["rejected"]}}},
       {"compute_us", controller["compute_us"]},
       {"rt", {{"plant", plant["rt"]}, {"controller", controller["rt"]}}},
+      {"host", {{"cpu_s", cpu_total},
+                {"steal_s", steal},
+                {"steal_fraction", cpu_total > 0 ? steal / cpu_total : 0.0}}},
       {"interrupted", interrupted},
       {"metrics", plant["metrics"]}};
   if (!o.log.empty()) summary["log"] = o.log;
@@ -338,7 +366,8 @@ void run_hil(const HilOptions& o) {
             << "\ncompute_us p50 " << num(controller["compute_us"]["p50"]) << " max "
             << num(controller["compute_us"]["max"]) << "\nwatchdog_trips "
             << summary["watchdog_trips"].dump() << "\nrejected_messages "
-            << summary["rejected_messages"].dump() << '\n';
+            << summary["rejected_messages"].dump() << "\nhost_steal_s " << num(summary["host"]["steal_s"])
+            << " of " << num(summary["host"]["cpu_s"]) << " CPU-s\n";
   if (interrupted) throw RunError("interrupted; the partial summary is above");
 }
 
