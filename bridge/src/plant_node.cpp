@@ -155,6 +155,8 @@ bool PlantNode::run(std::string& error) {
       break;
     }
     const std::int64_t deadline = start_ns + (k + 1) * period_ns;
+    const bool late_start = realtime && monotonic_ns() - (deadline - period_ns) > period_ns / 2;
+    const std::int64_t misses_before = stats_.deadline_misses;
     publish_sample(k);
     if (realtime) {
       // Handle messages until the command of tick k is in, then sleep to the next
@@ -164,6 +166,7 @@ bool PlantNode::run(std::string& error) {
       while (lcm_.handle_until(0) > 0) {
       }  // drain what else is queued (late duplicates, injected traffic)
       finish_tick(k);
+      if (late_start && stats_.deadline_misses > misses_before) ++stats_.misses_late_start;
       if (monotonic_ns() > deadline) ++stats_.overruns;
       sleep_until_spinning(deadline, spin_ns);
       stats_.jitter_us.push_back(double(monotonic_ns() - deadline) * 1e-3);

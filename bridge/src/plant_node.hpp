@@ -33,6 +33,9 @@ struct PlantNodeOptions {
 
 struct PlantRunStats {
   std::int64_t ticks = 0, deadline_misses = 0, commands_applied = 0, overruns = 0;
+  /// realtime: misses in ticks the plant itself began more than half a period late
+  /// (it was not running: a host stall), as opposed to a command that came late.
+  std::int64_t misses_late_start = 0;
   RejectCounts rejected;
   std::int64_t watchdog_trips = 0;
   std::vector<double> rtt_us, jitter_us;

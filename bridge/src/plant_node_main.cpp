@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
     nlohmann::json summary = {
         {"ticks", stats.ticks},
         {"deadline_misses", stats.deadline_misses},
+        {"deadline_misses_late_start", stats.misses_late_start},
         {"rtt_us", percentiles_json(stats.rtt_us)},
         {"jitter_us", percentiles_json(stats.jitter_us)},
         {"watchdog_trips", stats.watchdog_trips},

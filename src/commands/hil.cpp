@@ -336,6 +336,8 @@ void run_hil(const HilOptions& o) {
       {"mode", o.mode},
       {"ticks", plant["ticks"]},
       {"deadline_misses", plant["deadline_misses"]},
+      // of which the plant itself started the tick > half a period late (a host stall)
+      {"deadline_misses_late_start", plant["deadline_misses_late_start"]},
       {"rtt_us", {{"p50", rtt["p50"]}, {"p99", rtt["p99"]}, {"p999", rtt["p999"]}, {"max", rtt["max"]}}},
       {"jitter_us", plant["jitter_us"]},
       {"watchdog_trips", plant["watchdog_trips"]},
@@ -359,7 +361,8 @@ void run_hil(const HilOptions& o) {
     return std::string(t);
   };
   std::cout << "mode " << o.mode << "\nticks " << summary["ticks"].dump() << "\ndeadline_misses "
-            << summary["deadline_misses"].dump() << "\nrtt_us p50 " << num(rtt["p50"]) << " p99 "
+            << summary["deadline_misses"].dump() << " (plant late: "
+            << summary["deadline_misses_late_start"].dump() << ")\nrtt_us p50 " << num(rtt["p50"]) << " p99 "
             << num(rtt["p99"]) << " p999 " << num(rtt["p999"]) << " max " << num(rtt["max"])
             << "\njitter_us p50 " << num(plant["jitter_us"]["p50"]) << " p99 "
             << num(plant["jitter_us"]["p99"]) << " max " << num(plant["jitter_us"]["max"])
