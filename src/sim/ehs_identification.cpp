@@ -14,8 +14,35 @@
 namespace ehctl::sim {
 namespace {
 
+// Second-order band-pass y/x = (ω/q)·s / (s² + (ω/q)·s + ω²), discretised by Tustin
+// with the centre frequency pre-warped (unity gain and zero phase there).
+class BandPass {
+ public:
+  BandPass(double centre_hz, double q, double dt) {
+    const double w = 2 * kPi * centre_hz;
+    const double k = w / std::tan(w * dt / 2);
+    const double a0 = k * k + k * w / q + w * w;
+    b0_ = k * w / q / a0;
+    a1_ = (2 * w * w - 2 * k * k) / a0;
+    a2_ = (k * k - k * w / q + w * w) / a0;
+  }
+  double step(double x) {
+    const double y = b0_ * (x - x2_) - a1_ * y1_ - a2_ * y2_;
+    x2_ = x1_;
+    x1_ = x;
+    y2_ = y1_;
+    y1_ = y;
+    return y;
+  }
+
+ private:
+  static constexpr double kPi = 3.14159265358979323846;
+  double b0_, a1_, a2_, x1_ = 0, x2_ = 0, y1_ = 0, y2_ = 0;
+};
+
 // A PI velocity loop on the encoder, with flow feedforward from the orifice law
-// (the rig's identification loop; paper A §5.2, paper B §3.2).
+// (the rig's identification loop; paper A §5.2, paper B §3.2), and dynamic
+// pressure feedback that damps the hydraulic mode (see EhsIdentificationOptions).
 struct Sample {
   double t, y, p_force;  // encoder position [m], (p1 − p2)·A from the pressure sensors [N]
 };
@@ -23,7 +50,7 @@ struct Sample {
 std::vector<Sample> velocity_run(const EhsIdentificationOptions& o,
                                  const plant::EhsPlant<double>& plant, std::uint64_t seed,
                                  double y0, double duration, double (*v_ref_of)(double, double),
-                                 double arg) {
+                                 double arg, bool damped) {
   plant::EhsSensors<double> sensors(o.sensors, seed);
   auto s = plant.equilibrium_state(0.0);
   s.position = y0;
@@ -35,6 +62,7 @@ std::vector<Sample> velocity_run(const EhsIdentificationOptions& o,
   const auto n = static_cast<std::size_t>(std::llround(duration / kEhsTick));
   out.reserve(n + 1);
   const double tau = 0.005;
+  BandPass pressure_band(o.pressure_feedback_centre, o.pressure_feedback_q, kEhsTick);
   for (std::size_t k = 0; k <= n; ++k) {
     const double t = double(k) * kEhsTick;
     const auto m = sensors.sample(s, 0.0);
@@ -51,8 +79,11 @@ std::vector<Sample> velocity_run(const EhsIdentificationOptions& o,
       const double drop = std::max((m.supply_pressure - (v_ref >= 0 ? p_load : -p_load)) / 2, 2e5);
       ff = area * v_ref / (k_orifice * std::sqrt(drop));
     }
-    const double u = clamp(
-        ff + o.velocity_kp * (v_ref - v_hat) + o.velocity_ki * (y_ref - m.position), -1.0, 1.0);
+    const double band = pressure_band.step(p_load * area);
+    const double damping = damped ? o.pressure_feedback_gain * band : 0.0;
+    const double u = clamp(ff + o.velocity_kp * (v_ref - v_hat) +
+                               o.velocity_ki * (y_ref - m.position) - damping,
+                           -1.0, 1.0);
     out.push_back({t, m.position, p_load * area});
     y_ref += v_ref * kEhsTick;
     if (k < n) plant.step(s, u, kEhsTick);
@@ -87,6 +118,36 @@ void window_average(const std::vector<Sample>& run, double t0, double t1, double
   }
 }
 
+// One constant-velocity run measured over [settle, settle + window]. First with the
+// plain PI loop; if the pressure-force ripple shows the limit cycle (above
+// `ripple_limit`), run again with the damping loop on. At creeping speeds the plain
+// loop is kept: there the mode is stable and the damping loop would only feed the
+// pressure-sensor noise to the valve (velocity reversals, friction low by up to 4 %).
+struct Measurement {
+  double v = 0, f = 0, ripple = 0;
+  bool damped = false;
+};
+
+Measurement constant_velocity_measurement(const EhsIdentificationOptions& o,
+                                          const plant::EhsPlant<double>& plant,
+                                          std::uint64_t seed, double v_ref, double settle,
+                                          double window, double ripple_limit) {
+  const double y0 = v_ref > 0 ? -0.2 : 0.2;
+  Measurement m;
+  for (bool damped : {false, true}) {
+    if (damped && (m.ripple <= ripple_limit || o.pressure_feedback_gain == 0)) break;
+    const auto run = velocity_run(o, plant, seed, y0, settle + window, &constant_velocity, v_ref,
+                                  damped);
+    window_average(run, settle, settle + window, o.plant.mass, m.v, m.f, &m.ripple);
+    m.damped = damped;
+  }
+  return m;
+}
+
+// A run limit-cycles if its pressure-force ripple exceeds this multiple of the noise
+// floor (the sensor noise alone gives 1.0 ± 0.05; a steady run stays below 1.15).
+constexpr double kRippleLimit = 1.2;
+
 std::string status_text(const Status& s) { return std::string(s.field()) + ": " + s.rule(); }
 
 }  // namespace
@@ -100,6 +161,15 @@ EhsIdentificationResult run_ehs_identification(const EhsIdentificationOptions& o
   EhsIdentificationResult r;
   std::uint64_t seed = o.seed;
 
+  // The pressure-force noise floor, which tells a steady run from a limit cycle: the
+  // ripple of (p1 − p2)·A with the piston held at rest.
+  {
+    const auto rest = velocity_run(o, plant, seed++, 0.0, 1.0, &constant_velocity, 0.0, false);
+    double v, f;
+    window_average(rest, 0.5, 1.0, mass, v, f, &r.ripple_floor);
+  }
+  const double ripple_limit = kRippleLimit * r.ripple_floor;
+
   // 1. Steady state: constant velocities −0.1…0.1 m/s (paper B §3.2): 12 log-spaced
   //    speeds 0.5–20 mm/s and 25, 40, 60, 80, 100 mm/s per direction.
   std::vector<double> speeds;
@@ -107,28 +177,25 @@ EhsIdentificationResult run_ehs_identification(const EhsIdentificationOptions& o
   for (double v : {0.025, 0.04, 0.06, 0.08, 0.1}) speeds.push_back(v);
   for (double sign : {1.0, -1.0}) {
     for (double speed : speeds) {
-      const double v_ref = sign * speed;
-      // Settle over at least 3 mm of travel: the bristles need ~5 times g/σ0
-      // (0.6 mm for the negative branch) to reach their steady deflection.
-      const double settle = std::max(1.5, 0.003 / speed);
-      const auto run =
-          velocity_run(o, plant, seed++, -sign * 0.2, settle + 1.0, &constant_velocity, v_ref);
-      double v, f, ripple;
-      window_average(run, settle, settle + 1.0, mass, v, f, &ripple);
-      r.steady_ripple.push_back(ripple);
-      r.steady_v.push_back(v);
-      r.steady_f.push_back(f);
+      // Settle over at least 5 mm of travel: from z = 0 the bristles approach their
+      // steady deflection as exp(−travel·σ0/g), g/σ0 = 0.62 mm for the negative branch
+      // (3 mm left ≈ 1.5 N). Average over 2.5 s (0.25 m at 100 mm/s, inside the
+      // stroke): σ2 is the slope of only ≈ 15 N over 20–100 mm/s, and the mean of
+      // 2500 samples of the 9 N rms pressure-force noise is good to ≈ 0.2 N.
+      const double settle = std::max(1.5, 0.005 / speed);
+      const Measurement m =
+          constant_velocity_measurement(o, plant, seed++, sign * speed, settle, 2.5, ripple_limit);
+      r.steady_ripple.push_back(m.ripple);
+      r.steady_v.push_back(m.v);
+      r.steady_f.push_back(m.f);
+      r.steady_damped.push_back(m.damped ? 1 : 0);
     }
   }
-  // A run is steady only if the pressure force is: in the Stribeck band (≈ 3–15 mm/s)
-  // LuGre's σ1 term damps negatively (dż/dv < 0 there) and the hydraulic resonance
-  // (≈ 110 Hz, almost undamped) turns into a limit cycle whose mean friction lies
-  // below F_ss(mean v). As on the rig, such runs are recognised by their pressure
-  // ripple — above 1.3 × the quietest run's, which is the sensor noise — and left out.
-  const double quietest = *std::min_element(r.steady_ripple.begin(), r.steady_ripple.end());
+  // A run is steady only if the pressure force is: a run that still limit-cycles with
+  // the damping loop on is left out (its mean friction lies below F_ss(mean v)).
   std::vector<double> fit_v, fit_f;
   for (std::size_t i = 0; i < r.steady_v.size(); ++i) {
-    const bool steady_run = r.steady_ripple[i] <= 1.3 * quietest;
+    const bool steady_run = r.steady_ripple[i] <= ripple_limit;
     r.steady_used.push_back(steady_run ? 1 : 0);
     if (!steady_run) continue;
     fit_v.push_back(r.steady_v[i]);
@@ -148,8 +215,11 @@ EhsIdentificationResult run_ehs_identification(const EhsIdentificationOptions& o
     int run_id = 0;
     for (double sign : {1.0, -1.0}) {
       for (double a : {0.001, 0.003, 0.01, 0.03, 0.1}) {
-        const auto run =
-            velocity_run(o, plant, seed++, -sign * 0.2, 1.0, &constant_acceleration, sign * a);
+        // The plain loop, as before the damping loop existed: with it σ0 comes out
+        // worse (seed 1: +3.6/−4.4 % against +1.4/−0.3 %) and σ1 stays off by
+        // hundreds of percent either way.
+        const auto run = velocity_run(o, plant, seed++, -sign * 0.2, 1.0, &constant_acceleration,
+                                      sign * a, false);
         const std::size_t w = 10;
         std::vector<double> vel(run.size(), 0.0);
         for (std::size_t i = w; i + w < run.size(); ++i)
@@ -173,24 +243,31 @@ EhsIdentificationResult run_ehs_identification(const EhsIdentificationOptions& o
     r.lugre_dynamic_error = "needs the steady-state fit";
   }
 
-  // 3. Four lines (paper A §5.2): −100…100 mm/s in 5 mm/s steps, repetitions averaged.
+  // 3. Four lines (paper A §5.2): −100…100 mm/s in 5 mm/s steps, repetitions averaged;
+  //    a repetition that still limit-cycles with the damping loop on is left out.
   const int reps = std::max(1, o.four_line_repetitions);
-  std::vector<double> true_f;
+  std::vector<double> grid, true_f;
   const friction::LugreSteady<double> truth(scaled_lugre(o.plant_friction, o.friction_scale));
   for (int i = -20; i <= 20; ++i) {
     if (i == 0) continue;
     const double v_ref = 0.005 * i;
     double v_sum = 0, f_sum = 0;
+    int used = 0;
     for (int rep = 0; rep < reps; ++rep) {
-      const double sign = v_ref > 0 ? 1.0 : -1.0;
-      const auto run = velocity_run(o, plant, seed++, -sign * 0.2, 2.5, &constant_velocity, v_ref);
-      double v, f;
-      window_average(run, 1.5, 2.5, mass, v, f);
-      v_sum += v;
-      f_sum += f;
+      const Measurement m =
+          constant_velocity_measurement(o, plant, seed++, v_ref, 1.5, 1.0, ripple_limit);
+      ++r.four_line_runs;
+      if (m.damped) ++r.four_line_damped_runs;
+      if (m.ripple > ripple_limit) continue;
+      v_sum += m.v;
+      f_sum += m.f;
+      ++used;
     }
-    r.four_line_v.push_back(v_sum / reps);
-    r.four_line_f.push_back(f_sum / reps);
+    r.four_line_excluded_runs += reps - used;
+    if (used == 0) continue;
+    r.four_line_v.push_back(v_sum / used);
+    r.four_line_f.push_back(f_sum / used);
+    grid.push_back(v_ref);
     true_f.push_back(truth.force({}, v_ref));
   }
   const auto fit = identification::fit_four_line(r.four_line_v.data(), r.four_line_f.data(),
@@ -198,9 +275,6 @@ EhsIdentificationResult run_ehs_identification(const EhsIdentificationOptions& o
   r.four_line = fit.params;
   r.four_line_ok = bool(fit.status);
   if (!fit.status) r.four_line_error = status_text(fit.status);
-  std::vector<double> grid;
-  for (int i = -20; i <= 20; ++i)
-    if (i != 0) grid.push_back(0.005 * i);
   const auto ref = identification::fit_four_line(grid.data(), true_f.data(), grid.size());
   r.four_line_true = ref.params;
   return r;

@@ -23,13 +23,27 @@ struct EhsIdentificationOptions {
   double velocity_kp = 0.3;  // [1/(m/s)]: valve command per velocity error
   double velocity_ki = 30;   // [1/m]: per position error, ≈ 30 rad/s loop bandwidth
   double feedforward = 1.0;  // flow feedforward on (1) / off (0)
+  // Damping loop, dynamic pressure feedback: valve command −= gain · bandpass((p1 − p2)·A).
+  // The hydraulic mode (≈ 115 Hz) is nearly undamped, and in the Stribeck band
+  // (≈ 3–19 mm/s) LuGre's σ1 term damps it negatively, so with the PI loop alone the
+  // piston limit-cycles there. The 10 ms spool and the 1 kHz hold lag the valve flow
+  // ≈ 103° at 115 Hz; the band-pass, centred above the mode, leads ≈ 73° there, so the
+  // fed-back pressure acts mostly as damping; it passes no DC, so the velocity loop's
+  // steady state is untouched. It also feeds the pressure-sensor noise to the valve, so
+  // a run uses it only if it limit-cycles without it (pressure ripple, as on the rig).
+  // Gain 0 switches it off.
+  double pressure_feedback_gain = 1e-3;     // [1/N]: valve command per N of band-passed force
+  double pressure_feedback_centre = 400.0;  // [Hz]: band-pass centre frequency
+  double pressure_feedback_q = 1.0;         // [-]: band-pass quality factor
   int four_line_repetitions = 5;
 };
 
 struct EhsIdentificationResult {
   // steady-state LuGre (constant velocities −0.1…0.1 m/s)
   std::vector<double> steady_v, steady_f, steady_ripple;  // ripple: rms of (p1 − p2)·A [N]
-  std::vector<int> steady_used;  // 1: steady run, fitted; 0: limit cycle, left out
+  double ripple_floor = 0;        // rms of (p1 − p2)·A at rest: the sensor noise [N]
+  std::vector<int> steady_used;    // 1: steady run, fitted; 0: limit cycle, left out
+  std::vector<int> steady_damped;  // 1: limit-cycled with the plain loop, re-run damped
   friction::LugreParams<double> lugre_steady{};
   bool lugre_steady_ok = false;
   std::string lugre_steady_error;
@@ -38,7 +52,8 @@ struct EhsIdentificationResult {
   bool lugre_dynamic_ok = false;
   std::string lugre_dynamic_error;
   // four-line (−100…100 mm/s, 5 mm/s steps, repetitions averaged)
-  std::vector<double> four_line_v, four_line_f;
+  std::vector<double> four_line_v, four_line_f;  // per speed, the used repetitions' mean
+  int four_line_runs = 0, four_line_damped_runs = 0, four_line_excluded_runs = 0;
   friction::FourLine<double>::Params four_line{};
   friction::FourLine<double>::Params four_line_true{};  // same fit on the true curve
   bool four_line_ok = false;
