@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "commands/reproduce_report.hpp"
+#include "ehctl/friction/lugre_steady.hpp"
 #include "commands/sim_output.hpp"
 #include "csv.hpp"
 #include "errors.hpp"
@@ -25,16 +26,27 @@ void reproduce_ehs_identification(const ReproduceOptions& opt, const std::filesy
   auto id_opt = values.identification_options();
   id_opt.seed = opt.seed;
   const sim::EhsIdentificationResult id = sim::run_ehs_identification(id_opt);
+  const auto count = [](const std::vector<int>& flags, int value) {
+    return std::count(flags.begin(), flags.end(), value);
+  };
   md << "### Identification on the simulated rig (spring unhooked, no load cell)\n\n"
      << "Friction from the force balance (p1 − p2)·A − m·a with the pressure sensors and the "
-     << "encoder only; a PI velocity loop with flow feedforward drives the piston. "
-     << "Steady state: 17 speeds per direction, 0.5–100 mm/s; runs whose pressure-force "
-     << "ripple exceeds 1.3 × the quietest run's are left out of the fit ("
-     << std::count(id.steady_used.begin(), id.steady_used.end(), 0) << " of "
-     << id.steady_used.size() << ": the hydraulic resonance turns into a limit cycle in the "
-     << "Stribeck band, where LuGre's σ1 term damps negatively). Dynamic: constant "
-     << "accelerations 0.001–0.1 m/s², each direction. Four lines: ±5…100 mm/s in 5 mm/s "
-     << "steps, " << id_opt.four_line_repetitions << " repetitions averaged, all runs used.\n\n"
+     << "encoder only; a PI velocity loop with flow feedforward drives the piston. In the "
+     << "Stribeck band (≈ 3–19 mm/s) LuGre's σ1 term damps the hydraulic mode (≈ 115 Hz) "
+     << "negatively and that loop alone limit-cycles, so the mean friction there lies below "
+     << "F_ss. A run whose pressure-force ripple exceeds 1.2 × the noise floor (measured at "
+     << "rest: " << fmt(id.ripple_floor, "%.1f") << " N rms) is therefore re-run with a "
+     << "damping loop, band-passed load-pressure feedback to the valve (gain "
+     << fmt(id_opt.pressure_feedback_gain * 1e3, "%.2g") << "e-3 per N, centre "
+     << fmt(id_opt.pressure_feedback_centre, "%.0f") << " Hz, Q "
+     << fmt(id_opt.pressure_feedback_q, "%.2g") << "); a run that still ripples is left out. "
+     << "Steady state: 17 speeds per direction, 0.5–100 mm/s, 2.5 s averages after at least "
+     << "5 mm of travel; " << count(id.steady_damped, 1) << " of " << id.steady_damped.size()
+     << " runs re-run damped, " << count(id.steady_used, 0) << " left out. Dynamic: constant "
+     << "accelerations 0.001–0.1 m/s², each direction, plain loop. Four lines: ±5…100 mm/s in "
+     << "5 mm/s steps, " << id_opt.four_line_repetitions << " repetitions averaged; "
+     << id.four_line_damped_runs << " of " << id.four_line_runs << " runs re-run damped, "
+     << id.four_line_excluded_runs << " left out.\n\n"
      << "| model | parameter | true (plant) | recovered | error |\n|---|---|---|---|---|\n";
   const auto& truth = base.plant_friction;
   const double scale = base.friction_scale;
@@ -82,14 +94,34 @@ void reproduce_ehs_identification(const ReproduceOptions& opt, const std::filesy
   } else {
     md << "| four-line | fit failed | | " << id.four_line_error << " | |\n";
   }
-  md << "\nThe four-line reference (\"true\") is the same least-squares fit to the plant's "
-     << "exact F_ss on the same 5 mm/s grid. Its low-speed points (5–15 mm/s) fall in the "
-     << "limit-cycle band, where the measured mean friction lies below F_ss; f_zero and v_min "
-     << "inherit that, f_min and f_max do not.\n\n";
+  md << "\nThe four-line reference (\"true\") is the same least-squares fit applied to the "
+     << "plant's exact F_ss on the same 5 mm/s grid: paper A §5.2 defines the four lines by "
+     << "that fit to the points measured on that grid, so this is what a perfect measurement "
+     << "would give, and the error column is the experiment's alone. It is not the curve's "
+     << "geometry (DESIGN §3.2: a line from (0+, F(0+)) to the minimum-friction point): with "
+     << "only the 5 and 10 mm/s points on the Stribeck flank, f_zero is the extrapolation of "
+     << "their secant and v_min a knot, not the minimum. For comparison, the exact curve's "
+     << "points:";
+  const friction::LugreSteady<double> exact(sim::scaled_lugre(truth, scale));
+  for (double sign : {1.0, -1.0}) {
+    double v_at_min = 0, f_at_min = 1e300;
+    for (int i = 1; i <= 100000; ++i) {
+      const double v = sign * 1e-6 * i;  // 1 µm/s steps to 0.1 m/s
+      const double f = std::abs(exact.force({}, v));
+      if (f < f_at_min) f_at_min = f, v_at_min = std::abs(v);
+    }
+    md << (sign > 0 ? " (+)" : "; (−)") << " F(0+) = "
+       << fmt(std::abs(exact.force({}, sign * 1e-9)), "%.2f") << " N, minimum "
+       << fmt(f_at_min, "%.2f") << " N at " << fmt(v_at_min * 1e3, "%.2f")
+       << " mm/s, F(100 mm/s) = " << fmt(std::abs(exact.force({}, sign * 0.1)), "%.2f") << " N";
+  }
+  md << ".\n\n";
   {
-    CsvWriter out((dir / "ehs-identification.csv").string(), {"v_m_s", "friction_n", "used"});
+    CsvWriter out((dir / "ehs-identification.csv").string(),
+                  {"v_m_s", "friction_n", "used", "damped"});
     for (std::size_t i = 0; i < id.steady_v.size(); ++i)
-      out.row({id.steady_v[i], id.steady_f[i], double(id.steady_used[i])});
+      out.row({id.steady_v[i], id.steady_f[i], double(id.steady_used[i]),
+               double(id.steady_damped[i])});
     out.close();
   }
 }
