@@ -36,7 +36,8 @@ sim::EhsScenarioOptions EhsParameters::scenario_options() const {
 
 sim::EhsIdentificationOptions EhsParameters::identification_options() const {
   const sim::EhsScenarioOptions o = scenario_options();
-  sim::EhsIdentificationOptions id;
+  sim::EhsIdentificationOptions id = identification;
+  id.four_line_repetitions = static_cast<int>(four_line_repetitions);
   id.plant = o.plant;
   id.plant_friction = o.plant_friction;
   id.friction_scale = o.friction_scale;
@@ -138,6 +139,41 @@ void register_ehs_parameters(ParamSchema& schema, EhsParameters& params) {
   schema.add_validator("sensors", [&params] { return params.scenario_options().sensors.validate(); });
   schema.add_validator("sensors", [&params] {
     return check_whole_number(params.pressure_bits, 1, 24, "pressure_bits");
+  });
+
+  auto& id = params.identification;
+  const std::string id_chosen = "chosen (sim/ehs_identification.hpp)";
+  schema.add_section_comment("identification",
+                             "rig identification runs, spring unhooked (`ehctl reproduce ehs`)");
+  schema.add_number("identification.velocity_kp", id.velocity_kp,
+                    "PI velocity loop: valve command per velocity error [1/(m/s)], " + id_chosen);
+  schema.add_number("identification.velocity_ki", id.velocity_ki,
+                    "PI velocity loop: valve command per position error [1/m], ~30 rad/s, " +
+                        id_chosen);
+  schema.add_number("identification.feedforward", id.feedforward,
+                    "orifice-law flow feedforward, 1 on / 0 off [-]");
+  schema.add_section_comment("identification.damping",
+                             "dynamic pressure feedback, used on runs that limit-cycle");
+  schema.add_number("identification.damping.gain", id.pressure_feedback_gain,
+                    "valve command per N of band-passed (p1 - p2)*A [1/N], 0 = off, " + id_chosen);
+  schema.add_number("identification.damping.centre", id.pressure_feedback_centre,
+                    "band-pass centre [Hz]: above the ~115 Hz mode, leads ~73 deg there, " +
+                        id_chosen);
+  schema.add_number("identification.damping.q", id.pressure_feedback_q,
+                    "band-pass quality factor [-], " + id_chosen);
+  schema.add_number("identification.four_line_repetitions", params.four_line_repetitions,
+                    "runs averaged per four-line speed [-]: paper A section 5.2, five");
+  schema.add_validator("identification", [&params] {
+    const auto& i = params.identification;
+    EHCTL_RETURN_IF_ERROR(check::positive(i.velocity_kp, "velocity_kp"));
+    EHCTL_RETURN_IF_ERROR(check::non_negative(i.velocity_ki, "velocity_ki"));
+    EHCTL_RETURN_IF_ERROR(check_whole_number(i.feedforward, 0, 1, "feedforward"));
+    EHCTL_RETURN_IF_ERROR(check::non_negative(i.pressure_feedback_gain, "damping.gain"));
+    EHCTL_RETURN_IF_ERROR(check::positive(i.pressure_feedback_q, "damping.q"));
+    // Tustin pre-warping needs the centre below the 500 Hz Nyquist frequency.
+    if (!(i.pressure_feedback_centre > 0 && i.pressure_feedback_centre < 500))
+      return Status::error(StatusCode::kOutOfRange, "damping.centre", "must be in (0, 500) Hz");
+    return check_whole_number(params.four_line_repetitions, 1, 1000, "four_line_repetitions");
   });
 
   auto& k = o.controller;

@@ -22,6 +22,10 @@ struct EhsParameters {
   double substeps = 20;
   double pressure_bits = 16;
   double spring_connected = 1;
+  /// Identification loop settings (`identification.*`); plant, friction and sensors
+  /// are taken from the fields above.
+  sim::EhsIdentificationOptions identification{};
+  double four_line_repetitions = 5;
 
   /// The scenario options with the integer fields copied in.
   sim::EhsScenarioOptions scenario_options() const;

@@ -46,7 +46,8 @@ void reproduce_ehs_identification(const ReproduceOptions& opt, const std::filesy
      << "accelerations 0.001–0.1 m/s², each direction, plain loop. Four lines: ±5…100 mm/s in "
      << "5 mm/s steps, " << id_opt.four_line_repetitions << " repetitions averaged; "
      << id.four_line_damped_runs << " of " << id.four_line_runs << " runs re-run damped, "
-     << id.four_line_excluded_runs << " left out.\n\n"
+     << id.four_line_excluded_runs << " left out, " << id.four_line_v.size()
+     << " of 40 speeds fitted (the reference below uses the same speeds).\n\n"
      << "| model | parameter | true (plant) | recovered | error |\n|---|---|---|---|---|\n";
   const auto& truth = base.plant_friction;
   const double scale = base.friction_scale;
