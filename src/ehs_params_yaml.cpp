@@ -142,27 +142,31 @@ void register_ehs_parameters(ParamSchema& schema, EhsParameters& params) {
   });
 
   auto& id = params.identification;
-  const std::string id_chosen = "chosen (sim/ehs_identification.hpp)";
+  const std::string id_chosen = ", chosen (sim/ehs_identification.hpp)";
   schema.add_section_comment("identification",
                              "rig identification runs, spring unhooked (`ehctl reproduce ehs`)");
-  schema.add_number("identification.velocity_kp", id.velocity_kp,
-                    "PI velocity loop: valve command per velocity error [1/(m/s)], " + id_chosen);
-  schema.add_number("identification.velocity_ki", id.velocity_ki,
-                    "PI velocity loop: valve command per position error [1/m], ~30 rad/s, " +
-                        id_chosen);
-  schema.add_number("identification.feedforward", id.feedforward,
-                    "orifice-law flow feedforward, 1 on / 0 off [-]");
   schema.add_section_comment("identification.damping",
                              "dynamic pressure feedback, used on runs that limit-cycle");
-  schema.add_number("identification.damping.gain", id.pressure_feedback_gain,
-                    "valve command per N of band-passed (p1 - p2)*A [1/N], 0 = off, " + id_chosen);
-  schema.add_number("identification.damping.centre", id.pressure_feedback_centre,
-                    "band-pass centre [Hz]: above the ~115 Hz mode, leads ~73 deg there, " +
-                        id_chosen);
-  schema.add_number("identification.damping.q", id.pressure_feedback_q,
-                    "band-pass quality factor [-], " + id_chosen);
-  schema.add_number("identification.four_line_repetitions", params.four_line_repetitions,
-                    "runs averaged per four-line speed [-]: paper A section 5.2, five");
+  const struct {
+    const char* key;
+    double& value;
+    std::string comment;
+  } id_keys[] = {
+      {"velocity_kp", id.velocity_kp,
+       "PI velocity loop: valve command per velocity error [1/(m/s)]" + id_chosen},
+      {"velocity_ki", id.velocity_ki,
+       "PI velocity loop: valve command per position error [1/m], ~30 rad/s" + id_chosen},
+      {"feedforward", id.feedforward, "orifice-law flow feedforward, 1 on / 0 off [-]"},
+      {"damping.gain", id.pressure_feedback_gain,
+       "valve command per N of band-passed (p1 - p2)*A [1/N], 0 = off" + id_chosen},
+      {"damping.centre", id.pressure_feedback_centre,
+       "band-pass centre [Hz]: above the ~115 Hz mode, leads ~73 deg there" + id_chosen},
+      {"damping.q", id.pressure_feedback_q, "band-pass quality factor [-]" + id_chosen},
+      {"four_line_repetitions", params.four_line_repetitions,
+       "runs averaged per four-line speed [-]: paper A section 5.2, five"},
+  };
+  for (const auto& k : id_keys)
+    schema.add_number(std::string("identification.") + k.key, k.value, k.comment);
   schema.add_validator("identification", [&params] {
     const auto& i = params.identification;
     EHCTL_RETURN_IF_ERROR(check::positive(i.velocity_kp, "velocity_kp"));
