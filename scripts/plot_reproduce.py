@@ -97,10 +97,18 @@ def ehs_figure(traces, title, out):
 def ehs_identification_figure(trace, out):
     fig, ax = plt.subplots(figsize=(7, 4.5))
     v = [x * 1e3 for x in trace["v_m_s"]]
-    for used, style, label in ((1.0, "o", "steady run (fitted)"), (0.0, "x", "limit cycle (left out)")):
-        ax.plot([vi for vi, u in zip(v, trace["used"]) if u == used],
-                [f for f, u in zip(trace["friction_n"], trace["used"]) if u == used],
-                style, label=label)
+    damped = trace.get("damped", [0.0] * len(v))  # re-run with the damping loop on
+    kinds = (
+        ((1.0, 0.0), "o", "steady run (fitted)"),
+        ((1.0, 1.0), "s", "steady with the damping loop (fitted)"),
+        ((0.0, 0.0), "x", "limit cycle (left out)"),
+        ((0.0, 1.0), "x", "limit cycle, damped too (left out)"),
+    )
+    for (used, damp), style, label in kinds:
+        pick = [i for i in range(len(v)) if trace["used"][i] == used and damped[i] == damp]
+        if pick:
+            ax.plot([v[i] for i in pick], [trace["friction_n"][i] for i in pick], style,
+                    label=label, mfc="none" if damp else None)
     ax.set_xlabel("velocity [mm/s]")
     ax.set_ylabel("friction (p1 − p2)·A − m·a [N]")
     ax.set_title("Constant-velocity friction (cf. paper B Fig. 5)")

@@ -13,7 +13,8 @@ REPO = pathlib.Path(__file__).resolve().parents[2]
 
 
 def ehctl_path():
-    return pathlib.Path(os.environ.get("EHCTL_BIN", REPO / "build" / "src" / "ehctl"))
+    # Absolute: the tests run the binary from their own temporary directories.
+    return pathlib.Path(os.environ.get("EHCTL_BIN", REPO / "build" / "src" / "ehctl")).resolve()
 
 
 @pytest.fixture(scope="session")
