@@ -123,6 +123,44 @@ TYPED_TEST(FuzzyFrictionControllerTest, ValidationNamesTheField) {
   EXPECT_STREQ(FuzzyFrictionController<T>(p).status().field(), "derivative_filter");
 }
 
+TYPED_TEST(FuzzyFrictionControllerTest, NonUniformOutputTermsAreGentleNearZero) {
+  using T = TypeParam;
+  typename FuzzyFrictionController<T>::Params p;
+  p.output_small = T(0.05);
+  p.output_medium = T(0.12);
+  p.derivative_filter = T(0);
+  const FuzzyFrictionController<T> c(p);
+  ASSERT_TRUE(c.status());
+  // e = E/3, F̂ = 0: module 1 (PS, ZE) → PS, m = 1/3; module 2 (PS, ZE) → PS alone,
+  // whose centre is now 0.05.
+  auto s = c.initial_state();
+  EXPECT_NEAR(c.step(s, T(500) / T(3), T(0), T(1e-3)), T(0.05), T(1e-5));
+  // e = E/6: module 1 fires ZE and PS at 1/2 each → m = 1/6 (symmetry); module 2 then
+  // ZE and PS at 1/2, two clipped triangles of the same half-width 0.05 mirrored about
+  // 0.025 → u = 0.025.
+  c.reset(s);
+  EXPECT_NEAR(c.step(s, T(500) / T(6), T(0), T(1e-3)), T(0.025), T(1e-5));
+  EXPECT_NEAR(s.modified_error, T(1) / T(6), T(1e-6));
+  // A big error still reaches PB, the whole U: e = E → m = PB → u = 1.
+  c.reset(s);
+  EXPECT_NEAR(c.step(s, T(500), T(0), T(1e-3)), T(1), T(1e-5));
+  // Output universe ±(1 + h), h = min(0.05, 0.07, 0.88).
+  EXPECT_NEAR(c.pd_module().params().outputs[0].maximum, T(1.05), T(1e-6));
+}
+
+TYPED_TEST(FuzzyFrictionControllerTest, OutputCentresMustBeOrdered) {
+  using T = TypeParam;
+  typename FuzzyFrictionController<T>::Params p;
+  p.output_small = T(0.2);
+  p.output_medium = T(0.2);
+  EXPECT_STREQ(FuzzyFrictionController<T>(p).status().field(), "output_medium");
+  p.output_medium = T(1);
+  EXPECT_STREQ(FuzzyFrictionController<T>(p).status().field(), "output_medium");
+  p.output_small = T(0);
+  p.output_medium = T(0.5);
+  EXPECT_STREQ(FuzzyFrictionController<T>(p).status().field(), "output_small");
+}
+
 TYPED_TEST(FuzzyFrictionControllerTest, TenThousandStepsAllocateNothing) {
   using T = TypeParam;
   const FuzzyFrictionController<T> c;

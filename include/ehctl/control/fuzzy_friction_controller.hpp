@@ -15,9 +15,21 @@
 /// U (output_scale). Each module has seven triangular terms NB NM NS ZE PS PM PB per
 /// variable, centred at −1, −2/3, …, 1 with feet at the neighbours' centres (a
 /// partition of unity). Inputs are clamped to [−1, 1], so NB and PB act as shoulders.
-/// Output universes are [−4/3, 4/3], so the outer output triangles are whole and a
-/// fully fired PB defuzzifies to exactly +1. Mamdani min–max inference, min
+/// Module 1's output has the same uniform terms on [−4/3, 4/3], so the outer output
+/// triangles are whole and a fully fired PB defuzzifies to exactly +1. Module 2's
+/// output terms are centred at 0, ±s, ±d, ±1 (s = output_small, d = output_medium,
+/// fractions of U; defaults 1/3, 2/3 = uniform), all of half-width
+/// h = min(s, d − s, 1 − d), on [−(1 + h), 1 + h]. Mamdani min–max inference, min
 /// implication, exact centroid.
+///
+/// Non-uniform output terms make the PD table a nonlinear gain: along ė = 0 the
+/// command rises through (m, u/U) = (1/3, s), (2/3, d), (1, 1). The EHS chain
+/// (ehs_force_controller.hpp) uses E = E_f = 2000 N, E_d = 4e5 N/s, U = 1, s = 0.05,
+/// d = 0.12: 7.5e-5 1/N near zero error, where a piston held by friction makes the
+/// loop ~20× stiffer, and the full valve for a 2000 N error (the square's steps).
+/// Equal widths keep the centroid a smooth weighted mean of the fired centres: with
+/// each term reaching its neighbours' centres instead, the wide PB would outweigh ZE
+/// and PS as soon as it fired at all, and the loop limit-cycled.
 ///
 /// The paper does not publish its rules; these are ours (index 0..6 = NB..PB).
 ///
@@ -100,6 +112,12 @@ class FuzzyFrictionController {
     T output_scale = T(1);          ///< U [command unit, e.g. normalised spool or V]
     T derivative_filter =
         T(0.005);  ///< τ [s] of the error-rate filter, >= 0 (0 = plain difference)
+    /// Centres of module 2's output terms PS and PM as fractions of U (NS, NM mirror
+    /// them; PB stays at 1): 0 < output_small < output_medium < 1. The defaults 1/3,
+    /// 2/3 make the output terms uniform (u_n ≈ m + ė/E_d); smaller values make the
+    /// controller gentle near zero error and keep the full U for big errors.
+    T output_small = T(1) / T(3);
+    T output_medium = T(2) / T(3);
     fuzzy::TNorm conjunction = fuzzy::TNorm::kMinimum;  ///< AND of both modules
 
     Status validate() const {
@@ -108,6 +126,11 @@ class FuzzyFrictionController {
       EHCTL_RETURN_IF_ERROR(check::positive(error_rate_scale, "error_rate_scale"));
       EHCTL_RETURN_IF_ERROR(check::positive(output_scale, "output_scale"));
       EHCTL_RETURN_IF_ERROR(check::non_negative(derivative_filter, "derivative_filter"));
+      EHCTL_RETURN_IF_ERROR(check::positive(output_small, "output_small"));
+      if (!(output_small < output_medium))
+        return Status::error(StatusCode::kOrdering, "output_medium", "must be > output_small");
+      if (!(output_medium < T(1)))
+        return Status::error(StatusCode::kOutOfRange, "output_medium", "must be < 1");
       return Status::ok();
     }
   };
@@ -125,7 +148,8 @@ class FuzzyFrictionController {
       : params_(params),
         status_(params.validate()),
         friction_module_(module_params(kFuzzyFrictionRules, params.conjunction)),
-        pd_module_(module_params(kFuzzyPdRules, params.conjunction)) {
+        pd_module_(module_params(kFuzzyPdRules, params.conjunction, params.output_small,
+                                 params.output_medium)) {
     if (status_) status_ = friction_module_.status();
     if (status_) status_ = pd_module_.status();
     if (status_) {
@@ -183,13 +207,35 @@ class FuzzyFrictionController {
     return v;
   }
 
-  /// One module: inputs on [−1, 1], output on [−4/3, 4/3], the 49 rules of `table`.
+  /// Seven output triangles centred at 0, ±small, ±medium, ±1, all of the same
+  /// half-width h = min(small, medium − small, 1 − medium), on the universe ±(1 + h).
+  /// Equal widths make the centroid a smooth weighted mean of the fired centres (a
+  /// wide outer term would outweigh the narrow inner ones as soon as it fired at all);
+  /// h never exceeds a gap, so neighbours overlap at most down to their feet. The
+  /// defaults 1/3, 2/3 give the uniform partition on [−4/3, 4/3].
+  static typename Engine::VariableType output_terms(T small, T medium) {
+    // The defaults take seven_terms' own corners, bit for bit (in float its c ± 1/3
+    // differ from these by an ulp, which decides the engine's fast path).
+    if (small == T(1) / T(3) && medium == T(2) / T(3))
+      return seven_terms(T(-4) / T(3), T(4) / T(3));
+    T half = small;
+    if (medium - small < half) half = medium - small;
+    if (T(1) - medium < half) half = T(1) - medium;
+    typename Engine::VariableType v{-(T(1) + half), T(1) + half};
+    const T centers[7] = {T(-1), -medium, -small, T(0), small, medium, T(1)};
+    for (const T c : centers) v.add_term(fuzzy::Term<T>::triangle(c - half, c, c + half));
+    return v;
+  }
+
+  /// One module: inputs on [−1, 1], output terms as output_terms(small, medium) (the
+  /// defaults: uniform on [−4/3, 4/3]), the 49 rules of `table`.
   static typename Engine::Params module_params(const std::int8_t (&table)[7][7],
-                                               fuzzy::TNorm conjunction) {
+                                               fuzzy::TNorm conjunction, T small = T(1) / T(3),
+                                               T medium = T(2) / T(3)) {
     typename Engine::Params p;
     p.add_input(seven_terms(T(-1), T(1)));
     p.add_input(seven_terms(T(-1), T(1)));
-    p.add_output(seven_terms(T(-4) / T(3), T(4) / T(3)));
+    p.add_output(output_terms(small, medium));
     for (int row = 0; row < 7; ++row)
       for (int column = 0; column < 7; ++column)
         p.add_rule(Engine::RuleType::make({row, column}, {table[row][column]}));
