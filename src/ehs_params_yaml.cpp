@@ -31,6 +31,9 @@ sim::EhsScenarioOptions EhsParameters::scenario_options() const {
   o.plant.substeps = static_cast<int>(substeps);
   o.plant.spring_connected = spring_connected != 0;
   o.sensors.pressure_bits = static_cast<int>(pressure_bits);
+  // The controllers' model of the rig (area, SMC model) follows the plant as set; the
+  // gains stay controller.* parameters.
+  o.controller.set_plant_model(o.plant);
   return o;
 }
 
@@ -122,7 +125,8 @@ void register_ehs_parameters(ParamSchema& schema, EhsParameters& params) {
                     "multiplies the true friction only [-] (mismatch studies)");
   register_lugre(schema, "plant.friction", o.plant_friction, "paper B Table 2");
   schema.add_validator("plant.friction", [&o] { return o.plant_friction.validate(); });
-  schema.add_validator("plant.friction", [&o] { return check::positive(o.friction_scale, "scale"); });
+  schema.add_validator("plant.friction",
+                       [&o] { return check::positive(o.friction_scale, "scale"); });
 
   auto& s = o.sensors;
   schema.add_section_comment("sensors", "DAQ at 1 kHz (ehs_sensors.hpp)");
@@ -135,47 +139,71 @@ void register_ehs_parameters(ParamSchema& schema, EhsParameters& params) {
                     "piston position per encoder count [m]: 1000 P/R x4 on 0.04 m/rev, " + chosen);
   schema.add_number("sensors.load_cell_noise", s.load_cell_noise,
                     "load-cell noise [N rms]: strain-gauge amplifier, " + chosen);
-  schema.add_validator("sensors", [&params] { return params.scenario_options().sensors.validate(); });
+  schema.add_validator("sensors",
+                       [&params] { return params.scenario_options().sensors.validate(); });
   schema.add_validator("sensors", [&params] {
     return check_whole_number(params.pressure_bits, 1, 24, "pressure_bits");
   });
 
   auto& k = o.controller;
-  schema.add_section_comment("controller", "force-control computer, paper B Figs. 10-11 (README)");
+  const std::string tuned = "tuned against the load cell (ehs_force_controller.hpp)";
+  schema.add_section_comment("controller",
+                             "force-control computer, paper B Figs. 10-11 (README). Its model of "
+                             "the rig (area, SMC model) follows plant.*; these are its gains");
   schema.add_number("controller.velocity_filter", k.velocity_filter,
-                    "encoder velocity filter time constant [s]");
+                    "encoder velocity filter time constant [s]: 5 ms, chosen");
+  schema.add_number("controller.rate_feedforward", k.rate_feedforward,
+                    "weight of the command-rate feed-forward PID and fuzzy both get [-]: "
+                    "1 = the model's opening for C*dF_cmd/dt, 0 = off (paper B has none)");
   schema.add_section_comment("controller.pid", "PID, force error [N] -> valve command [-]");
-  schema.add_number("controller.pid.kp", k.pid.kp, "proportional gain [1/N]");
-  schema.add_number("controller.pid.ki", k.pid.ki, "integral gain [1/(N*s)]");
-  schema.add_number("controller.pid.kd", k.pid.kd, "derivative gain [s/N]");
+  schema.add_number("controller.pid.kp", k.pid.kp,
+                    "proportional gain [1/N]: about half Ziegler-Nichols' 4.8e-4");
+  schema.add_number("controller.pid.ki", k.pid.ki,
+                    "integral gain [1/(N*s)]: well below Ziegler-Nichols' 0.048 (README)");
+  schema.add_number("controller.pid.kd", k.pid.kd, "derivative gain [s/N]: 0, PI as tuned");
   schema.add_number("controller.pid.derivative_filter", k.pid.derivative_filter,
-                    "derivative filter time constant [s]");
+                    "derivative filter time constant [s]: 2 ms, chosen");
   schema.add_number("controller.pid.tracking_time", k.pid.tracking_time,
-                    "back-calculation anti-windup time constant [s]");
-  schema.add_section_comment("controller.fuzzy", "two-module fuzzy (fuzzy_friction_controller.hpp)");
-  schema.add_number("controller.fuzzy.error_scale", k.fuzzy.error_scale, "E, error at universe edge [N]");
+                    "back-calculation anti-windup time constant [s]: 50 ms, chosen");
+  schema.add_section_comment("controller.fuzzy",
+                             "two-module fuzzy (fuzzy_friction_controller.hpp: rule tables)");
+  schema.add_number("controller.fuzzy.error_scale", k.fuzzy.error_scale,
+                    "E, error at universe edge [N]: " + tuned);
   schema.add_number("controller.fuzzy.friction_scale", k.fuzzy.friction_scale,
-                    "E_f, friction estimate at universe edge [N]");
+                    "E_f, friction estimate at universe edge [N]: = E, so m ~ (e + F^)/E");
   schema.add_number("controller.fuzzy.error_rate_scale", k.fuzzy.error_rate_scale,
-                    "E_d, error rate at universe edge [N/s]");
+                    "E_d, error rate at universe edge [N/s]: E/E_d = 5 ms ~ T_d, " + tuned);
   schema.add_number("controller.fuzzy.output_scale", k.fuzzy.output_scale,
-                    "U, valve command at output PB [-]");
+                    "U, valve command at output PB [-]: 1, the full valve for big errors");
+  schema.add_number("controller.fuzzy.output_small", k.fuzzy.output_small,
+                    "centre of output PS (NS mirrored) as a fraction of U [-]: 0.05, gentle "
+                    "near zero error, " +
+                        tuned);
+  schema.add_number("controller.fuzzy.output_medium", k.fuzzy.output_medium,
+                    "centre of output PM (NM mirrored) as a fraction of U [-]: 0.12, " + tuned);
   schema.add_number("controller.fuzzy.derivative_filter", k.fuzzy.derivative_filter,
-                    "error-rate filter time constant [s]");
-  schema.add_section_comment("controller.smc", "sliding-mode force control (ehs_force_smc.hpp)");
-  schema.add_number("controller.smc.lambda", k.smc.lambda, "integral weight lambda [1/s]");
-  schema.add_number("controller.smc.reaching_rate", k.smc.reaching_rate, "reaching rate eta [1/s]");
-  schema.add_number("controller.smc.switching_gain", k.smc.switching_gain, "switching gain K_s [N/s]");
-  schema.add_number("controller.smc.boundary_layer", k.smc.boundary_layer, "boundary layer Phi [N]");
+                    "error-rate filter time constant [s]: 5 ms, chosen");
+  schema.add_section_comment("controller.smc",
+                             "sliding-mode force control (ehs_force_smc.hpp); model from plant.*");
+  const struct {
+    const char* key;
+    double* value;
+    const char* what;
+  } smc_gains[] = {{"lambda", &k.smc.lambda, "integral weight lambda [1/s]"},
+                   {"reaching_rate", &k.smc.reaching_rate, "reaching rate eta [1/s]"},
+                   {"switching_gain", &k.smc.switching_gain, "switching gain K_s [N/s]"},
+                   {"boundary_layer", &k.smc.boundary_layer, "boundary layer Phi [N]"}};
+  for (const auto& gain : smc_gains)
+    schema.add_number(std::string("controller.smc.") + gain.key, *gain.value,
+                      std::string(gain.what) + ": " + tuned);
   schema.add_section_comment("controller.compensator", "estimated friction, LuGre");
   register_lugre(schema, "controller.compensator", k.compensator, "paper B Table 2 (identified)");
   schema.add_validator("controller.compensator", [&k] { return k.compensator.validate(); });
   schema.add_validator("controller.pid", [&k] { return k.pid.validate(); });
   schema.add_validator("controller.fuzzy", [&k] { return k.fuzzy.validate(); });
   schema.add_validator("controller.smc", [&k] { return k.smc.validate(); });
-  schema.add_validator("controller", [&k] {
-    return check::non_negative(k.velocity_filter, "velocity_filter");
-  });
+  schema.add_validator("controller",
+                       [&k] { return check::non_negative(k.velocity_filter, "velocity_filter"); });
 }
 
 }  // namespace ehctl::cli

@@ -35,6 +35,7 @@ typename control::EhsForceController<To>::Params cast_controller(
   q.compensation = p.compensation;
   q.area = To(p.area);
   q.velocity_filter = To(p.velocity_filter);
+  q.rate_feedforward = To(p.rate_feedforward);
   q.compensator = cast_lugre<To>(p.compensator);
   q.pid.kp = To(p.pid.kp);
   q.pid.ki = To(p.pid.ki);
@@ -49,6 +50,8 @@ typename control::EhsForceController<To>::Params cast_controller(
   q.fuzzy.error_rate_scale = To(p.fuzzy.error_rate_scale);
   q.fuzzy.output_scale = To(p.fuzzy.output_scale);
   q.fuzzy.derivative_filter = To(p.fuzzy.derivative_filter);
+  q.fuzzy.output_small = To(p.fuzzy.output_small);
+  q.fuzzy.output_medium = To(p.fuzzy.output_medium);
   q.fuzzy.conjunction = p.fuzzy.conjunction;
   auto& s = q.smc;
   const auto& d = p.smc;
@@ -57,6 +60,7 @@ typename control::EhsForceController<To>::Params cast_controller(
   s.bulk_modulus = To(d.bulk_modulus);
   s.orifice_coefficient = To(d.orifice_coefficient);
   s.leakage = To(d.leakage);
+  s.load_stiffness = To(d.load_stiffness);
   s.min_pressure_drop = To(d.min_pressure_drop);
   s.lambda = To(d.lambda);
   s.reaching_rate = To(d.reaching_rate);

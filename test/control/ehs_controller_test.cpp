@@ -1,6 +1,7 @@
 // EHS force controller chain: the PID's friction compensation adds the steady LuGre
-// estimate at the encoder velocity to the setpoint (hand values), fuzzy and SMC paths,
-// fault handling, and zero allocations over 10,000 steps of PID and fuzzy.
+// estimate at the encoder velocity to the setpoint (hand values), the command-rate
+// feed-forward, fuzzy and SMC paths, the plant model, fault handling, and zero
+// allocations over 10,000 steps of PID and fuzzy.
 #include "ehctl/control/ehs_force_controller.hpp"
 
 #include <gtest/gtest.h>
@@ -104,13 +105,60 @@ TEST(EhsForceControllerTest, SmcStepMatchesHandComputation) {
   EhsForceController<double>::Input in{2000, 500, 6e6, 4e6, 10e6, 0.0};
   const double u = chain.step(s, in, 1e-3);
   const auto& m = p.smc;
-  const double e = 2000 - 2e6 * p.area;
+  // Default rig: A = π/4·(0.04² − 0.028²), V0 = A·0.25 + 4.5e-5, k_L = 200 kN/m.
+  const double area = 3.14159265358979 / 4 * (0.04 * 0.04 - 0.028 * 0.028);
+  const double v0 = area * 0.25 + 4.5e-5;
+  const double compliance = area / 200e3 + v0 / (2 * 1e9 * area);
+  EXPECT_NEAR(m.compliance(), compliance, 1e-12 * compliance);
+  const double e = 2000 - 2e6 * area;
   const double surf = e + m.lambda * e * 1e-3;
   const double rate = 500 + m.lambda * e + m.reaching_rate * surf +
                       m.switching_gain * std::clamp(surf / m.boundary_layer, -1.0, 1.0);
-  const double flow = rate * m.chamber_volume / (2 * m.bulk_modulus * m.area) + m.leakage * 2e6;
+  const double flow = rate * compliance + 2e-13 * 2e6;
   const double drop = (10e6 - (flow > 0 ? 2e6 : -2e6)) / 2;
   EXPECT_NEAR(u, std::clamp(flow / (m.orifice_coefficient * std::sqrt(drop)), -1.0, 1.0), 1e-12);
+}
+
+TEST(EhsForceControllerTest, PidAndFuzzyGetTheSameCommandRateFeedforward) {
+  // Zero error, no friction estimate: PID and fuzzy output 0, so the command is the
+  // feed-forward alone, w·C·Ḟ/(K·√((p_s − p_L)/2)) with the rig's model.
+  for (auto type : {EhsControllerType::kPid, EhsControllerType::kFuzzy}) {
+    auto p = params<double>(type, EhsFrictionCompensation::kNone);
+    p.rate_feedforward = 0.5;
+    const EhsForceController<double> chain(p);
+    ASSERT_TRUE(chain.status());
+    auto s = chain.initial_state();
+    const double area = p.area;
+    EhsForceController<double>::Input in{2e6 * area, 1000, 6e6, 4e6, 10e6, 0.0};
+    const double u = chain.step(s, in, 1e-3);
+    const double k = p.smc.orifice_coefficient;
+    EXPECT_NEAR(u, 0.5 * p.smc.compliance() * 1000 / (k * std::sqrt((10e6 - 2e6) / 2)), 1e-12)
+        << ehctl::control::to_string(type);
+    in.force_command_rate = -1000;  // retracting: the drop is (p_s + p_L)/2
+    auto s2 = chain.initial_state();
+    EXPECT_NEAR(chain.step(s2, in, 1e-3),
+                -0.5 * p.smc.compliance() * 1000 / (k * std::sqrt((10e6 + 2e6) / 2)), 1e-12);
+  }
+}
+
+TEST(EhsForceControllerTest, PlantModelFollowsThePlantAndLeavesTheGains) {
+  ehctl::plant::EhsParams<double> rig;
+  rig.rod = 0.02;
+  rig.bulk_modulus = 1.4e9;
+  rig.spring_stiffness_min = 100e3;
+  rig.spring_stiffness_max = 140e3;
+  auto p = params<double>(EhsControllerType::kSlidingMode, EhsFrictionCompensation::kSteady);
+  p.smc.lambda = 7;
+  p.pid.kp = 3e-4;
+  p.set_plant_model(rig);
+  const double area = 3.14159265358979 / 4 * (0.04 * 0.04 - 0.02 * 0.02);
+  EXPECT_NEAR(p.area, area, 1e-15);
+  EXPECT_NEAR(p.smc.area, area, 1e-15);
+  EXPECT_NEAR(p.smc.chamber_volume, area * 0.25 + 4.5e-5, 1e-15);
+  EXPECT_EQ(p.smc.bulk_modulus, 1.4e9);
+  EXPECT_EQ(p.smc.load_stiffness, 120e3);
+  EXPECT_EQ(p.smc.lambda, 7);
+  EXPECT_EQ(p.pid.kp, 3e-4);
 }
 
 TEST(EhsForceControllerTest, FuzzyTakesErrorAndEstimatedFriction) {
@@ -142,6 +190,7 @@ TYPED_TEST(EhsControllerTyped, TenThousandPidAndFuzzyStepsAllocateNothing) {
       for (int k = 0; k < 10000; ++k) {
         typename EhsForceController<T>::Input in;
         in.force_command = T(1650) - T(1350) * std::cos(T(k) * T(1e-3));
+        in.force_command_rate = T(1350e-3) * std::sin(T(k) * T(1e-3));
         in.p1 = T(6e6) + T(1e3) * T(k % 7);
         in.p2 = T(4e6);
         in.supply_pressure = T(10e6);

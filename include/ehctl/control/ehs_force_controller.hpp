@@ -10,11 +10,15 @@
 /// Friction estimate F̂ [N] (paper B §3): none, steady-state LuGre `F_ss(v̂)` (eq. 6,
 /// a lookup, no state) or dynamic LuGre (eqs. 1–4, integrated from z = 0 with v̂).
 /// Controllers, all on the valve command u ∈ [−1, 1]:
-/// - PID (paper B §4.1, eq. 8): `u = PID(F_cmd + F̂ − F_p)`, derivative on the
+/// - PID (paper B §4.1, eq. 8): `u = PID(F_cmd + F̂ − F_p) + u_ff`, derivative on the
 ///   measurement, output limits ±1 with anti-windup (control/pid.hpp);
-/// - fuzzy (paper B §4.2): the two-module controller, module 1 taking
-///   `e = F_cmd − F_p` and F̂ (control/fuzzy_friction_controller.hpp);
-/// - SMC: control/ehs_force_smc.hpp with `F_ref = F_cmd + F̂`.
+/// - fuzzy (paper B §4.2): `u = fuzzy(e, F̂) + u_ff`, the two-module controller,
+///   module 1 taking `e = F_cmd − F_p` and F̂ (control/fuzzy_friction_controller.hpp);
+/// - SMC: control/ehs_force_smc.hpp with `F_ref = F_cmd + F̂` and Ḟ_ref = Ḟ_cmd.
+/// The command-rate feed-forward (not in paper B; PID and fuzzy get the same one) is
+/// the SMC model's opening for the flow that moves the force at the command's rate:
+///   `u_ff = w·Q_ff/(K·√(max((p_s − sgn(Q_ff)·p_L)/2, p_min)))`,  Q_ff = C·Ḟ_cmd,
+/// C = A/k_L + V0/(2βA) the loaded actuator's compliance (EhsForceSmc::Params).
 /// A non-finite input or dt ≤ 0 holds the last command and raises State::fault.
 /// step() allocates nothing.
 ///
@@ -69,21 +73,37 @@ class EhsForceController {
   struct Params {
     EhsControllerType type = EhsControllerType::kPid;
     EhsFrictionCompensation compensation = EhsFrictionCompensation::kSteady;
-    T area = T(6.4088e-4);              ///< A [m²] of the pressure-calculated force
-    T velocity_filter = T(0.005);       ///< τ_v [s] of the encoder velocity, >= 0
+    T area = T(6.4088e-4);         ///< A [m²] of the pressure-calculated force
+    T velocity_filter = T(0.005);  ///< τ_v [s] of the encoder velocity, >= 0
+    /// Weight [-] of the command-rate feed-forward PID and fuzzy both get (0 = off, 1 =
+    /// the model's): `u_ff = w·x_v(C·Ḟ_cmd)`, the opening the SMC model (smc.*) needs
+    /// to move the force at the command's rate. The SMC has Ḟ_ref in its own law.
+    T rate_feedforward = T(0);
     friction::LugreParams<T> compensator{};  ///< estimated friction (paper B Table 2)
     typename Pid<T>::Params pid{};
     typename FuzzyFrictionController<T>::Params fuzzy{};
     typename EhsForceSmc<T>::Params smc{};
 
     /// Plant-derived fields (area, SMC model) and the tuned defaults (README, EHS):
-    /// PID kp = 2.5e-4 1/N, ki = 2.5e-3 1/(N·s) — about half of Ziegler–Nichols'
-    /// (K_u ≈ 8e-4 1/N, T_u ≈ 20 ms on the sim plant gives kp 4.8e-4, ki 0.048, whose
-    /// integral makes the compensated loop chase the noisy friction estimate).
+    /// - PID kp = 2.5e-4 1/N, ki = 2.5e-3 1/(N·s) — about half of Ziegler–Nichols'
+    ///   (K_u ≈ 8e-4 1/N, T_u ≈ 20 ms on the sim plant gives kp 4.8e-4, ki 0.048, whose
+    ///   integral makes the compensated loop chase the noisy friction estimate).
+    /// - Command-rate feed-forward on (weight 1) for PID and fuzzy alike: neither has
+    ///   an integrator fast enough to follow the sine's 1.4 kN/s without a lag error.
+    /// - Fuzzy E = E_f = 2000 N, E_d = 4e5 N/s (T_d ≈ 5 ms), U = 1 (full valve) with
+    ///   module-2 output centres 0, ±0.05, ±0.12, ±1: up to |m| ≈ 2/3 the command
+    ///   stays within ±0.12 at a small-signal gain of 0.05·3/E = 7.5e-5 1/N, quiet
+    ///   while friction holds the piston (the oil alone is ~20× stiffer than the
+    ///   loaded actuator); a big modified error opens the valve fully, as the PID's
+    ///   kp·e does on the square's 2700 N steps. Tuned against the load cell, as paper
+    ///   B tuned its modules (sine and square, steady and dynamic, seeds 1–5).
+    /// - SMC λ = 20 1/s, η = 40 1/s, K_s = 200 N/s, Φ = 100 N: the fastest reaching
+    ///   rate at which the stuck-piston loop (oil stiffness only, ~20× the model's)
+    ///   stays quiet on the sine.
     static Params from_plant(const plant::EhsParams<T>& plant) {
       Params p;
-      p.area = plant.area();
-      p.smc = EhsForceSmc<T>::Params::from_plant(plant);
+      p.set_plant_model(plant);
+      p.rate_feedforward = T(1);
       p.pid.kp = T(2.5e-4);
       p.pid.ki = T(2.5e-3);
       p.pid.kd = T(0);
@@ -92,22 +112,31 @@ class EhsForceController {
       p.pid.output_max = T(1);
       p.pid.anti_windup = AntiWindup::kBackCalculation;
       p.pid.tracking_time = T(0.05);
-      // Fuzzy scales tuned against the load cell, as paper B tuned its modules
-      // (sine and square, steady and dynamic compensation; README, EHS).
       p.fuzzy.error_scale = T(2000);
       p.fuzzy.friction_scale = T(2000);
       p.fuzzy.error_rate_scale = T(4e5);
-      p.fuzzy.output_scale = T(0.15);
-      p.smc.lambda = T(5);
-      p.smc.reaching_rate = T(10);
+      p.fuzzy.output_scale = T(1);
+      p.fuzzy.output_small = T(0.05);
+      p.fuzzy.output_medium = T(0.12);
+      p.smc.lambda = T(20);
+      p.smc.reaching_rate = T(40);
       p.smc.switching_gain = T(200);
-      p.smc.boundary_layer = T(200);
+      p.smc.boundary_layer = T(100);
       return p;
+    }
+
+    /// Copies what the controllers know of the rig from a plant parameter set — the
+    /// area of the pressure-calculated force and the SMC's control-oriented model
+    /// (EhsForceSmc::Params::set_model) — and leaves every gain alone.
+    void set_plant_model(const plant::EhsParams<T>& plant) {
+      area = plant.area();
+      smc.set_model(plant);
     }
 
     Status validate() const {
       EHCTL_RETURN_IF_ERROR(check::positive(area, "area"));
       EHCTL_RETURN_IF_ERROR(check::non_negative(velocity_filter, "velocity_filter"));
+      EHCTL_RETURN_IF_ERROR(check::non_negative(rate_feedforward, "rate_feedforward"));
       EHCTL_RETURN_IF_ERROR(compensator.validate());
       EHCTL_RETURN_IF_ERROR(pid.validate());
       EHCTL_RETURN_IF_ERROR(fuzzy.validate());
@@ -183,13 +212,19 @@ class EhsForceController {
     const T force = (in.p1 - in.p2) * params_.area;
     state.pressure_force = force;
 
+    const auto& model = params_.smc;
+    const T feedforward = params_.rate_feedforward *
+                          model.opening_for_flow(model.compliance() * in.force_command_rate,
+                                                 in.p1 - in.p2, in.supply_pressure);
     T u = state.command;
     switch (params_.type) {
       case EhsControllerType::kPid:
-        u = pid_.step(state.pid, in.force_command + estimate, force, dt);
+        u = clamp(pid_.step(state.pid, in.force_command + estimate, force, dt) + feedforward, T(-1),
+                  T(1));
         break;
       case EhsControllerType::kFuzzy:
-        u = clamp(fuzzy_.step(state.fuzzy, in.force_command - force, estimate, dt), T(-1), T(1));
+        u = clamp(fuzzy_.step(state.fuzzy, in.force_command - force, estimate, dt) + feedforward,
+                  T(-1), T(1));
         break;
       case EhsControllerType::kSlidingMode: {
         typename EhsForceSmc<T>::Input s;
@@ -198,7 +233,6 @@ class EhsForceController {
         s.force = force;
         s.load_pressure = in.p1 - in.p2;
         s.supply_pressure = in.supply_pressure;
-        s.velocity = v;
         u = smc_.step(state.smc, s, dt);
         break;
       }
