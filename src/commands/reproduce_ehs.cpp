@@ -45,8 +45,9 @@ void reproduce_ehs(const ReproduceOptions& opt, const std::filesystem::path& dir
   md << "## Paper B: EHS force control (PID and two-module fuzzy, LuGre compensation)\n\n"
      << "Seed " << opt.seed << ". Plant: `ehctl params ehs` (paper B's geometry, pump, spring "
      << "and Table 2 friction as the TRUE friction; the rest chosen and sourced). Controllers "
-     << "feed back (p1 − p2)·A; every error below is the force command minus the LOAD-CELL "
-     << "force. Single runs: `ehctl sim ehs-sine|ehs-square --controller pid|fuzzy|smc "
+     << "feed back (p1 − p2)·A (PID and fuzzy with the same command-rate feed-forward); "
+     << "every error below is the force command minus the LOAD-CELL force. Single runs: "
+     << "`ehctl sim ehs-sine|ehs-square --controller pid|fuzzy|smc "
      << "--friction-comp none|steady|dynamic --json -`.\n\n";
 
   reproduce_ehs_identification(opt, dir, md, values, base);
@@ -129,6 +130,15 @@ void reproduce_ehs(const ReproduceOptions& opt, const std::filesystem::path& dir
                      g((std::string("PID/") + cmd + "/" + model).c_str()).rmse_n;
     }
   }
+  double smc_worst = 0;
+  for (const char* cmd : {"sine", "square"}) {
+    const double pid_none = g((std::string("PID/") + cmd + "/none").c_str()).rmse_n;
+    for (const char* model : {"none", "steady st.", "dynamic"}) {
+      const auto smc_row = g((std::string("SMC (ours)/") + cmd + "/" + model).c_str());
+      smc_worst = std::max(smc_worst, smc_row.rmse_n / pid_none);
+    }
+  }
+  const bool smc_sane = smc_worst <= 1;
   md << "### Paper B's conclusions in our simulation\n\n"
      << "1. *Steady-state estimate noisier, dynamic estimate delayed.* **holds** (see "
         "`fig15_pid_sine.png` c): F_ss(v̂) swings between +F_s and −F_s whenever the encoder "
@@ -148,11 +158,29 @@ void reproduce_ehs(const ReproduceOptions& opt, const std::filesystem::path& dir
         "noisy v̂. On the rig the model was only an approximation and the dynamic model's "
         "start-up lag dominated.\n"
      << "4. *Fuzzy better than PID in every test.* " << holds(c4)
-     << ": on the sine the fuzzy controller wins (its module 1 pushes harder right after "
-        "reversals, and its scales were tuned against the load cell as paper B tuned its "
-        "modules); on the square its output scale U = 0.15 (needed to keep the sine quiet) "
-        "limits the valve opening during the 2700 N steps, so the transients — which "
-        "dominate the square's RMS — are slower than the PID's, which may open fully.\n\n";
+     << " (RMS, both commands, both friction models): module 1 pushes harder right after "
+        "each reversal (its boosted cells where error and estimate agree), and module 2's "
+        "output terms are non-uniform — PS and PM at 5 % and 12 % of the valve, PB the "
+        "full valve — so it is gentle while friction holds the piston (the oil alone is "
+        "~20× stiffer than the spring-loaded actuator) yet opens fully on the square's "
+        "2700 N steps, whose transients dominate that RMS. Its scales were tuned against "
+        "the load cell, as paper B tuned its modules; the PID's kp is half Ziegler–Nichols' "
+        "and its ki far below (a faster integral chases the noisy estimate). Both get the "
+        "same command-rate feed-forward (the valve opening the model needs to move the "
+        "force at dF_cmd/dt; paper B has none): it halves the lag error at the sine's "
+        "peak with dynamic compensation (PID 36.6 → 19.2 N at seed 1).\n\n";
+  md << "The SMC rows are ours (paper A's sliding-mode idea on the EHS, "
+        "control/ehs_force_smc.hpp): equivalent control from the loaded actuator's "
+        "compliance C = A/k_L + V0/(2βA), no velocity feedback, the same friction "
+        "compensation as the PID. "
+     << (smc_sane ? "Every SMC row is at or below uncompensated PID in RMS"
+                  : "**Not every SMC row is at or below uncompensated PID in RMS**")
+     << " (worst " << fmt(100 * smc_worst, "%.0f")
+     << " % of it). Its gains trade the square's steps against the sine: a slower "
+        "reaching rate (η = 10 1/s, λ = 5 1/s) gives about 73 / 53 N RMS on the "
+        "compensated sine but 300 / 280 N on the square. With the encoder-velocity term "
+        "A·ẏ in the model instead of the spring's compliance the same gains go unstable "
+        "(≈ 2000 N RMS): that term is positive velocity feedback.\n\n";
   md << "Plots: `fig15_pid_sine.png`, `fig16_pid_square.png`, `fig17_fuzzy_sine.png`, "
         "`fig18_fuzzy_square.png` (a: command and load-cell force, b: error, c: friction and "
         "its estimate, d: valve command), `ehs_identification.png`. Traces: `ehs-*.csv`.\n\n";
