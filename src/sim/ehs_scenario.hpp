@@ -22,6 +22,9 @@ struct EhsScenarioOptions {
   friction::LugreParams<double> plant_friction{};  // the plant's TRUE friction (Table 2)
   double friction_scale = 1.0;                     // multiplies the true friction only
   plant::EhsSensorParams<double> sensors{};
+  // Gains and the controllers' model of the rig (area, SMC model) of the DEFAULT plant;
+  // cli::EhsParameters::scenario_options() re-derives the model from `plant` as set
+  // (Params::set_plant_model). Code that edits `plant` here should do the same.
   control::EhsForceController<double>::Params controller =
       control::EhsForceController<double>::Params::from_plant(plant::EhsParams<double>{});
   double low_n = 300, high_n = 3000, period_s = 6;  // paper B §5
