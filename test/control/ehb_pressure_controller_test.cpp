@@ -1,10 +1,13 @@
-// The ECU chain (pedal filter → map → SMC/PID + compensation) as a unit.
+// The ECU chain (pedal filter → map → SMC/PID/fuzzy + compensation) as a unit, and the
+// EHB fuzzy controller against hand-computed points of its rule tables.
 #include "ehctl/control/ehb_pressure_controller.hpp"
+#include "ehctl/control/ehb_fuzzy_pressure.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "ehctl/plant/ehb_plant.hpp"
 #include "ehctl/plant/ehb_sensors.hpp"
@@ -13,6 +16,7 @@
 namespace {
 
 using ehctl::control::EhbControllerType;
+using ehctl::control::EhbFuzzyPressure;
 using ehctl::control::EhbPressureController;
 using ehctl::control::EhbRequestSource;
 
@@ -58,14 +62,15 @@ TYPED_TEST(EhbChainTest, InsideTheIdleStrokeTheVirtualPressureDrivesThePistonFor
 
 TYPED_TEST(EhbChainTest, NonFiniteSensorValuesNeverReachTheCommand) {
   using T = TypeParam;
-  for (auto type : {EhbControllerType::kSlidingMode, EhbControllerType::kPid}) {
+  for (auto type :
+       {EhbControllerType::kSlidingMode, EhbControllerType::kPid, EhbControllerType::kFuzzy}) {
     const auto chain = make_chain<T>(type);
     auto s = chain.initial_state();
     typename EhbPressureController<T>::Input in;
     in.pressure_request = T(5e6);
     in.master_pressure = T(0);
-    chain.step(s, in);            // encoder zeroed at home
-    in.encoder_counts = 20000;    // piston past the idle stroke
+    chain.step(s, in);          // encoder zeroed at home
+    in.encoder_counts = 20000;  // piston past the idle stroke
     in.master_pressure = T(4e6);
     chain.step(s, in);
     const T held = chain.step(s, in);
@@ -92,28 +97,124 @@ TYPED_TEST(EhbChainTest, NonFiniteSensorValuesNeverReachTheCommand) {
 }
 
 TEST(EhbChainAllocation, TenThousandControllerStepsAndPlantTicksAllocateNothing) {
-  const ehctl::plant::EhbPlant<double> plant;
-  ehctl::plant::EhbSensors<double> sensors({}, 7);
-  const auto chain = make_chain<float>();
-  auto ps = plant.initial_state();
-  auto cs = chain.initial_state();
-  ehctl::test::AllocationCounter counter;
-  for (int k = 0; k < 10000; ++k) {
-    const double pedal = 0.05 * (1.0 - std::cos(k * 2e-3));  // filter + map + SMC + comp
-    const auto m = sensors.sample(ps, pedal, 1);
-    EhbPressureController<float>::Input in;
-    in.source = EhbRequestSource::kPedal;
-    in.pedal_stroke = float(m.pedal_stroke);
-    in.encoder_counts = m.encoder_counts;
-    in.master_pressure = float(m.master_pressure);
-    const float u = chain.step(cs, in);
-    ehctl::plant::EhbInput<double> pi;
-    pi.motor_torque = u;
-    pi.push_rod_stroke = pedal / 3.4;
-    plant.step(ps, pi, 1e-3);
+  for (auto type :
+       {EhbControllerType::kSlidingMode, EhbControllerType::kPid, EhbControllerType::kFuzzy}) {
+    const ehctl::plant::EhbPlant<double> plant;
+    ehctl::plant::EhbSensors<double> sensors({}, 7);
+    const auto chain = make_chain<float>(type);
+    auto ps = plant.initial_state();
+    auto cs = chain.initial_state();
+    ehctl::test::AllocationCounter counter;
+    for (int k = 0; k < 10000; ++k) {
+      const double pedal = 0.05 * (1.0 - std::cos(k * 2e-3));  // filter + map + ctl + comp
+      const auto m = sensors.sample(ps, pedal, 1);
+      EhbPressureController<float>::Input in;
+      in.source = EhbRequestSource::kPedal;
+      in.pedal_stroke = float(m.pedal_stroke);
+      in.encoder_counts = m.encoder_counts;
+      in.master_pressure = float(m.master_pressure);
+      const float u = chain.step(cs, in);
+      ehctl::plant::EhbInput<double> pi;
+      pi.motor_torque = u;
+      pi.push_rod_stroke = pedal / 3.4;
+      plant.step(ps, pi, 1e-3);
+    }
+    EXPECT_EQ(counter.count(), 0u) << int(type);
+    EXPECT_GT(ps.master_pressure, 1e5) << int(type);  // the loop really braked
+    EXPECT_FALSE(cs.fault) << int(type);
   }
-  EXPECT_EQ(counter.count(), 0u);
-  EXPECT_GT(ps.master_pressure, 1e5);  // the loop really braked
+}
+
+// --- The fuzzy controller on the EHB -------------------------------------------------
+
+template <typename T>
+class EhbFuzzyTest : public ::testing::Test {};
+TYPED_TEST_SUITE(EhbFuzzyTest, Scalars);
+
+TYPED_TEST(EhbFuzzyTest, HandComputedPointsOfTheRuleTables) {
+  using T = TypeParam;
+  const EhbFuzzyPressure<T> fuzzy;  // E = 0.5 MPa, E_d = 4e7 Pa/s, E_f = U = 3 N·m
+  ASSERT_TRUE(fuzzy.status());
+  const T tol = std::is_same<T, float>::value ? T(2e-6) : T(1e-12);
+  // e = E/6: ZE and PS at ½ each; T̂_f = 0 (ZE): module 1 fires (ZE,ZE)→ZE and
+  // (PS,ZE)→PS at ½; the aggregate is a trapezoid symmetric about 1/6, m = 1/6. Module 2
+  // with ė = 0 does the same: u_n = 1/6, T_fz = 3/6 N·m.
+  auto out = fuzzy.evaluate(T(5e5) / T(6), T(0), T(0));
+  ASSERT_TRUE(out.ok);
+  EXPECT_NEAR(double(out.modified_error), 1.0 / 6, tol);
+  EXPECT_NEAR(double(out.torque), 0.5, 3 * tol);
+  // Add T̂_f = E_f/6: four rules at ½, (ZE,ZE)→ZE, (ZE,PS)→PS, (PS,ZE)→PS and the
+  // breakaway cell (PS,PS)→PB. Aggregate: the trapezoid above (area 5/12, centroid 1/6)
+  // and one on [2/3, 4/3] (area 1/4, centroid 1): m = (5/72 + 1/4)/(2/3) = 23/48.
+  // Module 2: m = 23/48 is PS 9/16, PM 7/16; ė = 0 → ZE, so PS clipped at 9/16 and PM at
+  // 7/16; integrating that piecewise-linear aggregate by hand: u_n = 925/1914.
+  out = fuzzy.evaluate(T(5e5) / T(6), T(0), T(0.5));
+  ASSERT_TRUE(out.ok);
+  EXPECT_NEAR(double(out.modified_error), 23.0 / 48, tol);
+  EXPECT_NEAR(double(out.torque), 3.0 * 925 / 1914, 3 * tol);
+  // e = E/3 (PS), ė = E_d/3 (PS): (PS,PS)→PM alone, T_fz = 2/3·U.
+  out = fuzzy.evaluate(T(5e5) / T(3), T(4e7) / T(3), T(0));
+  EXPECT_NEAR(double(out.torque), 2.0, 3 * tol);
+}
+
+TYPED_TEST(EhbFuzzyTest, OddSaturatedAndAgreesAcrossScalars) {
+  using T = TypeParam;
+  const EhbFuzzyPressure<T> fuzzy;
+  const EhbFuzzyPressure<double> reference;
+  for (double e : {-2e6, -4e5, -1e5, -1e4, 0.0, 3e3, 7e4, 2.2e5, 6e5})
+    for (double de : {-1e8, -1e7, 0.0, 5e6, 3e7})
+      for (double f : {-0.2, 0.0, 0.15}) {
+        const auto a = fuzzy.evaluate(T(e), T(de), T(f));
+        const auto b = fuzzy.evaluate(T(-e), T(-de), T(-f));
+        ASSERT_TRUE(a.ok && b.ok);
+        EXPECT_NEAR(double(a.torque), -double(b.torque), 1e-5) << e << " " << de << " " << f;
+        EXPECT_LE(std::abs(double(a.torque)), 3.0 + 1e-6);
+        // float against double: rounding only (< 1e-5 of U).
+        EXPECT_NEAR(double(a.torque), reference.evaluate(e, de, f).torque, 3e-5);
+        // Without a friction estimate more error never asks for less torque (module 2 is
+        // monotone; module 1's breakaway cells make it non-monotone in e where T̂_f ≠ 0).
+        if (f == 0.0)
+          EXPECT_GE(double(fuzzy.evaluate(T(e + 1e5), T(de), T(f)).torque),
+                    double(a.torque) - 1e-6);
+      }
+  // Far beyond the universes: the full torque U, either way.
+  EXPECT_NEAR(double(fuzzy.evaluate(T(1e7), T(1e9), T(1)).torque), 3.0, 1e-5);
+  EXPECT_NEAR(double(fuzzy.evaluate(T(-1e7), T(-1e9), T(-1)).torque), -3.0, 1e-5);
+  EXPECT_FALSE(fuzzy.evaluate(std::numeric_limits<T>::quiet_NaN(), T(0), T(0)).ok);
+  EXPECT_FALSE(fuzzy.evaluate(T(0), std::numeric_limits<T>::infinity(), T(0)).ok);
+  typename EhbFuzzyPressure<T>::Params bad;
+  bad.error_rate_scale = T(0);
+  EXPECT_EQ(EhbFuzzyPressure<T>(bad).status().field(), "error_rate_scale");
+}
+
+TYPED_TEST(EhbChainTest, FuzzyChainIsLoadFeedForwardPlusTheTables) {
+  using T = TypeParam;
+  auto p = EhbPressureController<T>::Params::from_plant(ehctl::plant::EhbParams<T>{});
+  p.controller = EhbControllerType::kFuzzy;
+  p.friction_compensation = false;
+  const EhbPressureController<T> chain(p);
+  ASSERT_TRUE(chain.status());
+  auto s = chain.initial_state();
+  typename EhbPressureController<T>::Input in;
+  in.pressure_request = T(5e6);
+  chain.step(s, in);          // encoder zeroed at home
+  in.encoder_counts = 20000;  // past the idle stroke; the rotor then rests (ω → 0)
+  in.master_pressure = T(5e6) - T(5e5) / T(6);
+  T u = T(0);
+  for (int k = 0; k < 50; ++k) u = chain.step(s, in);
+  // e = E/6, ė = −K_h·ω = 0, no compensation: the load torque at the measured pressure,
+  // c_p·p, plus U/6.
+  const double c_p = double(p.load_torque_per_pa);
+  EXPECT_NEAR(double(u), c_p * double(in.master_pressure) + 0.5, 1e-5);
+  EXPECT_NEAR(double(s.fuzzy_modified_error), 1.0 / 6, 1e-6);
+  // Far below the target: the load torque plus U, clamped to the motor's limit.
+  in.master_pressure = T(0.5e6);
+  EXPECT_EQ(chain.step(s, in), p.smc.torque_limit);
+  // Far above it: (NB, ZE) → NB fires alone, u_n = −1, the torque c_p·p − U.
+  in.pressure_request = T(0.5e6);
+  in.master_pressure = T(15e6);
+  EXPECT_NEAR(double(chain.step(s, in)), c_p * 15e6 - 3.0, 1e-5);
+  EXPECT_FALSE(s.fault);
 }
 
 }  // namespace

@@ -83,8 +83,10 @@ extern "C" float ehctl_embedded_fuzzy_task(const float* force_error, const float
   return sum;
 }
 
-// EHB plant, sensors, PID, sliding-mode controller and the ECU chain (issue 3), for
-// float: the chain is what paper A's DSP runs each millisecond.
+// EHB plant, sensors, PID, sliding-mode controller, the fuzzy controller on the EHB and
+// the ECU chain (issues 3, 4), for float: the chain is what paper A's DSP runs each
+// millisecond.
+#include "ehctl/control/ehb_fuzzy_pressure.hpp"
 #include "ehctl/control/ehb_pressure_controller.hpp"
 #include "ehctl/control/pid.hpp"
 #include "ehctl/control/sliding_mode.hpp"
@@ -94,13 +96,17 @@ extern "C" float ehctl_embedded_fuzzy_task(const float* force_error, const float
 template class ehctl::control::Pid<float>;
 template class ehctl::control::SlidingModePressureController<float>;
 template class ehctl::control::EhbPressureController<float>;
+template class ehctl::control::EhbFuzzyPressure<float>;
 template class ehctl::plant::EhbPlant<float>;
 template class ehctl::plant::EhbSensors<float>;
 
+// `controller`: 0 sliding mode, 1 PID, 2 paper B's two-module fuzzy (EhbControllerType).
 extern "C" float ehctl_embedded_ehb_task(const float* pedal_stroke, const long long* counts,
-                                         const float* pressure, int n) {
+                                         const float* pressure, int n, int controller) {
   using Chain = ehctl::control::EhbPressureController<float>;
-  const Chain chain(Chain::Params::from_plant(ehctl::plant::EhbParams<float>{}));
+  auto params = Chain::Params::from_plant(ehctl::plant::EhbParams<float>{});
+  params.controller = static_cast<ehctl::control::EhbControllerType>(controller);
+  const Chain chain(params);
   auto state = chain.initial_state();
   float sum = 0.0f;
   for (int k = 0; k < n; ++k) {

@@ -3,7 +3,10 @@
 /// The EHB's integrated pressure controller (paper A Fig. 6) as the ECU runs it each
 /// 1 ms tick: steady-state pedal-stroke Kalman filter (K_F, paper A eq. 36) → desired pressure map (D_P) →
 /// sliding-mode controller with friction compensation; or, as a baseline on the same
-/// loop, a PID with the load-torque feed-forward and the same compensation.
+/// loop, a PID with the load-torque feed-forward and the same compensation; or paper B's
+/// two-module fuzzy controller (ehb_fuzzy_pressure.hpp: its rule tables and scales) with
+/// the load torque at the measured pressure fed forward and the compensator's torque as
+/// module 1's friction input.
 ///
 /// Requests come from the pedal (brake-by-wire: p_des = map(filtered stroke),
 /// ṗ_des = map'(x)·ẋ from the filter's velocity) or as a pressure request (active
@@ -36,6 +39,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "ehctl/control/ehb_fuzzy_pressure.hpp"
 #include "ehctl/control/pid.hpp"
 #include "ehctl/control/pressure_map.hpp"
 #include "ehctl/control/sliding_mode.hpp"
@@ -47,7 +51,7 @@
 
 namespace ehctl::control {
 
-enum class EhbControllerType : int { kSlidingMode = 0, kPid = 1 };
+enum class EhbControllerType : int { kSlidingMode = 0, kPid = 1, kFuzzy = 2 };
 enum class EhbRequestSource : int { kPressure = 0, kPedal = 1 };
 
 template <typename T, typename Compensator = friction::FourLine<T>>
@@ -66,6 +70,8 @@ class EhbPressureController {
     /// PID baseline on pressure error → torque [N·m/Pa]; tuned by a grid search on the
     /// default plant (ehb-rect/step/pedal), documented in the README.
     typename Pid<T>::Params pid = default_pid();
+    /// Two-module fuzzy controller: scales E, E_d, E_f, U (derived in ehb_fuzzy_pressure.hpp).
+    typename EhbFuzzyPressure<T>::Params fuzzy{};
     T load_torque_per_pa = T(1.3715e-7);   ///< PID feed-forward c_p [N·m/Pa]
     PressureMapParams<T> map{};
     estimation::PedalStrokeFilterParams<T> pedal_filter{};
@@ -124,6 +130,8 @@ class EhbPressureController {
       p.load_torque_per_pa = plant.load_torque(T(1));
       p.pid.output_min = -plant.torque_limit;
       p.pid.output_max = plant.torque_limit;
+      p.fuzzy.output_scale = plant.torque_limit;
+      p.fuzzy.friction_scale = plant.torque_limit;
       p.idle_stroke = plant.idle_stroke;
       return p;
     }
@@ -134,6 +142,7 @@ class EhbPressureController {
       EHCTL_RETURN_IF_ERROR(smc.validate());
       EHCTL_RETURN_IF_ERROR(pedal_smc.validate());
       EHCTL_RETURN_IF_ERROR(pid.validate());
+      EHCTL_RETURN_IF_ERROR(fuzzy.validate());
       EHCTL_RETURN_IF_ERROR(check::non_negative(load_torque_per_pa, "load_torque_per_pa"));
       EHCTL_RETURN_IF_ERROR(map.validate());
       EHCTL_RETURN_IF_ERROR(check::non_negative(idle_stroke, "idle_stroke"));
@@ -166,6 +175,7 @@ class EhbPressureController {
     T pressure_desired_rate = T(0);  ///< ṗ_des [Pa/s]
     T motor_speed = T(0);            ///< ω estimate [rad/s]
     T friction_estimate = T(0);      ///< T̂_f [N·m]
+    T fuzzy_modified_error = T(0);   ///< fuzzy module 1 output m (normalised), for logging
     T command = T(0);                ///< last torque command [N·m]
     bool fault = false;              ///< a non-finite input was received (latched)
   };
@@ -177,6 +187,7 @@ class EhbPressureController {
         smc_(params_.smc, compensator),
         pedal_smc_(params_.pedal_smc, compensator),
         pid_(params_.pid),
+        fuzzy_(params_.fuzzy),
         map_(params_.map),
         pedal_filter_(params_.pedal_filter),
         compensator_(compensator) {
@@ -184,6 +195,7 @@ class EhbPressureController {
     if (status_) status_ = compensator_.status();
     if (status_) status_ = smc_.status();
     if (status_) status_ = pedal_smc_.status();
+    if (status_) status_ = fuzzy_.status();
   }
 
   const Params& params() const { return params_; }
@@ -261,25 +273,35 @@ class EhbPressureController {
           ts);
       s.friction_estimate = s.smc.friction_estimate;
       s.fault = s.fault || s.smc.fault;
-    } else {
+    } else if (params_.controller == EhbControllerType::kPid) {
       // Baseline: feed-forward of the load torque at p_des plus the compensator at the
       // measured speed (at rest: in the direction of the error), PID on the rest.
-      T friction_torque = T(0);
-      if (params_.friction_compensation && std::isfinite(s.motor_speed)) {
-        const T speed = std::abs(s.motor_speed) >= params_.smc.rest_speed
-                            ? s.motor_speed * params_.smc.stroke_per_rad
-                            : (pressure_target - pressure_feedback) * params_.smc.lambda /
-                                  params_.smc.hydraulic_gain * params_.smc.stroke_per_rad;
-        if (std::isfinite(speed)) {
-          friction_torque = compensator_.force(s.compensator, speed);
-          compensator_.step(s.compensator, speed, ts);
-        }
-      }
-      const T feedforward =
-          params_.load_torque_per_pa * std::fmax(pressure_target, T(0)) + friction_torque;
-      command = pid_.step(s.pid, pressure_target, pressure_feedback, ts, feedforward);
+      const T friction_torque =
+          compensation(s, (pressure_target - pressure_feedback) * params_.smc.lambda, T(0));
+      command = pid_.step(s.pid, pressure_target, pressure_feedback, ts,
+                          load_feedforward(pressure_target) + friction_torque);
       s.friction_estimate = friction_torque;
       s.fault = s.fault || s.pid.fault;
+    } else {
+      // Fuzzy: the load torque at the MEASURED pressure (as in the SMC's equivalent
+      // control: with u_n = 0 the rotor coasts, so the table's PB row holds the approach
+      // rate near E_d instead of accelerating on a feed-forward of the target), the
+      // compensator at rest at the speed the PD table's switching line e + ė·E/E_d = 0
+      // asks for, faded in as in the SMC.
+      const T error = pressure_target - pressure_feedback;
+      const T error_rate = pressure_target_rate - params_.smc.hydraulic_gain * s.motor_speed;
+      const T slope = params_.fuzzy.error_rate_scale / params_.fuzzy.error_scale;
+      const T friction_torque =
+          compensation(s, pressure_target_rate + slope * error, params_.smc.rest_speed_band);
+      const auto out = fuzzy_.evaluate(error, error_rate, friction_torque);
+      if (!out.ok) {
+        s.fault = true;
+        return s.command;
+      }
+      command =
+          saturate(load_feedforward(pressure_feedback) + out.torque, params_.smc.torque_limit);
+      s.friction_estimate = friction_torque;
+      s.fuzzy_modified_error = out.modified_error;
     }
     s.command = command;
     return command;
@@ -293,6 +315,27 @@ class EhbPressureController {
     return p;
   }
 
+  /// Load torque c_p·p at a (non-negative) pressure p [N·m].
+  T load_feedforward(T pressure) const {
+    return params_.load_torque_per_pa * std::fmax(pressure, T(0));
+  }
+
+  /// The compensator's torque [N·m] at the measured piston speed, or at rest (|ω| below
+  /// rest_speed) at the speed the loop asks for, from the pressure rate it asks for
+  /// `rate_at_rest` [Pa/s] = K_h·ω*, faded in over |v*| < `band` [m/s] (0: no fade).
+  T compensation(State& s, T rate_at_rest, T band) const {
+    if (!params_.friction_compensation || !std::isfinite(s.motor_speed)) return T(0);
+    const T per_rad = params_.smc.stroke_per_rad;
+    const bool moving = std::abs(s.motor_speed) >= params_.smc.rest_speed;
+    const T speed =
+        moving ? s.motor_speed * per_rad : rate_at_rest / params_.smc.hydraulic_gain * per_rad;
+    if (!std::isfinite(speed)) return T(0);
+    const T weight = moving || !(band > T(0)) ? T(1) : std::fmin(T(1), std::abs(speed) / band);
+    const T torque = weight * compensator_.force(s.compensator, speed);
+    compensator_.step(s.compensator, speed, params_.sample_time);
+    return torque;
+  }
+
   /// dp/dx of the map at push-rod stroke x [Pa/m] (0 in the idle stroke and clamp).
   T map_slope(T push_rod) const {
     const T d = push_rod - params_.map.idle_stroke;
@@ -304,6 +347,7 @@ class EhbPressureController {
   Smc smc_;
   Smc pedal_smc_;
   Pid<T> pid_;
+  EhbFuzzyPressure<T> fuzzy_;
   PressureMap<T> map_;
   estimation::SteadyStatePedalStrokeFilter<T> pedal_filter_;
   Compensator compensator_;
