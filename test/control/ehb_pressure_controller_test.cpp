@@ -96,6 +96,16 @@ TYPED_TEST(EhbChainTest, NonFiniteSensorValuesNeverReachTheCommand) {
   }
 }
 
+// What the ECU reads from one DAQ sample under the pedal.
+EhbPressureController<float>::Input pedal_input(const ehctl::plant::EhbMeasurement<double>& m) {
+  EhbPressureController<float>::Input in;
+  in.source = EhbRequestSource::kPedal;
+  in.pedal_stroke = float(m.pedal_stroke);
+  in.encoder_counts = m.encoder_counts;
+  in.master_pressure = float(m.master_pressure);
+  return in;
+}
+
 TEST(EhbChainAllocation, TenThousandControllerStepsAndPlantTicksAllocateNothing) {
   for (auto type :
        {EhbControllerType::kSlidingMode, EhbControllerType::kPid, EhbControllerType::kFuzzy}) {
@@ -107,15 +117,8 @@ TEST(EhbChainAllocation, TenThousandControllerStepsAndPlantTicksAllocateNothing)
     ehctl::test::AllocationCounter counter;
     for (int k = 0; k < 10000; ++k) {
       const double pedal = 0.05 * (1.0 - std::cos(k * 2e-3));  // filter + map + ctl + comp
-      const auto m = sensors.sample(ps, pedal, 1);
-      EhbPressureController<float>::Input in;
-      in.source = EhbRequestSource::kPedal;
-      in.pedal_stroke = float(m.pedal_stroke);
-      in.encoder_counts = m.encoder_counts;
-      in.master_pressure = float(m.master_pressure);
-      const float u = chain.step(cs, in);
       ehctl::plant::EhbInput<double> pi;
-      pi.motor_torque = u;
+      pi.motor_torque = chain.step(cs, pedal_input(sensors.sample(ps, pedal, 1)));
       pi.push_rod_stroke = pedal / 3.4;
       plant.step(ps, pi, 1e-3);
     }
@@ -173,9 +176,10 @@ TYPED_TEST(EhbFuzzyTest, OddSaturatedAndAgreesAcrossScalars) {
         EXPECT_NEAR(double(a.torque), reference.evaluate(e, de, f).torque, 3e-5);
         // Without a friction estimate more error never asks for less torque (module 2 is
         // monotone; module 1's breakaway cells make it non-monotone in e where T̂_f ≠ 0).
-        if (f == 0.0)
+        if (f == 0.0) {
           EXPECT_GE(double(fuzzy.evaluate(T(e + 1e5), T(de), T(f)).torque),
                     double(a.torque) - 1e-6);
+        }
       }
   // Far beyond the universes: the full torque U, either way.
   EXPECT_NEAR(double(fuzzy.evaluate(T(1e7), T(1e9), T(1)).torque), 3.0, 1e-5);
