@@ -165,6 +165,19 @@ void register_ehb_parameters(ParamSchema& schema, EhbParameters& params) {
   schema.add_number("controller.pid.kd", k.pid_kd, "derivative gain [N*m*s/Pa]");
   schema.add_number("controller.pid.derivative_filter", k.pid_derivative_filter,
                     "derivative filter time constant [s]");
+  schema.add_section_comment("controller.fuzzy",
+                             "paper B's two-module fuzzy on the EHB, pressure error -> torque "
+                             "(rule tables: ehb_fuzzy_pressure.hpp)");
+  schema.add_number("controller.fuzzy.error_scale", k.fuzzy_error_scale,
+                    "E [Pa]: error universe edge; U/E = 6e-6 N*m/Pa, the active SMC's slope at "
+                    "rest (5.2e-6), grid-checked (ehb_fuzzy_pressure.hpp)");
+  schema.add_number("controller.fuzzy.error_rate_scale", k.fuzzy_error_rate_scale,
+                    "E_d [Pa/s]: error-rate universe edge; E/E_d = 12.5 ms decay; also the "
+                    "slew rate of large steps, faster overshoots (grid, ehb_fuzzy_pressure.hpp)");
+  schema.add_number("controller.fuzzy.friction_scale", k.fuzzy_friction_scale,
+                    "E_f [N*m]: = output_scale, so the compensator's torque passes 1:1");
+  schema.add_number("controller.fuzzy.output_scale", k.fuzzy_output_scale,
+                    "U [N*m]: = plant.torque_limit, the fuzzy part may use the whole motor");
   schema.add_section_comment("controller.compensator",
                              "nominal friction the four lines are fitted to (paper A 5.2)");
   schema.add_number("controller.compensator.v_max", k.compensator_v_max,
@@ -188,6 +201,10 @@ void register_ehb_parameters(ParamSchema& schema, EhbParameters& params) {
     EHCTL_RETURN_IF_ERROR(check::finite(ctl.pid_ki, "pid.ki"));
     EHCTL_RETURN_IF_ERROR(check::finite(ctl.pid_kd, "pid.kd"));
     EHCTL_RETURN_IF_ERROR(check::non_negative(ctl.pid_derivative_filter, "pid.derivative_filter"));
+    EHCTL_RETURN_IF_ERROR(check::positive(ctl.fuzzy_error_scale, "fuzzy.error_scale"));
+    EHCTL_RETURN_IF_ERROR(check::positive(ctl.fuzzy_error_rate_scale, "fuzzy.error_rate_scale"));
+    EHCTL_RETURN_IF_ERROR(check::positive(ctl.fuzzy_friction_scale, "fuzzy.friction_scale"));
+    EHCTL_RETURN_IF_ERROR(check::positive(ctl.fuzzy_output_scale, "fuzzy.output_scale"));
     EHCTL_RETURN_IF_ERROR(check::positive(ctl.compensator_v_max, "compensator.v_max"));
     return check_whole_number(params.prefill, 0, 1, "prefill");
   });

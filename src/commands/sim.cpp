@@ -1,5 +1,5 @@
 // ehctl sim SCENARIO [--params F] [--set K=V]... [--seed N] [--scalar double|float]
-//   [--friction-comp on|off] [--controller smc|pid] [--csv OUT.csv] [--json OUT.json]
+//   [--friction-comp on|off] [--controller smc|pid|fuzzy] [--csv OUT.csv] [--json OUT.json]
 #include <CLI/CLI.hpp>
 
 #include <cmath>
@@ -46,10 +46,8 @@ void run_sim(const SimOptions& given) {
                      ": the EHB scenarios take on|off (steady|dynamic are the EHS's LuGre "
                      "compensators)");
   }
-  if (o.controller != "smc" && o.controller != "pid") {
-    throw InputError("--controller " + o.controller +
-                     ": the EHB scenarios take smc|pid (the fuzzy controller on the EHB comes "
-                     "with the fuzzy engine)");
+  if (o.controller != "smc" && o.controller != "pid" && o.controller != "fuzzy") {
+    throw InputError("--controller " + o.controller + ": the EHB scenarios take smc|pid|fuzzy");
   }
   const auto store = load_parameters(o.params, "ehb");
   auto options = store->values().ehb.scenario_options();
@@ -57,8 +55,9 @@ void run_sim(const SimOptions& given) {
   options.seed = o.seed;
   options.scalar = o.scalar == "float" ? sim::Scalar::kFloat : sim::Scalar::kDouble;
   options.controller.friction_compensation = o.friction_comp == "on";
-  options.controller.type = o.controller == "pid" ? control::EhbControllerType::kPid
-                                                  : control::EhbControllerType::kSlidingMode;
+  options.controller.type = o.controller == "pid"     ? control::EhbControllerType::kPid
+                            : o.controller == "fuzzy" ? control::EhbControllerType::kFuzzy
+                                                      : control::EhbControllerType::kSlidingMode;
   const sim::EhbRunResult result = sim::run_ehb_scenario(options);
 
   const nlohmann::json metrics = ehb_metrics_json(result.metrics);
@@ -129,7 +128,8 @@ void register_sim_command(CLI::App& app) {
                       "friction compensation: EHB on|off (default on); EHS none|steady|dynamic "
                       "(off = none; default steady)");
   command->add_option("--controller", options->controller,
-                      "EHB smc (paper A, default) | pid; EHS pid (default) | fuzzy (paper B) | smc");
+                      "EHB smc (paper A, default) | pid | fuzzy (paper B's, on the EHB); EHS pid "
+                      "(default) | fuzzy (paper B) | smc");
   command->add_option("--csv", options->csv, "write the 1 kHz trace here")->type_name("OUT.csv");
   command->add_option("--json", options->json, "write the summary here")->type_name("OUT.json");
   command->footer(

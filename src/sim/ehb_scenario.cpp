@@ -230,6 +230,10 @@ control::EhbPressureController<T> make_ehb_controller(const EhbScenarioOptions& 
   p.pid.ki = T(c.pid_ki);
   p.pid.kd = T(c.pid_kd);
   p.pid.derivative_filter = T(c.pid_derivative_filter);
+  p.fuzzy.error_scale = T(c.fuzzy_error_scale);
+  p.fuzzy.error_rate_scale = T(c.fuzzy_error_rate_scale);
+  p.fuzzy.friction_scale = T(c.fuzzy_friction_scale);
+  p.fuzzy.output_scale = T(c.fuzzy_output_scale);
   p.prefill = c.prefill;
   p.speed_filter_time_constant = T(c.speed_filter_time_constant);
   p.smc.rest_speed_band = T(c.rest_speed_band);

@@ -29,6 +29,9 @@ struct EhbControllerConfig {
   double pedal_lambda = 15, pedal_reaching_rate = 1, pedal_switching_gain = 0.5,
          pedal_boundary_layer = 8e6;
   double pid_kp = 4e-6, pid_ki = 5e-5, pid_kd = 1e-7, pid_derivative_filter = 2e-3;  // [N·m/Pa...]
+  // Two-module fuzzy (ehb_fuzzy_pressure.hpp): E [Pa], E_d [Pa/s], E_f and U [N·m].
+  double fuzzy_error_scale = 5e5, fuzzy_error_rate_scale = 4e7, fuzzy_friction_scale = 3,
+         fuzzy_output_scale = 3;
   bool prefill = true;
   double speed_filter_time_constant = 2e-3;  // [s]
   double rest_speed_band = 2e-3;          // [m/s]

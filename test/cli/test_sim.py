@@ -95,6 +95,40 @@ def test_pid_baseline_runs(ehctl, tmp_path):
     assert summary(tmp_path)["controller"] == "pid"
 
 
+# Paper B's two-module fuzzy controller on the EHB (issue 4). No paper has it: the
+# thresholds are what it achieves (seed 1: rect 0.335 s / 0.009 MPa, steps 0.037 s
+# with and 0.102 s without compensation, pedal 0.024 / 0.025 MPa), with margin, and
+# against the SMC's pedal figure.
+@pytest.mark.parametrize("comp", ["on", "off"])
+@pytest.mark.parametrize("scalar", ["double", "float"])
+def test_fuzzy_reaches_the_targets_and_tracks_the_pedal(ehctl, tmp_path, comp, scalar):
+    common = ("--controller", "fuzzy", "--friction-comp", comp, "--scalar", scalar)
+    sim(ehctl, "ehb-rect", *common)
+    s = summary(tmp_path)
+    assert s["controller"] == "fuzzy" and s["friction_comp"] == comp and s["scalar"] == scalar
+    m = s["metrics"]
+    assert m["time_to_target_s"] <= 0.40        # slew-limited by E_d (header), no overshoot
+    assert m["overshoot_mpa"] < 0.1
+    assert m["steady_state_error_mpa"] < 0.03
+    sim(ehctl, "ehb-step", *common)
+    m = summary(tmp_path)["metrics"]
+    assert m["time_to_target_s"] <= 0.15        # every 1 MPa step reaches its 2 % band
+    assert m["rmse_mpa"] <= 0.03
+    assert m["steady_state_error_mpa"] < 0.03
+    sim(ehctl, "ehb-pedal", *common)
+    m = summary(tmp_path)["metrics"]
+    assert m["rmse_mpa"] <= 0.05                # SMC: 0.139 with, 0.759 without compensation
+    assert m["max_abs_error_mpa"] <= 0.4
+
+
+def test_fuzzy_float_matches_double(ehctl, tmp_path):
+    got = {}
+    for scalar in ("double", "float"):
+        sim(ehctl, "ehb-pedal", "--controller", "fuzzy", "--scalar", scalar)
+        got[scalar] = summary(tmp_path)["metrics"]["rmse_mpa"]
+    assert got["float"] == pytest.approx(got["double"], rel=0.03)
+
+
 def test_friction_scale_changes_the_plant_not_the_compensator(ehctl, tmp_path):
     sim(ehctl, "ehb-pedal", "--friction-comp", "off", "--set", "plant.friction.scale=0")
     frictionless = summary(tmp_path)["metrics"]["rmse_mpa"]
@@ -106,7 +140,9 @@ def test_friction_scale_changes_the_plant_not_the_compensator(ehctl, tmp_path):
 @pytest.mark.parametrize("args, needle", [
     (("ehb-nope",), "unknown scenario 'ehb-nope'"),
     (("ehb-rect", "--friction-comp", "steady"), "--friction-comp steady"),
-    (("ehb-rect", "--controller", "fuzzy"), "--controller fuzzy"),
+    (("ehb-rect", "--controller", "mpc"), "--controller mpc"),
+    (("ehb-rect", "--controller", "fuzzy", "--set", "controller.fuzzy.error_scale=0"),
+     "controller.fuzzy.error_scale"),
     (("ehb-rect", "--scalar", "half"), "half"),
     (("ehb-rect", "--set", "plant.inertia=-1"), "plant.inertia"),
     (("ehb-rect", "--set", "plant.friction.scale=-1"), "plant.friction.scale"),
