@@ -6,6 +6,7 @@
 #include <map>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "commands/reproduce_report.hpp"
@@ -27,6 +28,101 @@ sim::EhbRunResult run(sim::EhbScenarioOptions o, const std::string& scenario, bo
   o.scalar = scalar;
   o.friction_scale *= scale;
   return sim::run_ehb_scenario(o);
+}
+
+// RMS of the tick-to-tick change of the applied motor torque [N·m]: how hard the loop
+// works the motor (torque ripple), which the tracking metrics do not show.
+double torque_activity(const sim::EhbTrace& trace) {
+  const auto& u = trace.motor_torque_nm;
+  double sum = 0;
+  for (std::size_t k = 1; k < u.size(); ++k) sum += (u[k] - u[k - 1]) * (u[k] - u[k - 1]);
+  return u.size() > 1 ? std::sqrt(sum / double(u.size() - 1)) : 0.0;
+}
+
+const char* controller_name(control::EhbControllerType type) {
+  switch (type) {
+    case control::EhbControllerType::kPid:
+      return "PID";
+    case control::EhbControllerType::kFuzzy:
+      return "Fuzzy (paper B's)";
+    default:
+      return "SMC";
+  }
+}
+
+// Paper B's Table 3 layout for the three EHB controllers (issue 4): every scenario with
+// and without the four-line compensation.
+void write_controller_table(const sim::EhbScenarioOptions& base, const std::filesystem::path& dir,
+                            std::ostream& md) {
+  using control::EhbControllerType;
+  struct Got {
+    sim::EhbMetrics m;
+    double activity;
+  };
+  std::map<std::string, Got> got;
+  md << "### SMC, PID and paper B's fuzzy controller on the EHB (paper B Table 3 layout)\n\n"
+     << "RMS: ehb-rect and ehb-step over the settled holds, ehb-pedal over the whole run. "
+     << "Error at target: the steady-state error (mean |error| over the last 20 % of the worst "
+     << "hold; none for the moving pedal reference). Torque activity: RMS of the applied motor "
+     << "torque's change per 1 ms tick. Fuzzy: `--controller fuzzy`, rule tables and scales in "
+     << "`control/ehb_fuzzy_pressure.hpp` and `ehctl params ehb` (controller.fuzzy.*); no paper "
+     << "has it, so there is no paper column.\n\n"
+     << "| controller | scenario | compensation | RMS [MPa] | error at target / steady-state "
+        "[MPa] | max \\|error\\| [MPa] | time to target [s] | torque activity [N·m/tick] |\n"
+     << "|---|---|---|---|---|---|---|---|\n";
+  for (auto type :
+       {EhbControllerType::kSlidingMode, EhbControllerType::kPid, EhbControllerType::kFuzzy}) {
+    for (const char* scenario : {"ehb-rect", "ehb-step", "ehb-pedal"}) {
+      for (bool comp : {true, false}) {
+        const auto r = run(base, scenario, comp, type);
+        const auto& m = r.metrics;
+        const double activity = torque_activity(r.trace);
+        got[std::string(controller_name(type)) + scenario + (comp ? "on" : "off")] = {m, activity};
+        md << "| " << controller_name(type) << " | " << scenario << " | " << (comp ? "on" : "off")
+           << " | " << fmt(m.rmse_mpa, "%.4f") << " | " << fmt(m.steady_state_error_mpa, "%.4f")
+           << " | " << fmt(m.max_abs_error_mpa, "%.3f") << " | " << fmt(m.time_to_target_s) << " | "
+           << fmt(activity, "%.3f") << " |\n";
+        if (type == EhbControllerType::kFuzzy && std::string(scenario) == "ehb-pedal" && comp)
+          write_ehb_trace_csv((dir / "ehb-pedal-fuzzy.csv").string(), r.trace);
+      }
+    }
+  }
+  auto g = [&](const char* ctl, const char* scenario, const char* comp) {
+    return got.at(std::string(ctl) + scenario + comp);
+  };
+  const char* fz = "Fuzzy (paper B's)";
+  const auto& c = base.controller;
+  const double fuzzy_slope = c.fuzzy_output_scale / c.fuzzy_error_scale;
+  const double j_over_kh = base.plant.inertia / base.plant.hydraulic_gain();
+  const double pedal_slope = j_over_kh * c.pedal_reaching_rate * c.pedal_lambda +
+                             c.pedal_switching_gain * c.pedal_lambda / c.pedal_boundary_layer;
+  const Got fuzzy_pedal = g(fz, "ehb-pedal", "on"), smc_pedal = g("SMC", "ehb-pedal", "on");
+  md << "\nWhere fuzzy stands: on the driver pedal test it tracks "
+     << (fuzzy_pedal.m.rmse_mpa < smc_pedal.m.rmse_mpa ? "better" : "worse") << " than the SMC ("
+     << fmt(fuzzy_pedal.m.rmse_mpa, "%.4f") << " against " << fmt(smc_pedal.m.rmse_mpa, "%.4f")
+     << " MPa compensated, " << fmt(g(fz, "ehb-pedal", "off").m.rmse_mpa, "%.4f") << " against "
+     << fmt(g("SMC", "ehb-pedal", "off").m.rmse_mpa, "%.4f")
+     << " MPa without), because it is the stiffer loop: its slope at rest U/E = "
+     << fmt(fuzzy_slope, "%.2g") << " N·m/Pa is near the active-braking SMC's, while under the "
+     << "pedal the SMC runs soft gains ((J/K_h)·η·λ + K·λ/Φ = " << fmt(pedal_slope, "%.2g")
+     << " N·m/Pa) chosen to keep the motor quiet under the driver's foot. The price is torque "
+        "activity, "
+     << fmt(fuzzy_pedal.activity, "%.3f") << " against " << fmt(smc_pedal.activity, "%.3f")
+     << " N·m per tick (pressure-sensor noise through the steeper table). For the same "
+        "reason compensation matters little to it (breakaway "
+     << fmt(base.plant_friction.positive.f_s, "%.2f") << " N·m needs only "
+     << fmt(base.plant_friction.positive.f_s / fuzzy_slope * 1e-6, "%.3f")
+     << " MPa of error): the 1 MPa steps reach the target with and without. On the 10 MPa "
+        "request it is the slowest ("
+     << fmt(g(fz, "ehb-rect", "on").m.time_to_target_s) << " s against "
+     << fmt(g("SMC", "ehb-rect", "on").m.time_to_target_s)
+     << " s for the SMC): the table's PB row, u ≈ 1 + ė/E_d, holds the approach rate near "
+        "E_d = "
+     << fmt(c.fuzzy_error_rate_scale * 1e-6, "%.0f")
+     << " MPa/s (load torque fed forward at the measured pressure, so u = 0 coasts), which "
+        "is what keeps it from overshooting: with both universes saturated there is no room "
+        "for the SMC's full-torque rise and model-based braking point, and a larger E_d "
+        "overshoots (header of ehb_fuzzy_pressure.hpp).\n\n";
 }
 
 }  // namespace
@@ -95,21 +191,27 @@ void reproduce_ehb(const ReproduceOptions& opt, const std::filesystem::path& dir
      << " s; settled RMSE " << fmt(step_off.metrics.rmse_mpa, "%.4f")
      << " MPa): the piston sticks short of the target.\n\n";
 
+  write_controller_table(base, dir, md);
+
   // Float (as on the DSP) against double.
   md << "### Controller on float (as on paper A's DSP) against double\n\n"
      << "| scenario | metric | double | float | difference |\n|---|---|---|---|---|\n";
-  for (const char* name : {"ehb-rect", "ehb-step", "ehb-pedal"}) {
-    const auto d = run(base, name, true);
-    const auto f = run(base, name, true, EhbControllerType::kSlidingMode, sim::Scalar::kFloat);
-    const nlohmann::json dj = ehb_metrics_json(d.metrics), fj = ehb_metrics_json(f.metrics);
-    for (const auto& [key, value] : dj.items()) {
-      if (value.is_null() || fj[key].is_null()) continue;
-      const double a = value.get<double>(), b = fj[key].get<double>();
-      md << "| " << name << " | " << key << " | " << fmt(a, "%.6g") << " | " << fmt(b, "%.6g")
-         << " | "
-         << (a == 0.0 ? fmt(std::abs(b), "%.2g abs")
-                      : fmt(100.0 * std::abs(b - a) / std::abs(a), "%.2f %%"))
-         << " |\n";
+  for (auto [type, suffix] : {std::pair{EhbControllerType::kSlidingMode, ""},
+                              std::pair{EhbControllerType::kFuzzy, ", fuzzy"}}) {
+    for (const char* scenario : {"ehb-rect", "ehb-step", "ehb-pedal"}) {
+      const auto d = run(base, scenario, true, type);
+      const auto f = run(base, scenario, true, type, sim::Scalar::kFloat);
+      const std::string name = std::string(scenario) + suffix;
+      const nlohmann::json dj = ehb_metrics_json(d.metrics), fj = ehb_metrics_json(f.metrics);
+      for (const auto& [key, value] : dj.items()) {
+        if (value.is_null() || fj[key].is_null()) continue;
+        const double a = value.get<double>(), b = fj[key].get<double>();
+        md << "| " << name << " | " << key << " | " << fmt(a, "%.6g") << " | " << fmt(b, "%.6g")
+           << " | "
+           << (a == 0.0 ? fmt(std::abs(b), "%.2g abs")
+                        : fmt(100.0 * std::abs(b - a) / std::abs(a), "%.2f %%"))
+           << " |\n";
+      }
     }
   }
 

@@ -111,8 +111,8 @@ void reproduce_ehs(const ReproduceOptions& opt, const std::filesystem::path& dir
   md << "\nReduction of the sine's Fmax error against uncompensated PID: PID best "
      << percent_lower(pid_best, base_fmax) << " (paper 73.6 %; issue asks ≥ 80 %), fuzzy best "
      << percent_lower(fuzzy_best, base_fmax) << " (paper 94.6 %; issue asks ≥ 90 %).\n\n";
-  md << "The fuzzy controller on the EHB (paper A's plant) is not in this table: the EHB chain "
-        "(control/ehb_pressure_controller.hpp) has no fuzzy option yet.\n\n";
+  md << "The fuzzy controller on the EHB (paper A's plant) is in the EHB section's controller "
+        "table.\n\n";
 
   // Conclusions of paper B.
   auto holds = [](bool b) { return b ? "**holds**" : "**does not hold**"; };
