@@ -72,7 +72,7 @@ class EhbPressureController {
     typename Pid<T>::Params pid = default_pid();
     /// Two-module fuzzy controller: scales E, E_d, E_f, U (derived in ehb_fuzzy_pressure.hpp).
     typename EhbFuzzyPressure<T>::Params fuzzy{};
-    T load_torque_per_pa = T(1.3715e-7);   ///< PID feed-forward c_p [N·m/Pa]
+    T load_torque_per_pa = T(1.3715e-7);   ///< feed-forward c_p [N·m/Pa]: PID at p_des, fuzzy at p
     PressureMapParams<T> map{};
     estimation::PedalStrokeFilterParams<T> pedal_filter{};
     bool prefill = true;                   ///< virtual pressure in the idle stroke (above)
