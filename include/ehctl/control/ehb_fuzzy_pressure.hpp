@@ -45,10 +45,11 @@
 ///  - Large requests: while e ≥ E (PB) the PB row gives u_n ≈ 1 + ė/E_d, zero at
 ///    ė = −E_d, so the table holds the approach rate near E_d (with the load torque fed
 ///    forward at the measured pressure the rotor coasts at u_n = 0). E_d is therefore
-///    also the pressure slew rate of large steps: 10 MPa takes ≈ 0.25 s + settling. A
+///    also the pressure slew rate of large steps: 10 MPa takes ≈ 0.25 s + settling
+///    (ehb-rect: 0.335 s to the 2 % band against the SMC's 0.134 s). A
 ///    faster E_d (6e7, 8e7, 1.2e8) overshoots 0.15, 0.34, 0.89 MPa on the 10 MPa request:
 ///    the braking distance E_d²/(2·(K_h/J)·T_max) outgrows E, where braking starts.
-///    Chosen: no overshoot over fast large steps (grid E ∈ {0.5, 0.75, 1} MPa ×
+///    Chosen: no overshoot rather than fast large steps (grid E ∈ {0.5, 0.75, 1} MPa ×
 ///    E_d ∈ {4, 6, 8, 12}·1e7 Pa/s on ehb-rect/step/pedal, README "EHB").
 ///  - ė is not a difference of the measured pressure (12-bit ADC, 10 kPa noise: 1e7 Pa/s
 ///    at 1 ms) but, as in the SMC, the model's ė = ṗ_des − K_h·ω from the encoder speed.
