@@ -20,8 +20,10 @@ void add_common_options(CLI::App& app, CommonNodeOptions& o) {
   app.add_flag("--rt", o.rt, "ask for SCHED_FIFO and mlockall (says when refused)");
   app.add_option("--rt-priority", o.rt_priority, "SCHED_FIFO priority with --rt (default 80)");
   app.add_option("--cpu", o.cpu, "with --rt: pin the node (and LCM's receive thread) to this CPU");
-  app.add_option("--controller", o.controller, "smc (paper A, default) | pid (baseline), as `ehctl sim`")
-      ->check(CLI::IsMember({"smc", "pid"}));
+  app.add_option("--controller", o.controller,
+                 "smc (paper A, default) | pid (baseline) | fuzzy (paper B's two modules), as "
+                 "`ehctl sim`")
+      ->check(CLI::IsMember({"smc", "pid", "fuzzy"}));
   app.add_option("--friction-comp", o.friction_comp,
                  "on (default) | off: the controller's friction compensation, as `ehctl sim`")
       ->check(CLI::IsMember({"on", "off"}));
@@ -35,8 +37,9 @@ sim::EhbScenarioOptions scenario_options(const CommonNodeOptions& o) {
   options.seed = o.seed;
   options.scalar = sim::Scalar::kFloat;
   options.controller.friction_compensation = o.friction_comp == "on";
-  options.controller.type = o.controller == "pid" ? control::EhbControllerType::kPid
-                                                  : control::EhbControllerType::kSlidingMode;
+  options.controller.type = o.controller == "pid"     ? control::EhbControllerType::kPid
+                            : o.controller == "fuzzy" ? control::EhbControllerType::kFuzzy
+                                                      : control::EhbControllerType::kSlidingMode;
   return options;
 }
 

@@ -1,5 +1,5 @@
 // ehctl hil [--scenario S] [--duration SEC] [--mode lockstep|realtime] [--rt] [--seed N]
-//   [--controller smc|pid] [--friction-comp on|off]
+//   [--controller smc|pid|fuzzy] [--friction-comp on|off]
 //   [--summary OUT.json] [--log OUT.lcmlog] [--params F] [--set k=v]...
 //
 // Launcher of the HIL bridge (DESIGN §4, §8): a private network namespace so LCM's
@@ -397,8 +397,9 @@ void register_hil_command(CLI::App& app) {
                       "ticks without a valid command before backup mode (default 5)")
       ->check(CLI::Range(1, 100000));
   command->add_option("--controller", o->controller,
-                      "smc (paper A, default) | pid (baseline), as `ehctl sim`")
-      ->check(CLI::IsMember({"smc", "pid"}));
+                      "smc (paper A, default) | pid (baseline) | fuzzy (paper B's two "
+                      "modules), as `ehctl sim`")
+      ->check(CLI::IsMember({"smc", "pid", "fuzzy"}));
   command->add_option("--friction-comp", o->friction_comp,
                       "on (default) | off: the controller's friction compensation, as `ehctl sim`")
       ->check(CLI::IsMember({"on", "off"}));

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "commands/reproduce_report.hpp"
@@ -26,8 +27,10 @@ namespace {
 // A plant parameter perturbed at float's resolution, 2^-23.
 constexpr double kFloatEpsilon = 1.1920928955078125e-07;
 
-sim::EhbScenarioOptions with(sim::EhbScenarioOptions o, const char* scenario, sim::Scalar scalar) {
+sim::EhbScenarioOptions with(sim::EhbScenarioOptions o, const char* scenario,
+                             control::EhbControllerType type, sim::Scalar scalar) {
   o.scenario = scenario;
+  o.controller.type = type;
   o.controller.friction_compensation = true;
   o.scalar = scalar;
   return o;
@@ -71,52 +74,56 @@ void reproduce_ehb_float(const sim::EhbScenarioOptions& base, std::ostream& md) 
   int count = 0, within = 0, within_fine = 0;
   double worst = 0, worst_fine = 0;
   std::string worst_name;
-  for (const char* name : {"ehb-rect", "ehb-step", "ehb-pedal"}) {
-    const auto d = with(base, name, Scalar::kDouble);
-    // Three plant parameters, each up and down; the sensitivity is the largest change.
-    std::vector<sim::EhbScenarioOptions> perturbed;
-    for (double sign : {1.0, -1.0}) {
-      const double factor = 1.0 + sign * kFloatEpsilon;
-      perturbed.push_back(d);
-      perturbed.back().plant.inertia *= factor;
-      perturbed.push_back(d);
-      perturbed.back().plant.bulk_modulus *= factor;
-      perturbed.push_back(d);
-      perturbed.back().plant.screw_efficiency *= factor;
-    }
-    const nlohmann::json jd = ehb_metrics_json(sim::run_ehb_scenario(d).metrics);
-    const nlohmann::json jf =
-        ehb_metrics_json(sim::run_ehb_scenario(with(base, name, Scalar::kFloat)).metrics);
-    std::vector<nlohmann::json> jp;
-    for (const auto& o : perturbed)
-      jp.push_back(ehb_metrics_json(sim::run_ehb_scenario(o).metrics));
-    const nlohmann::json jd24 = ehb_metrics_json(sim::run_ehb_scenario(fine_daq(d)).metrics);
-    const nlohmann::json jf24 =
-        ehb_metrics_json(sim::run_ehb_scenario(fine_daq(with(base, name, Scalar::kFloat))).metrics);
-    for (const auto& item : jd.items()) {
-      const std::string& key = item.key();
-      const double a = metric(jd, key), b = metric(jf, key);
-      if (!std::isfinite(a) || !std::isfinite(b)) continue;
-      double sensitivity = 0;
-      for (const auto& j : jp)
-        sensitivity = std::fmax(sensitivity, relative_percent(a, metric(j, key)));
-      md << "| " << name << " | " << key << " | " << fmt(a, "%.6g") << " | " << fmt(b, "%.6g")
-         << " | " << cell(a, b) << " | "
-         << (a == 0.0 ? fmt(sensitivity, "%.2g abs") : fmt(sensitivity, "%.2f %%")) << " | "
-         << cell(metric(jd24, key), metric(jf24, key)) << " |\n";
-      if (a == 0.0) continue;  // an absolute figure (no overshoot), not counted
-      const double r = relative_percent(a, b);
-      const double r24 = relative_percent(metric(jd24, key), metric(jf24, key));
-      ++count;
-      within += r <= 1.0;
-      within_fine += r24 <= 1.0;
-      if (r > worst) {
-        worst = r;
-        worst_name = std::string(name) + " " + key;
+  using control::EhbControllerType;
+  for (const auto& [type, suffix] : {std::pair{EhbControllerType::kSlidingMode, ""},
+                                     std::pair{EhbControllerType::kFuzzy, ", fuzzy"}})
+    for (const char* scenario : {"ehb-rect", "ehb-step", "ehb-pedal"}) {
+      const std::string name = std::string(scenario) + suffix;
+      const auto d = with(base, scenario, type, Scalar::kDouble);
+      // Three plant parameters, each up and down; the sensitivity is the largest change.
+      std::vector<sim::EhbScenarioOptions> perturbed;
+      for (double sign : {1.0, -1.0}) {
+        const double factor = 1.0 + sign * kFloatEpsilon;
+        perturbed.push_back(d);
+        perturbed.back().plant.inertia *= factor;
+        perturbed.push_back(d);
+        perturbed.back().plant.bulk_modulus *= factor;
+        perturbed.push_back(d);
+        perturbed.back().plant.screw_efficiency *= factor;
       }
-      if (r24 > worst_fine) worst_fine = r24;
+      const nlohmann::json jd = ehb_metrics_json(sim::run_ehb_scenario(d).metrics);
+      const nlohmann::json jf = ehb_metrics_json(
+          sim::run_ehb_scenario(with(base, scenario, type, Scalar::kFloat)).metrics);
+      std::vector<nlohmann::json> jp;
+      for (const auto& o : perturbed)
+        jp.push_back(ehb_metrics_json(sim::run_ehb_scenario(o).metrics));
+      const nlohmann::json jd24 = ehb_metrics_json(sim::run_ehb_scenario(fine_daq(d)).metrics);
+      const nlohmann::json jf24 = ehb_metrics_json(
+          sim::run_ehb_scenario(fine_daq(with(base, scenario, type, Scalar::kFloat))).metrics);
+      for (const auto& item : jd.items()) {
+        const std::string& key = item.key();
+        const double a = metric(jd, key), b = metric(jf, key);
+        if (!std::isfinite(a) || !std::isfinite(b)) continue;
+        double sensitivity = 0;
+        for (const auto& j : jp)
+          sensitivity = std::fmax(sensitivity, relative_percent(a, metric(j, key)));
+        md << "| " << name << " | " << key << " | " << fmt(a, "%.6g") << " | " << fmt(b, "%.6g")
+           << " | " << cell(a, b) << " | "
+           << (a == 0.0 ? fmt(sensitivity, "%.2g abs") : fmt(sensitivity, "%.2f %%")) << " | "
+           << cell(metric(jd24, key), metric(jf24, key)) << " |\n";
+        if (a == 0.0) continue;  // an absolute figure (no overshoot), not counted
+        const double r = relative_percent(a, b);
+        const double r24 = relative_percent(metric(jd24, key), metric(jf24, key));
+        ++count;
+        within += r <= 1.0;
+        within_fine += r24 <= 1.0;
+        if (r > worst) {
+          worst = r;
+          worst_name = name + " " + key;
+        }
+        if (r24 > worst_fine) worst_fine = r24;
+      }
     }
-  }
   md << "\nWith the rig's DAQ " << within << " of " << count
      << " non-zero metrics agree within 1 %; the worst is " << worst_name << " at "
      << fmt(worst, "%.2f")

@@ -38,7 +38,8 @@ def test_lockstep_hil_equals_sim_to_every_printed_digit(ehctl, tmp_path, scenari
 
 
 @pytest.mark.parametrize("flags", [("--controller", "pid"), ("--friction-comp", "off"),
-                                   ("--controller", "pid", "--friction-comp", "off")])
+                                   ("--controller", "pid", "--friction-comp", "off"),
+                                   ("--controller", "fuzzy")])
 def test_lockstep_hil_equals_sim_with_controller_and_friction_comp(ehctl, tmp_path, flags):
     hil = ehctl("hil", "--scenario", "ehb-rect", "--mode", "lockstep", "--seed", "2", *flags,
                 "--summary", tmp_path / "hil.json")
@@ -61,7 +62,7 @@ def test_hil_bad_input_exits_2(ehctl):
     assert r.returncode == 2 and "plant.nope" in r.stderr
     r = ehctl("hil", "--scenario", "ehb-nope")
     assert r.returncode == 2
-    for bad in (("--controller", "fuzzy"), ("--friction-comp", "steady")):
+    for bad in (("--controller", "mpc"), ("--friction-comp", "steady")):
         r = ehctl("hil", *bad)
         assert r.returncode == 2, (bad, r.stderr)
 
