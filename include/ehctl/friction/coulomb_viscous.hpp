@@ -6,57 +6,54 @@
 #include "ehctl/core/math.hpp"
 #include "ehctl/core/status.hpp"
 #include "ehctl/friction/friction_model.hpp"
+#include "ehctl/friction/static_friction_model.hpp"
 
 namespace ehctl::friction {
 
 template <typename T>
-class CoulombViscous {
+struct CoulombViscousBranch {
+  T f_c =
+      T(163.152);  ///< Coulomb level [N or N·m], magnitude >= 0 (default: paper B Table 2, v > 0)
+  T f_v = T(175.202);  ///< viscous coefficient [N·s/m or N·m·s/rad], >= 0 (paper B σ2, v > 0)
+
+  /// @param is_positive names the fields "positive.*" or "negative.*"
+  Status validate(bool is_positive = true) const {
+    EHCTL_RETURN_IF_ERROR(check::non_negative(f_c, EHCTL_BRANCH_FIELD(is_positive, "f_c")));
+    return check::non_negative(f_v, EHCTL_BRANCH_FIELD(is_positive, "f_v"));
+  }
+};
+
+template <typename T>
+struct CoulombViscousParams {
+  CoulombViscousBranch<T> positive{};                        ///< used for v > 0
+  CoulombViscousBranch<T> negative{T(194.730), T(145.923)};  ///< used for v < 0 (paper B Table 2)
+
+  Status validate() const {
+    EHCTL_RETURN_IF_ERROR(positive.validate(true));
+    return negative.validate(false);
+  }
+};
+
+template <typename T>
+class CoulombViscous : public StaticFrictionModel<T, CoulombViscousParams<T>> {
+  using Base = StaticFrictionModel<T, CoulombViscousParams<T>>;
+  using Base::params_;
+
  public:
-  using Scalar = T;
-  using State = NoState;
+  using typename Base::Params;
+  using typename Base::State;
+  using Branch = CoulombViscousBranch<T>;
 
-  struct Branch {
-    T f_c = T(163.152);  ///< Coulomb level [N or N·m], magnitude >= 0 (default: paper B Table 2, v > 0)
-    T f_v = T(175.202);  ///< viscous coefficient [N·s/m or N·m·s/rad], >= 0 (paper B σ2, v > 0)
-
-    /// @param is_positive names the fields "positive.*" or "negative.*"
-    Status validate(bool is_positive = true) const {
-      EHCTL_RETURN_IF_ERROR(check::non_negative(f_c, EHCTL_BRANCH_FIELD(is_positive, "f_c")));
-      return check::non_negative(f_v, EHCTL_BRANCH_FIELD(is_positive, "f_v"));
-    }
-  };
-
-  struct Params {
-    Branch positive{};                               ///< used for v > 0
-    Branch negative{T(194.730), T(145.923)};         ///< used for v < 0 (paper B Table 2)
-
-    Status validate() const {
-      EHCTL_RETURN_IF_ERROR(positive.validate(true));
-      return negative.validate(false);
-    }
-  };
-
-  explicit CoulombViscous(const Params& params = Params{})
-      : params_(params), status_(params.validate()) {}
-
-  const Params& params() const { return params_; }
-  Status status() const { return status_; }
-  State initial_state() const { return {}; }
+  explicit CoulombViscous(const Params& params = Params{}) : Base(params) {}
 
   T force(const State& /*state*/, T v) const {
     const Branch& b = v >= T(0) ? params_.positive : params_.negative;
     return sgn(v) * b.f_c + b.f_v * v;
   }
 
-  void step(State& /*state*/, T /*v*/, T /*dt*/) const {}
-
   T breakaway_force(T direction) const {
     return direction >= T(0) ? params_.positive.f_c : params_.negative.f_c;
   }
-
- private:
-  Params params_;
-  Status status_;
 };
 
 using CoulombViscousd = CoulombViscous<double>;

@@ -15,6 +15,7 @@
 #include "ehctl/core/math.hpp"
 #include "ehctl/core/status.hpp"
 #include "ehctl/friction/friction_model.hpp"
+#include "ehctl/friction/static_friction_model.hpp"
 #include "ehctl/friction/tustin.hpp"
 
 namespace ehctl::friction {
@@ -27,62 +28,64 @@ struct Line {
   T at(T speed) const { return intercept + slope * speed; }
 };
 
+/// One direction: the points (0+, f_zero), (v_min, f_min), (v_max, f_max), all
+/// magnitudes. Defaults: `from_tustin` of the exponential Tustin with paper B
+/// Table 2 levels (F_c, F_s, v_s, σ2), up to 0.1 m/s (7 significant digits).
 template <typename T>
-class FourLine {
+struct FourLineBranch {
+  T f_zero = T(456.037);   ///< friction at 0+ [N or N·m], >= 0
+  T v_min = T(0.0408144);  ///< speed of minimum friction v_pm [m/s or rad/s], > 0
+  T f_min = T(171.6273);   ///< friction at v_min [N or N·m], >= 0
+  T v_max = T(0.1);        ///< speed of the last point v_pmax [m/s or rad/s], > v_min
+  T f_max = T(180.6727);   ///< friction at v_max [N or N·m], >= 0
+
+  Status validate(bool is_positive = true) const {
+    EHCTL_RETURN_IF_ERROR(check::non_negative(f_zero, EHCTL_BRANCH_FIELD(is_positive, "f_zero")));
+    EHCTL_RETURN_IF_ERROR(check::positive(v_min, EHCTL_BRANCH_FIELD(is_positive, "v_min")));
+    EHCTL_RETURN_IF_ERROR(check::non_negative(f_min, EHCTL_BRANCH_FIELD(is_positive, "f_min")));
+    EHCTL_RETURN_IF_ERROR(check::positive(v_max, EHCTL_BRANCH_FIELD(is_positive, "v_max")));
+    if (!(v_max > v_min)) {
+      return Status::error(StatusCode::kOrdering, EHCTL_BRANCH_FIELD(is_positive, "v_max"),
+                           "must be > v_min");
+    }
+    return check::non_negative(f_max, EHCTL_BRANCH_FIELD(is_positive, "f_max"));
+  }
+
+  T magnitude(T speed) const {
+    if (speed <= v_min) return f_zero + (f_min - f_zero) * (speed / v_min);
+    return f_min + (f_max - f_min) * ((speed - v_min) / (v_max - v_min));
+  }
+
+  Line<T> low_line() const { return {f_zero, (f_min - f_zero) / v_min}; }
+  Line<T> high_line() const {
+    const T slope = (f_max - f_min) / (v_max - v_min);
+    return {f_min - slope * v_min, slope};
+  }
+};
+
+template <typename T>
+struct FourLineParams {
+  FourLineBranch<T> positive{};  ///< v > 0
+  FourLineBranch<T> negative{T(372.657), T(0.0467356), T(202.9594), T(0.1),
+                             T(209.3280)};  ///< v < 0
+
+  Status validate() const {
+    EHCTL_RETURN_IF_ERROR(positive.validate(true));
+    return negative.validate(false);
+  }
+};
+
+template <typename T>
+class FourLine : public StaticFrictionModel<T, FourLineParams<T>> {
+  using Base = StaticFrictionModel<T, FourLineParams<T>>;
+  using Base::params_;
+
  public:
-  using Scalar = T;
-  using State = NoState;
+  using typename Base::Params;
+  using typename Base::State;
+  using Branch = FourLineBranch<T>;
 
-  /// One direction: the points (0+, f_zero), (v_min, f_min), (v_max, f_max), all
-  /// magnitudes. Defaults: `from_tustin` of the exponential Tustin with paper B
-  /// Table 2 levels (F_c, F_s, v_s, σ2), up to 0.1 m/s (7 significant digits).
-  struct Branch {
-    T f_zero = T(456.037);  ///< friction at 0+ [N or N·m], >= 0
-    T v_min = T(0.0408144);  ///< speed of minimum friction v_pm [m/s or rad/s], > 0
-    T f_min = T(171.6273);  ///< friction at v_min [N or N·m], >= 0
-    T v_max = T(0.1);       ///< speed of the last point v_pmax [m/s or rad/s], > v_min
-    T f_max = T(180.6727);  ///< friction at v_max [N or N·m], >= 0
-
-    Status validate(bool is_positive = true) const {
-      EHCTL_RETURN_IF_ERROR(check::non_negative(f_zero, EHCTL_BRANCH_FIELD(is_positive, "f_zero")));
-      EHCTL_RETURN_IF_ERROR(check::positive(v_min, EHCTL_BRANCH_FIELD(is_positive, "v_min")));
-      EHCTL_RETURN_IF_ERROR(check::non_negative(f_min, EHCTL_BRANCH_FIELD(is_positive, "f_min")));
-      EHCTL_RETURN_IF_ERROR(check::positive(v_max, EHCTL_BRANCH_FIELD(is_positive, "v_max")));
-      if (!(v_max > v_min)) {
-        return Status::error(StatusCode::kOrdering, EHCTL_BRANCH_FIELD(is_positive, "v_max"),
-                             "must be > v_min");
-      }
-      return check::non_negative(f_max, EHCTL_BRANCH_FIELD(is_positive, "f_max"));
-    }
-
-    T magnitude(T speed) const {
-      if (speed <= v_min) return f_zero + (f_min - f_zero) * (speed / v_min);
-      return f_min + (f_max - f_min) * ((speed - v_min) / (v_max - v_min));
-    }
-
-    Line<T> low_line() const { return {f_zero, (f_min - f_zero) / v_min}; }
-    Line<T> high_line() const {
-      const T slope = (f_max - f_min) / (v_max - v_min);
-      return {f_min - slope * v_min, slope};
-    }
-  };
-
-  struct Params {
-    Branch positive{};                                                       ///< v > 0
-    Branch negative{T(372.657), T(0.0467356), T(202.9594), T(0.1), T(209.3280)};  ///< v < 0
-
-    Status validate() const {
-      EHCTL_RETURN_IF_ERROR(positive.validate(true));
-      return negative.validate(false);
-    }
-  };
-
-  explicit FourLine(const Params& params = Params{})
-      : params_(params), status_(params.validate()) {}
-
-  const Params& params() const { return params_; }
-  Status status() const { return status_; }
-  State initial_state() const { return {}; }
+  explicit FourLine(const Params& params = Params{}) : Base(params) {}
 
   T force(const State& /*state*/, T v) const {
     if (v > T(0)) return params_.positive.magnitude(v);
@@ -90,21 +93,17 @@ class FourLine {
     return T(0);
   }
 
-  void step(State& /*state*/, T /*v*/, T /*dt*/) const {}
-
   T breakaway_force(T direction) const {
     return direction >= T(0) ? params_.positive.f_zero : params_.negative.f_zero;
   }
 
   /// Speed of minimum friction of a Tustin branch on (0, v_max), or v_max/2 when the
   /// curve has no interior minimum there (f_v = 0: decreasing; large f_v: increasing).
-  static T tustin_minimum_speed(const typename Tustin<T>::Branch& b, StribeckShape shape,
-                                T v_max) {
+  static T tustin_minimum_speed(const typename Tustin<T>::Branch& b, StribeckShape shape, T v_max) {
     const T delta = b.f_s - b.f_c;
     // d|F|/dv = f_v − delta·ds/dv; its root past the steepest descent is the minimum.
     auto slope = [&](T v) {
-      if (shape == StribeckShape::kExponential)
-        return b.f_v - delta / b.v_s * std::exp(-v / b.v_s);
+      if (shape == StribeckShape::kExponential) return b.f_v - delta / b.v_s * std::exp(-v / b.v_s);
       const T r = v / b.v_s;
       return b.f_v - delta * T(2) * v / (b.v_s * b.v_s) * std::exp(-r * r);
     };
@@ -150,10 +149,6 @@ class FourLine {
     out.f_max = high.at(v_max);
     return out;
   }
-
- private:
-  Params params_;
-  Status status_;
 };
 
 using FourLined = FourLine<double>;

@@ -7,22 +7,20 @@
 #include "ehctl/core/math.hpp"
 #include "ehctl/friction/friction_model.hpp"
 #include "ehctl/friction/lugre.hpp"
+#include "ehctl/friction/static_friction_model.hpp"
 
 namespace ehctl::friction {
 
 template <typename T>
-class LugreSteady {
+class LugreSteady : public StaticFrictionModel<T, LugreParams<T>> {
+  using Base = StaticFrictionModel<T, LugreParams<T>>;
+  using Base::params_;
+
  public:
-  using Scalar = T;
-  using Params = LugreParams<T>;
-  using State = NoState;
+  using typename Base::Params;
+  using typename Base::State;
 
-  explicit LugreSteady(const Params& params = Params{})
-      : params_(params), status_(params.validate()) {}
-
-  const Params& params() const { return params_; }
-  Status status() const { return status_; }
-  State initial_state() const { return {}; }
+  explicit LugreSteady(const Params& params = Params{}) : Base(params) {}
 
   T force(const State& /*state*/, T v) const {
     if (v > T(0)) return params_.positive.g(v) + params_.positive.sigma2 * v;
@@ -30,15 +28,9 @@ class LugreSteady {
     return T(0);
   }
 
-  void step(State& /*state*/, T /*v*/, T /*dt*/) const {}
-
   T breakaway_force(T direction) const {
     return direction >= T(0) ? params_.positive.f_s : params_.negative.f_s;
   }
-
- private:
-  Params params_;
-  Status status_;
 };
 
 using LugreSteadyd = LugreSteady<double>;

@@ -11,57 +11,60 @@
 #include "ehctl/core/math.hpp"
 #include "ehctl/core/status.hpp"
 #include "ehctl/friction/friction_model.hpp"
+#include "ehctl/friction/static_friction_model.hpp"
 #include "ehctl/friction/stribeck.hpp"
 
 namespace ehctl::friction {
 
+/// One direction's parameters; all magnitudes (the branch gives the sign).
+/// Defaults: paper B Table 2, v > 0 (F_c, F_s, v_s, σ2).
 template <typename T>
-class Tustin {
+struct TustinBranch {
+  T f_c = T(163.152);  ///< Coulomb level [N or N·m], >= 0
+  T f_s = T(456.037);  ///< static (breakaway) level [N or N·m], >= f_c
+  T v_s = T(0.00756);  ///< Stribeck velocity [m/s or rad/s], > 0
+  T f_v = T(175.202);  ///< viscous coefficient [N·s/m or N·m·s/rad], >= 0
+
+  Status validate(bool is_positive = true) const {
+    EHCTL_RETURN_IF_ERROR(check::non_negative(f_c, EHCTL_BRANCH_FIELD(is_positive, "f_c")));
+    EHCTL_RETURN_IF_ERROR(check::non_negative(f_s, EHCTL_BRANCH_FIELD(is_positive, "f_s")));
+    if (f_s < f_c) {
+      return Status::error(StatusCode::kOrdering, EHCTL_BRANCH_FIELD(is_positive, "f_s"),
+                           "must be >= f_c (static friction below Coulomb friction)");
+    }
+    EHCTL_RETURN_IF_ERROR(check::positive(v_s, EHCTL_BRANCH_FIELD(is_positive, "v_s")));
+    return check::non_negative(f_v, EHCTL_BRANCH_FIELD(is_positive, "f_v"));
+  }
+
+  /// Friction magnitude on this branch at speed |v|.
+  T magnitude(T speed, StribeckShape shape) const {
+    return f_c + (f_s - f_c) * stribeck_decay(speed, v_s, shape) + f_v * speed;
+  }
+};
+
+template <typename T>
+struct TustinParams {
+  StribeckShape shape = StribeckShape::kExponential;
+  TustinBranch<T> positive{};                                                ///< used for v > 0
+  TustinBranch<T> negative{T(194.730), T(372.657), T(0.00966), T(145.923)};  ///< v < 0, Table 2
+
+  Status validate() const {
+    EHCTL_RETURN_IF_ERROR(positive.validate(true));
+    return negative.validate(false);
+  }
+};
+
+template <typename T>
+class Tustin : public StaticFrictionModel<T, TustinParams<T>> {
+  using Base = StaticFrictionModel<T, TustinParams<T>>;
+  using Base::params_;
+
  public:
-  using Scalar = T;
-  using State = NoState;
+  using typename Base::Params;
+  using typename Base::State;
+  using Branch = TustinBranch<T>;
 
-  /// One direction's parameters; all magnitudes (the branch gives the sign).
-  /// Defaults: paper B Table 2, v > 0 (F_c, F_s, v_s, σ2).
-  struct Branch {
-    T f_c = T(163.152);   ///< Coulomb level [N or N·m], >= 0
-    T f_s = T(456.037);   ///< static (breakaway) level [N or N·m], >= f_c
-    T v_s = T(0.00756);   ///< Stribeck velocity [m/s or rad/s], > 0
-    T f_v = T(175.202);   ///< viscous coefficient [N·s/m or N·m·s/rad], >= 0
-
-    Status validate(bool is_positive = true) const {
-      EHCTL_RETURN_IF_ERROR(check::non_negative(f_c, EHCTL_BRANCH_FIELD(is_positive, "f_c")));
-      EHCTL_RETURN_IF_ERROR(check::non_negative(f_s, EHCTL_BRANCH_FIELD(is_positive, "f_s")));
-      if (f_s < f_c) {
-        return Status::error(StatusCode::kOrdering, EHCTL_BRANCH_FIELD(is_positive, "f_s"),
-                             "must be >= f_c (static friction below Coulomb friction)");
-      }
-      EHCTL_RETURN_IF_ERROR(check::positive(v_s, EHCTL_BRANCH_FIELD(is_positive, "v_s")));
-      return check::non_negative(f_v, EHCTL_BRANCH_FIELD(is_positive, "f_v"));
-    }
-
-    /// Friction magnitude on this branch at speed |v|.
-    T magnitude(T speed, StribeckShape shape) const {
-      return f_c + (f_s - f_c) * stribeck_decay(speed, v_s, shape) + f_v * speed;
-    }
-  };
-
-  struct Params {
-    StribeckShape shape = StribeckShape::kExponential;
-    Branch positive{};                                             ///< used for v > 0
-    Branch negative{T(194.730), T(372.657), T(0.00966), T(145.923)};  ///< v < 0, Table 2
-
-    Status validate() const {
-      EHCTL_RETURN_IF_ERROR(positive.validate(true));
-      return negative.validate(false);
-    }
-  };
-
-  explicit Tustin(const Params& params = Params{}) : params_(params), status_(params.validate()) {}
-
-  const Params& params() const { return params_; }
-  Status status() const { return status_; }
-  State initial_state() const { return {}; }
+  explicit Tustin(const Params& params = Params{}) : Base(params) {}
 
   T force(const State& /*state*/, T v) const {
     if (v > T(0)) return params_.positive.magnitude(v, params_.shape);
@@ -69,15 +72,9 @@ class Tustin {
     return T(0);
   }
 
-  void step(State& /*state*/, T /*v*/, T /*dt*/) const {}
-
   T breakaway_force(T direction) const {
     return direction >= T(0) ? params_.positive.f_s : params_.negative.f_s;
   }
-
- private:
-  Params params_;
-  Status status_;
 };
 
 using Tustind = Tustin<double>;
