@@ -88,11 +88,13 @@ TYPED_TEST(LugreDynamicFitTest, RecoversCloselyFromNoiseFreeRuns) {
   const StartupRuns d = startup_runs(LugreParams<double>{}, 0.4, 0.0, 1);
   const auto result = fit<T>(d);
   ASSERT_TRUE(result.status) << result.status.field() << ": " << result.status.rule();
-  // double: the generator and the library solve the same held-velocity ODE exactly,
-  // so only rounding separates them. float: 7-digit data; σ1 rests on a few-newton
-  // part of a ~400 N force, so it loses about three digits more than σ0.
-  const double tol0 = ehctl_test::is_float_v<T> ? 1e-4 : 1e-9;
-  const double tol1 = ehctl_test::is_float_v<T> ? 1e-2 : 1e-7;
+  // The generator ramps v within each sample (100 sub-steps); the fit holds the
+  // interval's mean velocity, second-order accurate: σ1 came out 0.2 % (+) and
+  // 0.002 % (−) off, σ0 1.5e-5. Holding v_k instead lags z by half a sample, worth
+  // σ0·h/2 = 1000 N·s/m (+100 %) of σ1: the 1 % bound catches that. float: 7-digit
+  // data; σ1 rests on a few-newton part of a ~400 N force.
+  const double tol0 = 1e-4;
+  const double tol1 = 1e-2;
   EXPECT_LE(relative_error(result.params.positive.sigma0, 2e6), tol0);
   EXPECT_LE(relative_error(result.params.negative.sigma0, 6e5), tol0);
   EXPECT_LE(relative_error(result.params.positive.sigma1, 1000), tol1);

@@ -11,7 +11,8 @@
 /// direction is the sign of the sum of its velocities, and it informs that
 /// direction's σ0, σ1 only. Along each run `friction::Lugre<T>` is simulated as its
 /// `step()` defines: F at t_k from z(t_k) and v_k, then z stepped over t_{k+1} − t_k
-/// with v_k held. (Samples of the opposite sign inside a run use the other branch
+/// with the velocity held at (v_k + v_{k+1})/2, the interval's midpoint value of a
+/// smooth velocity (holding v_k would lag z by half a sample, see `simulate`). (Samples of the opposite sign inside a run use the other branch
 /// from `steady`.)
 ///
 /// Method. z does not depend on σ1 and F is linear in it, so for each σ0 the best
@@ -112,18 +113,24 @@ struct StartupSimulation {
         if (d_sigma1) (*d_sigma1)(row) = is_fitted ? z_dot : T(0);
         if (k + 1 < run.end) {
           const T h = data.t[k + 1] - data.t[k];
+          // Over the interval the velocity is held at the mean of its end samples (the
+          // midpoint value of a smooth v(t)); holding v_k instead lags z by h/2, which
+          // costs σ0·h/2 of σ1 (1000 N·s/m at 2e6 N/m and 1 ms).
+          const T v_hold = (v + data.v[k + 1]) / T(2);
+          const auto& bh = model.branch(state, v_hold);
+          const T rate_hold = bh.sigma0 * std::abs(v_hold) / bh.g(v_hold);
           // Sensitivity of z_{k+1} = z_inf + (z − z_inf)·e^{−rate·h}, z_inf = v/rate.
-          if (d_log_sigma0 && v != T(0)) {
-            const T decay = std::exp(-rate * h);
+          if (d_log_sigma0 && v_hold != T(0)) {
+            const T decay = std::exp(-rate_hold * h);
             T next = dz_dsigma0 * decay;
-            if (is_fitted) {
-              const T z_inf = v / rate;
-              next += -(z_inf / b.sigma0) * (T(1) - decay) -
-                      (state.z - z_inf) * decay * h * rate / b.sigma0;
+            if (&bh == fitted_branch) {
+              const T z_inf = v_hold / rate_hold;
+              next += -(z_inf / bh.sigma0) * (T(1) - decay) -
+                      (state.z - z_inf) * decay * h * rate_hold / bh.sigma0;
             }
             dz_dsigma0 = next;
           }
-          model.step(state, v, h);
+          model.step(state, v_hold, h);
         }
       }
     }
