@@ -43,7 +43,8 @@ void reproduce_ehs_identification(const ReproduceOptions& opt, const std::filesy
      << "Steady state: 17 speeds per direction, 0.5–100 mm/s, 2.5 s averages after at least "
      << "5 mm of travel; " << count(id.steady_damped, 1) << " of " << id.steady_damped.size()
      << " runs re-run damped, " << count(id.steady_used, 0) << " left out. Dynamic: constant "
-     << "accelerations 0.001–0.1 m/s², each direction, plain loop. Four lines: ±5…100 mm/s in "
+     << "accelerations 0.001–0.1 m/s², each direction, plain loop, each run fitted from rest up "
+     << "to 3 mm/s (above it the loop limit-cycles). Four lines: ±5…100 mm/s in "
      << "5 mm/s steps, " << id_opt.four_line_repetitions << " repetitions averaged; "
      << id.four_line_damped_runs << " of " << id.four_line_runs << " runs re-run damped, "
      << id.four_line_excluded_runs << " left out, " << id.four_line_v.size()
@@ -72,7 +73,13 @@ void reproduce_ehs_identification(const ReproduceOptions& opt, const std::filesy
         row("σ2 [N·s/m]", t.sigma2 * scale, g.sigma2, "%.2f");
       } else {
         row("σ0 [N/m]", t.sigma0 * scale, g.sigma0, "%.4g");
-        row("σ1 [N·s/m]", t.sigma1 * scale, g.sigma1, "%.4g");
+        // σ1 is not identifiable from these runs (see the paragraph below the table):
+        // the fit's value is shown with the noise bound, not as a recovered parameter.
+        const auto& info = positive ? id.sigma1_info_positive : id.sigma1_info_negative;
+        md << "| " << what << " | σ1 [N·s/m] (" << dir_name << ") | "
+           << fmt(t.sigma1 * scale, "%.4g") << " | not identifiable: fit "
+           << fmt(g.sigma1, "%.4g") << ", SE ≥ " << fmt(info.sigma1_bound, "%.0f")
+           << " | (" << pct(g.sigma1, t.sigma1 * scale) << ") |\n";
       }
     }
   };
@@ -94,6 +101,51 @@ void reproduce_ehs_identification(const ReproduceOptions& opt, const std::filesy
     }
   } else {
     md << "| four-line | fit failed | | " << id.four_line_error << " | |\n";
+  }
+  {
+    // Why σ1 is not identified: the same fit on better and better data.
+    const auto& pt = id.dynamic_on_plant_truth;
+    const auto& nf = id.dynamic_noise_free_sensors;
+    auto s1 = [&](const sim::DynamicFit& f, bool positive) {
+      if (!f.ok) return std::string("fit failed (") + f.error + ")";
+      const double got = positive ? f.params.positive.sigma1 : f.params.negative.sigma1;
+      const double tv = (positive ? truth.positive.sigma1 : truth.negative.sigma1) * scale;
+      return fmt(got, "%.4g") + " (" + pct(got, tv) + ")";
+    };
+    const auto& ip = id.sigma1_info_positive;
+    const auto& in = id.sigma1_info_negative;
+    const double encoder_count = id_opt.sensors.encoder_resolution;
+    const sim::DynamicFit rig{id.lugre_dynamic, id.lugre_dynamic_ok, "", 0, 0};
+    md << "\n**σ1 is not identifiable from this experiment; σ0 is.** The same σ0/σ1 fit on "
+       << "the same runs, with ever worse data. (1) The plant's own velocity and friction "
+       << "at the 1 ms samples: σ1 = " << s1(pt, true) << " (+), " << s1(pt, false)
+       << " (−) given the plant's true steady part: the fit works on perfect data; given "
+       << "the rig's steady fit instead (its errors above), "
+       << s1(id.dynamic_on_plant_truth_fitted_steady, true) << " / "
+       << s1(id.dynamic_on_plant_truth_fitted_steady, false) << ". (2) Noise-free sensors (1 nm encoder, no "
+       << "pressure noise) with the ±10 ms differences: " << s1(nf, true) << " / "
+       << s1(nf, false) << ": the differences smear the pre-sliding transient that σ1 "
+       << "acts in. (3) The rig's sensors: " << s1(rig, true) << " / " << s1(rig, false)
+       << ". The signal is small: ∂F/∂σ1 = ż, so along the " << ip.rows << " / " << in.rows
+       << " fitted rows raising σ1 from 1000 to 8000 N·s/m moves the modelled friction by "
+       << fmt(ip.change_rms, "%.2g") << " / " << fmt(in.change_rms, "%.2g") << " N rms (peak "
+       << fmt(ip.change_peak, "%.2g") << " / " << fmt(in.change_peak, "%.2g")
+       << " N), against a fit residual of " << fmt(id.dynamic_rms_positive, "%.2g") << " / "
+       << fmt(id.dynamic_rms_negative, "%.2g") << " N rms, a pressure-force noise of "
+       << fmt(id.ripple_floor, "%.2g") << " N rms, and σ0 × one encoder count ("
+       << fmt(encoder_count * 1e6, "%.3g") << " µm) = "
+       << fmt(id.lugre_dynamic.positive.sigma0 * encoder_count, "%.3g") << " / "
+       << fmt(id.lugre_dynamic.negative.sigma0 * encoder_count, "%.3g") << " N. In pre-sliding "
+       << "ż ≈ v, a few mm/s at most here, and σ1·ż acts like a shift of σ0·z by σ1/σ0 "
+       << "(0.5 / 1.7 ms at the plant's values): below the ±10 ms differentiation and one "
+       << "encoder count. Even with the velocity exact, the pressure noise alone leaves σ1 a "
+       << "standard error of at least " << fmt(ip.sigma1_bound, "%.0f") << " / "
+       << fmt(in.sigma1_bound, "%.0f") << " N·s/m (Cramér–Rao, jointly with σ0, white "
+       << "noise of the rms measured at rest; the \"SE ≥\" in the table); the "
+       << "differentiation and quantisation errors come on top and do not average out over "
+       << "repeated runs. The fitted σ1 is reported for reference only: identifying σ1 "
+       << "needs a finer measurement of the pre-sliding motion (displacement far below "
+       << "10 µm, or a load cell), not more of these runs.\n";
   }
   md << "\nThe four-line reference (\"true\") is the same least-squares fit applied to the "
      << "plant's exact F_ss on the same 5 mm/s grid: paper A §5.2 defines the four lines by "

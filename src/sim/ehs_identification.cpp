@@ -45,6 +45,7 @@ class BandPass {
 // pressure feedback that damps the hydraulic mode (see EhsIdentificationOptions).
 struct Sample {
   double t, y, p_force;  // encoder position [m], (p1 − p2)·A from the pressure sensors [N]
+  double v_true, f_true;  // the plant's own velocity and friction (diagnosis only)
 };
 
 std::vector<Sample> velocity_run(const EhsIdentificationOptions& o,
@@ -84,7 +85,8 @@ std::vector<Sample> velocity_run(const EhsIdentificationOptions& o,
     const double u = clamp(ff + o.velocity_kp * (v_ref - v_hat) +
                                o.velocity_ki * (y_ref - m.position) - damping,
                            -1.0, 1.0);
-    out.push_back({t, m.position, p_load * area});
+    const auto& lugre = plant.friction();
+    out.push_back({t, m.position, p_load * area, s.velocity, lugre.force(s.friction, s.velocity)});
     y_ref += v_ref * kEhsTick;
     if (k < n) plant.step(s, u, kEhsTick);
   }
@@ -208,37 +210,137 @@ EhsIdentificationResult run_ehs_identification(const EhsIdentificationOptions& o
 
   // 2. Dynamic: constant accelerations 0.001…0.1 m/s² from rest, z = 0 (paper B §3.2).
   //    Velocity and acceleration offline from the encoder by central differences over
-  //    ±10 ms (zero phase); friction F = (p1 − p2)·A − m·a.
+  //    ±10 ms (zero phase); friction F = (p1 − p2)·A − m·a. Each run is fitted only up
+  //    to 3 mm/s: above it the plain loop limit-cycles at the hydraulic mode (≈ 115 Hz,
+  //    8.7 ms period), which the ±10 ms differences average away, so the force there
+  //    carries an oscillation the model, fed the smoothed velocity, cannot produce.
+  //    The same fit is repeated on the plant's own velocity and friction at the same
+  //    samples and on noise-free sensors, to tell the fit's, the differentiation's and
+  //    the sensors' shares of the σ1 error apart (see EhsIdentificationResult).
   if (r.lugre_steady_ok) {
-    std::vector<double> t, v, f;
-    std::vector<int> id;
+    constexpr double kFitSpeed = 0.003;  // [m/s]: below the limit-cycle band
+    struct Rows {
+      std::vector<double> t, v, f;
+      std::vector<int> id;
+    };
+    Rows measured, truth, clean;
+    auto append = [&](const std::vector<Sample>& run, int run_id, Rows& rows, Rows* true_rows) {
+      const std::size_t w = 10;
+      std::vector<double> vel(run.size(), 0.0);
+      for (std::size_t i = w; i + w < run.size(); ++i)
+        vel[i] = (run[i + w].y - run[i - w].y) / (run[i + w].t - run[i - w].t);
+      for (std::size_t i = 2 * w; i + 2 * w < run.size(); ++i) {
+        if (std::abs(vel[i]) > kFitSpeed) break;
+        const double acc = (vel[i + w] - vel[i - w]) / (run[i + w].t - run[i - w].t);
+        rows.t.push_back(run[i].t);
+        rows.v.push_back(vel[i]);
+        rows.f.push_back(run[i].p_force - mass * acc);
+        rows.id.push_back(run_id);
+      }
+      if (!true_rows) return;
+      for (const Sample& q : run) {
+        if (std::abs(q.v_true) > kFitSpeed) break;
+        true_rows->t.push_back(q.t);
+        true_rows->v.push_back(q.v_true);
+        true_rows->f.push_back(q.f_true);
+        true_rows->id.push_back(run_id);
+      }
+    };
+    EhsIdentificationOptions noise_free = o;
+    noise_free.sensors.pressure_noise = 0;
+    noise_free.sensors.pressure_bits = 24;
+    noise_free.sensors.encoder_resolution = 1e-9;
     int run_id = 0;
     for (double sign : {1.0, -1.0}) {
       for (double a : {0.001, 0.003, 0.01, 0.03, 0.1}) {
         // The plain loop, as before the damping loop existed: with it σ0 comes out
         // worse (seed 1: +3.6/−4.4 % against +1.4/−0.3 %) and σ1 stays off by
         // hundreds of percent either way.
-        const auto run = velocity_run(o, plant, seed++, -sign * 0.2, 1.0, &constant_acceleration,
-                                      sign * a, false);
-        const std::size_t w = 10;
-        std::vector<double> vel(run.size(), 0.0);
-        for (std::size_t i = w; i + w < run.size(); ++i)
-          vel[i] = (run[i + w].y - run[i - w].y) / (run[i + w].t - run[i - w].t);
-        for (std::size_t i = 2 * w; i + 2 * w < run.size(); ++i) {
-          const double acc = (vel[i + w] - vel[i - w]) / (run[i + w].t - run[i - w].t);
-          t.push_back(run[i].t);
-          v.push_back(vel[i]);
-          f.push_back(run[i].p_force - mass * acc);
-          id.push_back(run_id);
-        }
+        const std::uint64_t run_seed = seed++;
+        const auto run = velocity_run(o, plant, run_seed, -sign * 0.2, 1.0,
+                                      &constant_acceleration, sign * a, false);
+        append(run, run_id, measured, &truth);
+        const auto ideal = velocity_run(noise_free, plant, run_seed, -sign * 0.2, 1.0,
+                                        &constant_acceleration, sign * a, false);
+        append(ideal, run_id, clean, nullptr);
         ++run_id;
       }
     }
-    const auto dyn = identification::fit_lugre_dynamic(t.data(), v.data(), f.data(), id.data(),
-                                                       t.size(), r.lugre_steady);
-    r.lugre_dynamic = dyn.params;
-    r.lugre_dynamic_ok = bool(dyn.status);
-    if (!dyn.status) r.lugre_dynamic_error = status_text(dyn.status);
+    auto fit = [&](const Rows& rows, DynamicFit& out,
+                   const friction::LugreParams<double>& steady_part) {
+      const auto dyn = identification::fit_lugre_dynamic(
+          rows.t.data(), rows.v.data(), rows.f.data(), rows.id.data(), rows.t.size(),
+          steady_part);
+      out.params = dyn.params;
+      out.ok = bool(dyn.status);
+      if (!dyn.status) out.error = status_text(dyn.status);
+      out.rms_positive = dyn.rms_residual_positive;
+      out.rms_negative = dyn.rms_residual_negative;
+    };
+    DynamicFit main_fit;
+    fit(measured, main_fit, r.lugre_steady);
+    r.lugre_dynamic = main_fit.params;
+    r.lugre_dynamic_ok = main_fit.ok;
+    r.lugre_dynamic_error = main_fit.error;
+    r.dynamic_rms_positive = main_fit.rms_positive;
+    r.dynamic_rms_negative = main_fit.rms_negative;
+    fit(truth, r.dynamic_on_plant_truth, scaled_lugre(o.plant_friction, o.friction_scale));
+    fit(truth, r.dynamic_on_plant_truth_fitted_steady, r.lugre_steady);
+    fit(clean, r.dynamic_noise_free_sensors, r.lugre_steady);
+    // What the data can say about σ1. F is linear in σ1 with ∂F/∂σ1 = ż (z does not
+    // depend on σ1), so along the measured rows σ1 1000 → 8000 moves the modelled
+    // friction by 7000·ż. With ∂F/∂σ0 (central difference) the two-parameter
+    // Cramér–Rao bound for white pressure-force noise of the rms measured at rest is
+    // SE(σ1) = noise·sqrt([(JᵀJ)⁻¹]₁₁): the scatter a perfect velocity would still leave.
+    if (main_fit.ok) {
+      for (bool positive : {true, false}) {
+        DynamicInformation& info = positive ? r.sigma1_info_positive : r.sigma1_info_negative;
+        const auto& fitted = positive ? main_fit.params.positive : main_fit.params.negative;
+        const double eps = 1e-4;
+        friction::LugreParams<double> up = main_fit.params, down = main_fit.params;
+        (positive ? up.positive : up.negative).sigma0 *= 1 + eps;
+        (positive ? down.positive : down.negative).sigma0 *= 1 - eps;
+        const friction::Lugre<double> model(main_fit.params), model_up(up), model_down(down);
+        double jtj00 = 0, jtj01 = 0, jtj11 = 0, zdot_sq = 0, zdot_peak = 0;
+        std::size_t rows = 0, begin = 0;
+        while (begin < measured.t.size()) {
+          std::size_t end = begin;
+          double v_sum = 0;
+          while (end < measured.t.size() && measured.id[end] == measured.id[begin])
+            v_sum += measured.v[end++];
+          if ((v_sum > 0) == positive) {
+            auto s0 = model.initial_state(), s_up = s0, s_down = s0;
+            for (std::size_t k = begin; k < end; ++k) {
+              const double v = measured.v[k];
+              const bool fitted_branch =
+                  friction::Lugre<double>::positive_branch(s0, v) == positive;
+              const double z_dot = fitted_branch ? model.bristle_rate(s0, v) : 0.0;
+              const double d_sigma0 = (model_up.force(s_up, v) - model_down.force(s_down, v)) /
+                                      (2 * eps * fitted.sigma0);
+              jtj00 += d_sigma0 * d_sigma0;
+              jtj01 += d_sigma0 * z_dot;
+              jtj11 += z_dot * z_dot;
+              zdot_sq += z_dot * z_dot;
+              zdot_peak = std::max(zdot_peak, std::abs(z_dot));
+              ++rows;
+              if (k + 1 < end) {
+                const double vh = (v + measured.v[k + 1]) / 2;
+                const double h = measured.t[k + 1] - measured.t[k];
+                model.step(s0, vh, h);
+                model_up.step(s_up, vh, h);
+                model_down.step(s_down, vh, h);
+              }
+            }
+          }
+          begin = end;
+        }
+        info.rows = rows;
+        info.change_rms = rows ? 7000 * std::sqrt(zdot_sq / double(rows)) : 0.0;
+        info.change_peak = 7000 * zdot_peak;
+        const double det = jtj00 * jtj11 - jtj01 * jtj01;
+        info.sigma1_bound = det > 0 ? r.ripple_floor * std::sqrt(jtj00 / det) : 0.0;
+      }
+    }
   } else {
     r.lugre_dynamic_error = "needs the steady-state fit";
   }

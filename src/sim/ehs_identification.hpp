@@ -2,6 +2,7 @@
 // Paper B's identification experiments (and paper A's four-line one) on the simulated
 // EHS rig: the spring unhooked, a velocity loop on the encoder, friction from the
 // force balance (p1 − p2)·A − m·a without the load cell.
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -38,6 +39,25 @@ struct EhsIdentificationOptions {
   int four_line_repetitions = 5;
 };
 
+/// One LuGre σ0/σ1 fit of the constant-acceleration runs.
+struct DynamicFit {
+  friction::LugreParams<double> params{};
+  bool ok = false;
+  std::string error;
+  double rms_positive = 0, rms_negative = 0;  // residual [N]
+};
+
+/// What one direction's fitted rows can tell about σ1.
+struct DynamicInformation {
+  std::size_t rows = 0;
+  // RMS and peak change of the modelled friction along the rows when σ1 goes
+  // 1000 → 8000 N·s/m, the rest as fitted [N]: the signal σ1 leaves in the data.
+  double change_rms = 0, change_peak = 0;
+  // Cramér–Rao standard error of σ1 (jointly with σ0) for white pressure-force noise
+  // of the rms measured at rest, velocity taken as exact [N·s/m]: a lower bound.
+  double sigma1_bound = 0;
+};
+
 struct EhsIdentificationResult {
   // steady-state LuGre (constant velocities −0.1…0.1 m/s)
   std::vector<double> steady_v, steady_f, steady_ripple;  // ripple: rms of (p1 − p2)·A [N]
@@ -47,10 +67,19 @@ struct EhsIdentificationResult {
   friction::LugreParams<double> lugre_steady{};
   bool lugre_steady_ok = false;
   std::string lugre_steady_error;
-  // dynamic (constant accelerations 0.001…0.1 m/s²)
+  // dynamic (constant accelerations 0.001…0.1 m/s², each run fitted up to 3 mm/s)
   friction::LugreParams<double> lugre_dynamic{};
   bool lugre_dynamic_ok = false;
   std::string lugre_dynamic_error;
+  double dynamic_rms_positive = 0, dynamic_rms_negative = 0;  // fit residual [N]
+  // The same fit on the plant's own velocity and friction at the same samples, given
+  // the plant's true steady part (a perfect measurement: the fit's own error) and the
+  // rig's steady fit (what the steady part's errors add); and on the same runs measured
+  // by noise-free sensors (1 nm encoder, no pressure noise: the ±10 ms
+  // differentiation's error). The rig's fit minus the noise-free one is the sensors'.
+  DynamicFit dynamic_on_plant_truth, dynamic_on_plant_truth_fitted_steady;
+  DynamicFit dynamic_noise_free_sensors;
+  DynamicInformation sigma1_info_positive, sigma1_info_negative;
   // four-line (−100…100 mm/s, 5 mm/s steps, repetitions averaged)
   std::vector<double> four_line_v, four_line_f;  // per speed, the used repetitions' mean
   int four_line_runs = 0, four_line_damped_runs = 0, four_line_excluded_runs = 0;

@@ -1,6 +1,9 @@
 """Issue 4, identification: the simulated rig experiments of `ehctl reproduce ehs`
 (spring unhooked, friction from (p1 − p2)·A − m·a, no load cell) recover the plant's
-true LuGre steady-state parameters within 10 % and the four-line fit within 5 %.
+true LuGre steady-state parameters within 10 %, the four-line fit within 5 % and σ0
+within 5 %. σ1 is not identifiable from the constant-acceleration runs at the rig's
+sensor resolution; the report must say so, and the same fit on the plant's own
+velocity and friction (the report's diagnosis) must recover it within 10 %.
 
 The truths are computed here, not read from the report: LuGre from paper B Table 2
 (the plant's default true friction), the four lines by an independent least-squares
@@ -49,6 +52,20 @@ def four_line_truth():
     return truth
 
 
+def dynamic_rows(report):
+    """{(parameter, branch): cell text after the true value} of the LuGre dynamic rows,
+    and the plant-truth σ1 pair from the diagnosis paragraph."""
+    section = report.split("### Identification on the simulated rig", 1)[1].split("\n### ", 1)[0]
+    rows = {}
+    for m in re.finditer(r"^\| LuGre dynamic \| (σ0|σ1) \[[^]]+\] \((\+|−)\) \| (\S+) \| ([^|]+) \|",
+                         section, re.M):
+        branch = "positive" if m.group(2) == "+" else "negative"
+        rows[(m.group(1), branch)] = (float(m.group(3)), m.group(4).strip())
+    truth = re.search(r"\(1\) The plant's own velocity and friction at the 1 ms samples: "
+                      r"σ1 = (\S+) \([^)]*\) \(\+\), (\S+) \([^)]*\) \(−\)", section)
+    return rows, truth
+
+
 def identification_rows(report):
     """{(model, parameter, branch): (true, recovered)} from the identification table."""
     section = report.split("### Identification on the simulated rig", 1)[1].split("\n### ", 1)[0]
@@ -66,13 +83,14 @@ def four_line_reference():
 
 
 @pytest.mark.parametrize("seed", SEEDS)
-def test_rig_identification_recovers_lugre_steady_and_four_line(ehctl_bin, tmp_path, seed,
+def test_rig_identification_recovers_lugre_steady_four_line_and_sigma0(ehctl_bin, tmp_path, seed,
                                                                  four_line_reference):
     r = subprocess.run([str(ehctl_bin.resolve()), "reproduce", "ehs", "--out", "rep", "--no-plots",
                         "--seed", str(seed)], cwd=tmp_path, capture_output=True, text=True,
                        encoding="utf-8", timeout=600)
     assert r.returncode == 0, r.stderr
-    rows = identification_rows((tmp_path / "rep" / "report.md").read_text(encoding="utf-8"))
+    report = (tmp_path / "rep" / "report.md").read_text(encoding="utf-8")
+    rows = identification_rows(report)
 
     lugre = {"F_c [N]": ("f_c", 1.0), "F_s [N]": ("f_s", 1.0), "v_s [mm/s]": ("v_s", 1e3),
              "σ2 [N·s/m]": ("sigma2", 1.0)}
@@ -86,3 +104,19 @@ def test_rig_identification_recovers_lugre_steady_and_four_line(ehctl_bin, tmp_p
             # the report's reference is the same fit (to its 2-decimal print)
             assert abs(reported_true - true) <= 0.002 * abs(true) + 0.01, (branch, name)
             assert abs(recovered - true) <= 0.05 * abs(true), (seed, branch, name, recovered, true)
+
+    dynamic, plant_truth = dynamic_rows(report)
+    assert plant_truth, "the σ1 diagnosis paragraph is missing"
+    for i, branch in enumerate(SIGN):
+        _, sigma0 = dynamic[("σ0", branch)]
+        true0 = TABLE2[branch]["sigma0"]
+        assert abs(float(sigma0) - true0) <= 0.05 * true0, (seed, branch, sigma0)
+        # σ1: not a recovered value; the fit's value and a noise bound (SE ≥ …) instead
+        reported_true, cell = dynamic[("σ1", branch)]
+        assert reported_true == TABLE2[branch]["sigma1"]
+        m = re.fullmatch(r"not identifiable: fit (\S+), SE ≥ (\d+)", cell)
+        assert m, cell
+        # the fit itself works: on the plant's own velocity and friction, with the true
+        # steady part, σ1 is recovered (seeds 1-5: -5 %; holding v_k, the old fit: +88 %)
+        true1 = TABLE2[branch]["sigma1"]
+        assert abs(float(plant_truth.group(1 + i)) - true1) <= 0.10 * true1, (seed, branch)
