@@ -125,8 +125,11 @@ void reproduce_ehs_identification(const ReproduceOptions& opt, const std::filesy
        << s1(id.dynamic_on_plant_truth_fitted_steady, false) << ". (2) Noise-free sensors (1 nm encoder, no "
        << "pressure noise) with the ±10 ms differences: " << s1(nf, true) << " / "
        << s1(nf, false) << ": the differences smear the pre-sliding transient that σ1 "
-       << "acts in. (3) The rig's sensors: " << s1(rig, true) << " / " << s1(rig, false)
-       << ". The signal is small: ∂F/∂σ1 = ż, so along the " << ip.rows << " / " << in.rows
+       << "acts in. (3) The rig's pressure sensors, a 1 nm encoder: "
+       << s1(id.dynamic_fine_encoder, true) << " / " << s1(id.dynamic_fine_encoder, false)
+       << ": the pressure noise scatters σ1. (4) The rig's sensors (10 µm encoder): "
+       << s1(rig, true) << " / " << s1(rig, false) << ": the change from (3) is the "
+       << "encoder counts' share. The signal is small: ∂F/∂σ1 = ż, so along the " << ip.rows << " / " << in.rows
        << " fitted rows raising σ1 from 1000 to 8000 N·s/m moves the modelled friction by "
        << fmt(ip.change_rms, "%.2g") << " / " << fmt(in.change_rms, "%.2g") << " N rms (peak "
        << fmt(ip.change_peak, "%.2g") << " / " << fmt(in.change_peak, "%.2g")

@@ -215,15 +215,16 @@ EhsIdentificationResult run_ehs_identification(const EhsIdentificationOptions& o
   //    8.7 ms period), which the ±10 ms differences average away, so the force there
   //    carries an oscillation the model, fed the smoothed velocity, cannot produce.
   //    The same fit is repeated on the plant's own velocity and friction at the same
-  //    samples and on noise-free sensors, to tell the fit's, the differentiation's and
-  //    the sensors' shares of the σ1 error apart (see EhsIdentificationResult).
+  //    samples, on noise-free sensors and with only the encoder made fine, to tell the
+  //    fit's, the differentiation's, the pressure noise's and the encoder counts'
+  //    shares of the σ1 error apart (see EhsIdentificationResult).
   if (r.lugre_steady_ok) {
     constexpr double kFitSpeed = 0.003;  // [m/s]: below the limit-cycle band
     struct Rows {
       std::vector<double> t, v, f;
       std::vector<int> id;
     };
-    Rows measured, truth, clean;
+    Rows measured, truth, clean, fine_encoder;
     auto append = [&](const std::vector<Sample>& run, int run_id, Rows& rows, Rows* true_rows) {
       const std::size_t w = 10;
       std::vector<double> vel(run.size(), 0.0);
@@ -250,6 +251,8 @@ EhsIdentificationResult run_ehs_identification(const EhsIdentificationOptions& o
     noise_free.sensors.pressure_noise = 0;
     noise_free.sensors.pressure_bits = 24;
     noise_free.sensors.encoder_resolution = 1e-9;
+    EhsIdentificationOptions fine = o;  // the rig's pressure sensors, a 1 nm encoder
+    fine.sensors.encoder_resolution = 1e-9;
     int run_id = 0;
     for (double sign : {1.0, -1.0}) {
       for (double a : {0.001, 0.003, 0.01, 0.03, 0.1}) {
@@ -263,6 +266,9 @@ EhsIdentificationResult run_ehs_identification(const EhsIdentificationOptions& o
         const auto ideal = velocity_run(noise_free, plant, run_seed, -sign * 0.2, 1.0,
                                         &constant_acceleration, sign * a, false);
         append(ideal, run_id, clean, nullptr);
+        const auto fine_run = velocity_run(fine, plant, run_seed, -sign * 0.2, 1.0,
+                                           &constant_acceleration, sign * a, false);
+        append(fine_run, run_id, fine_encoder, nullptr);
         ++run_id;
       }
     }
@@ -287,6 +293,7 @@ EhsIdentificationResult run_ehs_identification(const EhsIdentificationOptions& o
     fit(truth, r.dynamic_on_plant_truth, scaled_lugre(o.plant_friction, o.friction_scale));
     fit(truth, r.dynamic_on_plant_truth_fitted_steady, r.lugre_steady);
     fit(clean, r.dynamic_noise_free_sensors, r.lugre_steady);
+    fit(fine_encoder, r.dynamic_fine_encoder, r.lugre_steady);
     // What the data can say about σ1. F is linear in σ1 with ∂F/∂σ1 = ż (z does not
     // depend on σ1), so along the measured rows σ1 1000 → 8000 moves the modelled
     // friction by 7000·ż. With ∂F/∂σ0 (central difference) the two-parameter

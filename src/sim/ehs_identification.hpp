@@ -76,9 +76,11 @@ struct EhsIdentificationResult {
   // the plant's true steady part (a perfect measurement: the fit's own error) and the
   // rig's steady fit (what the steady part's errors add); and on the same runs measured
   // by noise-free sensors (1 nm encoder, no pressure noise: the ±10 ms
-  // differentiation's error). The rig's fit minus the noise-free one is the sensors'.
+  // differentiation's error); and with the rig's pressure sensors but a 1 nm encoder
+  // (adds the pressure noise's share; the rig's fit minus this one is the 10 µm
+  // encoder counts' share).
   DynamicFit dynamic_on_plant_truth, dynamic_on_plant_truth_fitted_steady;
-  DynamicFit dynamic_noise_free_sensors;
+  DynamicFit dynamic_noise_free_sensors, dynamic_fine_encoder;
   DynamicInformation sigma1_info_positive, sigma1_info_negative;
   // four-line (−100…100 mm/s, 5 mm/s steps, repetitions averaged)
   std::vector<double> four_line_v, four_line_f;  // per speed, the used repetitions' mean
