@@ -1,7 +1,7 @@
 """Issue 4, identification: the simulated rig experiments of `ehctl reproduce ehs`
 (spring unhooked, friction from (p1 − p2)·A − m·a, no load cell) recover the plant's
 true LuGre steady-state parameters within 10 %, the four-line fit within 5 % and σ0
-within 5 %. σ1 is not identifiable from the constant-acceleration runs at the rig's
+within 3 %. σ1 is not identifiable from the constant-acceleration runs at the rig's
 sensor resolution; the report must say so, and the same fit on the plant's own
 velocity and friction (the report's diagnosis) must recover it within 10 %.
 
@@ -107,16 +107,28 @@ def test_rig_identification_recovers_lugre_steady_four_line_and_sigma0(ehctl_bin
 
     dynamic, plant_truth = dynamic_rows(report)
     assert plant_truth, "the σ1 diagnosis paragraph is missing"
+    signal = re.search(r"along the (\d+) / (\d+) fitted rows raising σ1 from 1000 to 8000 N·s/m "
+                       r"moves the modelled friction by (\S+) / (\S+) N rms", report)
+    noise = float(re.search(r"a pressure-force noise of (\S+) N rms", report).group(1))
+    fitted_rows = [int(signal.group(1)), int(signal.group(2))]
+    change_rms = [float(signal.group(3)), float(signal.group(4))]
     for i, branch in enumerate(SIGN):
         _, sigma0 = dynamic[("σ0", branch)]
         true0 = TABLE2[branch]["sigma0"]
-        assert abs(float(sigma0) - true0) <= 0.05 * true0, (seed, branch, sigma0)
+        assert abs(float(sigma0) - true0) <= 0.03 * true0, (seed, branch, sigma0)  # 1-5: <= 1.4 %
         # σ1: not a recovered value; the fit's value and a noise bound (SE ≥ …) instead
         reported_true, cell = dynamic[("σ1", branch)]
         assert reported_true == TABLE2[branch]["sigma1"]
         m = re.fullmatch(r"not identifiable: fit (\S+), SE ≥ (\d+)", cell)
         assert m, cell
+        # the noise bound, by hand from the paragraph's figures: ∂F/∂σ1 = ż, so σ1 alone
+        # (σ0 known) has SE = noise / (rms ż · sqrt(rows)); jointly with σ0 it can only be
+        # larger (the report rounds the rms change to 2 digits, hence 0.9)
+        single = noise * 7000 / (change_rms[i] * np.sqrt(fitted_rows[i]))
+        assert float(m.group(2)) >= 0.9 * single, (seed, branch, m.group(2), single)
+        # and it is what makes σ1 unknown: at least 20 % of the plant's σ1 (seeds 1-5: 42-61 %)
+        assert float(m.group(2)) >= 0.2 * TABLE2[branch]["sigma1"], (seed, branch, m.group(2))
         # the fit itself works: on the plant's own velocity and friction, with the true
-        # steady part, σ1 is recovered (seeds 1-5: -5 %; holding v_k, the old fit: +88 %)
+        # steady part, σ1 is recovered (seeds 1-5: -5 % / -6 %; the old fit, holding v_k: +94 % / +28 %)
         true1 = TABLE2[branch]["sigma1"]
         assert abs(float(plant_truth.group(1 + i)) - true1) <= 0.10 * true1, (seed, branch)
