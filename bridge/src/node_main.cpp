@@ -37,9 +37,7 @@ sim::EhbScenarioOptions scenario_options(const CommonNodeOptions& o) {
   options.seed = o.seed;
   options.scalar = sim::Scalar::kFloat;
   options.controller.friction_compensation = o.friction_comp == "on";
-  options.controller.type = o.controller == "pid"     ? control::EhbControllerType::kPid
-                            : o.controller == "fuzzy" ? control::EhbControllerType::kFuzzy
-                                                      : control::EhbControllerType::kSlidingMode;
+  options.controller.type = sim::ehb_controller_type(o.controller);
   return options;
 }
 

@@ -17,17 +17,24 @@
 #include "sim/ehb_scenario.hpp"
 
 namespace ehctl::cli {
-namespace {
 
-sim::EhbRunResult run(sim::EhbScenarioOptions o, const std::string& scenario, bool comp,
-                      control::EhbControllerType type = control::EhbControllerType::kSlidingMode,
-                      sim::Scalar scalar = sim::Scalar::kDouble, double scale = 1.0) {
+sim::EhbScenarioOptions ehb_run_options(sim::EhbScenarioOptions o, const std::string& scenario,
+                                        bool comp, control::EhbControllerType type,
+                                        sim::Scalar scalar, double scale) {
   o.scenario = scenario;
   o.controller.friction_compensation = comp;
   o.controller.type = type;
   o.scalar = scalar;
   o.friction_scale *= scale;
-  return sim::run_ehb_scenario(o);
+  return o;
+}
+
+namespace {
+
+sim::EhbRunResult run(const sim::EhbScenarioOptions& base, const std::string& scenario, bool comp,
+                      control::EhbControllerType type = control::EhbControllerType::kSlidingMode,
+                      sim::Scalar scalar = sim::Scalar::kDouble, double scale = 1.0) {
+  return sim::run_ehb_scenario(ehb_run_options(base, scenario, comp, type, scalar, scale));
 }
 
 // RMS of the tick-to-tick change of the applied motor torque [N·m]: how hard the loop

@@ -27,15 +27,6 @@ namespace {
 // A plant parameter perturbed at float's resolution, 2^-23.
 constexpr double kFloatEpsilon = 1.1920928955078125e-07;
 
-sim::EhbScenarioOptions with(sim::EhbScenarioOptions o, const char* scenario,
-                             control::EhbControllerType type, sim::Scalar scalar) {
-  o.scenario = scenario;
-  o.controller.type = type;
-  o.controller.friction_compensation = true;
-  o.scalar = scalar;
-  return o;
-}
-
 sim::EhbScenarioOptions fine_daq(sim::EhbScenarioOptions o) {
   o.sensors.pressure_bits = 24;
   o.sensors.pedal_bits = 24;
@@ -79,7 +70,7 @@ void reproduce_ehb_float(const sim::EhbScenarioOptions& base, std::ostream& md) 
                                      std::pair{EhbControllerType::kFuzzy, ", fuzzy"}})
     for (const char* scenario : {"ehb-rect", "ehb-step", "ehb-pedal"}) {
       const std::string name = std::string(scenario) + suffix;
-      const auto d = with(base, scenario, type, Scalar::kDouble);
+      const auto d = ehb_run_options(base, scenario, true, type, Scalar::kDouble);
       // Three plant parameters, each up and down; the sensitivity is the largest change.
       std::vector<sim::EhbScenarioOptions> perturbed;
       for (double sign : {1.0, -1.0}) {
@@ -93,13 +84,16 @@ void reproduce_ehb_float(const sim::EhbScenarioOptions& base, std::ostream& md) 
       }
       const nlohmann::json jd = ehb_metrics_json(sim::run_ehb_scenario(d).metrics);
       const nlohmann::json jf = ehb_metrics_json(
-          sim::run_ehb_scenario(with(base, scenario, type, Scalar::kFloat)).metrics);
+          sim::run_ehb_scenario(ehb_run_options(base, scenario, true, type, Scalar::kFloat))
+              .metrics);
       std::vector<nlohmann::json> jp;
       for (const auto& o : perturbed)
         jp.push_back(ehb_metrics_json(sim::run_ehb_scenario(o).metrics));
       const nlohmann::json jd24 = ehb_metrics_json(sim::run_ehb_scenario(fine_daq(d)).metrics);
-      const nlohmann::json jf24 = ehb_metrics_json(
-          sim::run_ehb_scenario(fine_daq(with(base, scenario, type, Scalar::kFloat))).metrics);
+      const nlohmann::json jf24 =
+          ehb_metrics_json(sim::run_ehb_scenario(fine_daq(ehb_run_options(base, scenario, true,
+                                                                          type, Scalar::kFloat)))
+                               .metrics);
       for (const auto& item : jd.items()) {
         const std::string& key = item.key();
         const double a = metric(jd, key), b = metric(jf, key);

@@ -27,6 +27,12 @@ std::string percent_lower(double with, double without);
 /// "+1.2 %": signed relative error of `recovered` against `truth`.
 std::string pct(double recovered, double truth);
 
+/// `base` set up for one run of the EHB tables: scenario, compensation on/off,
+/// controller, scalar, and the plant's true friction times `scale`.
+sim::EhbScenarioOptions ehb_run_options(sim::EhbScenarioOptions base, const std::string& scenario,
+                                        bool comp, control::EhbControllerType type,
+                                        sim::Scalar scalar, double scale = 1.0);
+
 /// Paper A (EHB): Figs. 16–18 and the robustness and float tables.
 void reproduce_ehb(const ReproduceOptions& opt, const std::filesystem::path& dir, std::ostream& md);
 /// Paper A's DSP runs the controller on float: float against double, beside the

@@ -46,18 +46,14 @@ void run_sim(const SimOptions& given) {
                      ": the EHB scenarios take on|off (steady|dynamic are the EHS's LuGre "
                      "compensators)");
   }
-  if (o.controller != "smc" && o.controller != "pid" && o.controller != "fuzzy") {
-    throw InputError("--controller " + o.controller + ": the EHB scenarios take smc|pid|fuzzy");
-  }
+  const control::EhbControllerType controller = sim::ehb_controller_type(o.controller);
   const auto store = load_parameters(o.params, "ehb");
   auto options = store->values().ehb.scenario_options();
   options.scenario = o.scenario;
   options.seed = o.seed;
   options.scalar = o.scalar == "float" ? sim::Scalar::kFloat : sim::Scalar::kDouble;
   options.controller.friction_compensation = o.friction_comp == "on";
-  options.controller.type = o.controller == "pid"     ? control::EhbControllerType::kPid
-                            : o.controller == "fuzzy" ? control::EhbControllerType::kFuzzy
-                                                      : control::EhbControllerType::kSlidingMode;
+  options.controller.type = controller;
   const sim::EhbRunResult result = sim::run_ehb_scenario(options);
 
   const nlohmann::json metrics = ehb_metrics_json(result.metrics);

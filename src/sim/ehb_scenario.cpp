@@ -263,6 +263,13 @@ bool is_ehb_scenario(const std::string& name) {
   return std::find(n.begin(), n.end(), name) != n.end();
 }
 
+control::EhbControllerType ehb_controller_type(const std::string& name) {
+  if (name == "smc") return control::EhbControllerType::kSlidingMode;
+  if (name == "pid") return control::EhbControllerType::kPid;
+  if (name == "fuzzy") return control::EhbControllerType::kFuzzy;
+  throw cli::InputError("--controller " + name + ": the EHB scenarios take smc|pid|fuzzy");
+}
+
 EhbRunResult run_ehb_scenario(const EhbScenarioOptions& options) {
   if (!is_ehb_scenario(options.scenario))
     throw cli::InputError("unknown EHB scenario '" + options.scenario + "'");

@@ -129,6 +129,8 @@ inline double ehb_push_rod_stroke(double pedal_stroke_m) { return pedal_stroke_m
 /// The scenarios, for --help and validation.
 const std::vector<std::string>& ehb_scenarios();
 bool is_ehb_scenario(const std::string& name);
+/// The EHB chain's controller by its CLI name: smc | pid | fuzzy; InputError otherwise.
+control::EhbControllerType ehb_controller_type(const std::string& name);
 
 /// Runs one scenario. Throws ehctl::cli::InputError (exit 2) for invalid parameters.
 EhbRunResult run_ehb_scenario(const EhbScenarioOptions& options);

@@ -19,6 +19,7 @@
 #include "ehctl/core/math.hpp"
 #include "ehctl/core/random.hpp"
 #include "ehctl/core/status.hpp"
+#include "ehctl/plant/adc.hpp"
 #include "ehctl/plant/ehb_params.hpp"
 
 namespace ehctl::plant {
@@ -79,8 +80,8 @@ class EhbSensors {
   EhbMeasurement<T> sample(const PlantState& s, T true_pedal_stroke, int circuits) {
     EhbMeasurement<T> m;
     const T q_pedal = params_.pedal_quantum();
-    const T pedal = true_pedal_stroke + q_pedal * params_.pedal_noise_lsb * T(random_.gaussian());
-    m.pedal_stroke = quantise(pedal, q_pedal, T(0), params_.pedal_span);
+    m.pedal_stroke = sample_adc(true_pedal_stroke, q_pedal * params_.pedal_noise_lsb, q_pedal,
+                                params_.pedal_span, random_);
     m.encoder_counts =
         static_cast<std::int64_t>(std::floor(T(s.theta) / params_.radians_per_count()));
     m.master_pressure = adc(T(s.master_pressure));
@@ -89,9 +90,8 @@ class EhbSensors {
   }
 
   T adc(T pressure) {
-    const T q = params_.pressure_quantum();
-    const T noisy = pressure + params_.pressure_noise * T(random_.gaussian());
-    return quantise(noisy, q, T(0), params_.pressure_range);
+    return sample_adc(pressure, params_.pressure_noise, params_.pressure_quantum(),
+                      params_.pressure_range, random_);
   }
 
  private:

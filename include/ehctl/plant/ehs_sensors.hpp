@@ -23,6 +23,7 @@
 #include "ehctl/core/math.hpp"
 #include "ehctl/core/random.hpp"
 #include "ehctl/core/status.hpp"
+#include "ehctl/plant/adc.hpp"
 
 namespace ehctl::plant {
 
@@ -81,9 +82,8 @@ class EhsSensors {
   }
 
   T adc(T pressure) {
-    const T q = params_.pressure_quantum();
-    const T noisy = pressure + params_.pressure_noise * T(random_.gaussian());
-    return quantise(noisy, q, T(0), params_.pressure_range);
+    return sample_adc(pressure, params_.pressure_noise, params_.pressure_quantum(),
+                      params_.pressure_range, random_);
   }
 
  private:
