@@ -9,8 +9,12 @@
 // same happens to the double run when a plant parameter is perturbed by 1e-7: that
 // column is the metric's own sensitivity, the floor no float controller can beat. A
 // DAQ with 24-bit pressure and 2^24-count encoder resolution removes the mechanism,
-// and float then agrees with double to well within 1 %.
+// and float then agrees with double to well within 1 %. A sweep over seeds shows both
+// distributions of per-seed differences and the seed means with their standard error.
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <map>
 #include <cstdio>
 #include <ostream>
 #include <string>
@@ -47,6 +51,120 @@ std::string cell(double a, double b) {
 
 double metric(const nlohmann::json& j, const std::string& key) {
   return j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
+}
+
+// Seeds of the sweep below: enough that the mean of a metric whose per-seed value
+// moves by a few % at random settles to a fraction of a % (σ/√20).
+constexpr int kSweepSeeds = 20;
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n == 0 ? std::nan("") : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Per metric over the seeds: the float-vs-double and the double-vs-perturbed-double
+// differences of each seed, and the seed means of double and float.
+struct SweepRow {
+  std::vector<double> float_vs_double, perturbed_vs_double;  // seeds where double ≠ 0
+  std::vector<double> doubles, floats;                       // every seed
+};
+
+// The float table again on seeds 1..kSweepSeeds, to tell float's effect from the
+// metric's conditioning: if float only adds a 1e-7 perturbation, its per-seed
+// differences are distributed like those of the double run with the plant perturbed
+// by 2^-23, and the seed means agree.
+void seed_sweep(const sim::EhbScenarioOptions& base, std::ostream& md) {
+  using control::EhbControllerType;
+  using sim::Scalar;
+  md << "#### The same over seeds 1–" << kSweepSeeds << "\n\n"
+     << "Per seed: float vs double, and double vs double with the rotor inertia × (1 + 2⁻²³) "
+        "— the median and the largest difference over the seeds. Then the mean of each metric "
+        "over the seeds, double and float, and the mean of the paired difference float − double "
+        "with its standard error, in % of the double mean. Per-seed differences are taken where "
+        "the double run's metric is not 0; metrics that are 0 on every seed are left out.\n\n"
+     << "| scenario | metric | float vs double: median / max | double vs plant × (1 + 2⁻²³): "
+        "median / max | seed mean, double | seed mean, float | float − double, mean ± SE "
+        "|\n|---|---|---|---|---|---|---|\n";
+  int count = 0, per_seed_within = 0, mean_within = 0, perturbed_within = 0;
+  std::string beyond;  // the seed means that differ by more than 1 %
+  for (const auto& [type, suffix] : {std::pair{EhbControllerType::kSlidingMode, ""},
+                                     std::pair{EhbControllerType::kFuzzy, ", fuzzy"}})
+    for (const char* scenario : {"ehb-rect", "ehb-step", "ehb-pedal"}) {
+      std::map<std::string, SweepRow> rows;
+      std::vector<std::string> order;
+      for (int seed = 1; seed <= kSweepSeeds; ++seed) {
+        sim::EhbScenarioOptions seeded = base;
+        seeded.seed = static_cast<std::uint64_t>(seed);
+        auto d = ehb_run_options(seeded, scenario, true, type, Scalar::kDouble);
+        auto f = ehb_run_options(seeded, scenario, true, type, Scalar::kFloat);
+        auto p = d;
+        p.plant.inertia *= 1.0 + kFloatEpsilon;
+        const nlohmann::json jd = ehb_metrics_json(sim::run_ehb_scenario(d).metrics);
+        const nlohmann::json jf = ehb_metrics_json(sim::run_ehb_scenario(f).metrics);
+        const nlohmann::json jp = ehb_metrics_json(sim::run_ehb_scenario(p).metrics);
+        for (const auto& item : jd.items()) {
+          const std::string& key = item.key();
+          const double a = metric(jd, key), b = metric(jf, key), c = metric(jp, key);
+          if (!std::isfinite(a) || !std::isfinite(b) || !std::isfinite(c)) continue;
+          if (!rows.count(key)) order.push_back(key);
+          SweepRow& row = rows[key];
+          row.doubles.push_back(a);
+          row.floats.push_back(b);
+          if (a == 0.0) continue;
+          row.float_vs_double.push_back(relative_percent(a, b));
+          row.perturbed_vs_double.push_back(relative_percent(a, c));
+        }
+      }
+      for (const std::string& key : order) {
+        const SweepRow& row = rows[key];
+        const std::size_t n = row.doubles.size();
+        double mean_d = 0, mean_f = 0, mean_diff = 0, var_diff = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+          mean_d += row.doubles[i] / double(n);
+          mean_f += row.floats[i] / double(n);
+          mean_diff += (row.floats[i] - row.doubles[i]) / double(n);
+        }
+        for (std::size_t i = 0; i < n; ++i) {
+          const double e = row.floats[i] - row.doubles[i] - mean_diff;
+          var_diff += e * e / double(n > 1 ? n - 1 : 1);
+        }
+        const double se_diff = std::sqrt(var_diff / double(n));  // standard error of the paired mean
+        if (mean_d == 0.0) continue;                      // 0 on every seed (no overshoot)
+        const bool any = !row.float_vs_double.empty();
+        const double max_f = any ? *std::max_element(row.float_vs_double.begin(),
+                                                      row.float_vs_double.end())
+                                 : std::nan("");
+        const double max_p = any ? *std::max_element(row.perturbed_vs_double.begin(),
+                                                      row.perturbed_vs_double.end())
+                                 : std::nan("");
+        const double mean_rel = relative_percent(mean_d, mean_f);
+        md << "| " << scenario << suffix << " | " << key;
+        if (row.float_vs_double.size() != n)
+          md << " (≠ 0 on " << row.float_vs_double.size() << " of " << n << " seeds)";
+        md << " | " << fmt(median(row.float_vs_double), "%.2f") << " / " << fmt(max_f, "%.2f")
+           << " % | " << fmt(median(row.perturbed_vs_double), "%.2f") << " / "
+           << fmt(max_p, "%.2f") << " % | " << fmt(mean_d, "%.6g") << " | " << fmt(mean_f, "%.6g")
+           << " | " << fmt(100.0 * mean_diff / mean_d, "%+.2f") << " ± "
+           << fmt(100.0 * se_diff / std::abs(mean_d), "%.2f") << " % |\n";
+        ++count;
+        per_seed_within += max_f <= 1.0;
+        perturbed_within += max_p <= 1.0;
+        mean_within += mean_rel <= 1.0;
+        if (mean_rel > 1.0)
+          beyond += (beyond.empty() ? "" : "; ") + std::string(scenario) + suffix + " " + key +
+                    " " + fmt(100.0 * mean_diff / mean_d, "%+.2f") + " ± " +
+                    fmt(100.0 * se_diff / std::abs(mean_d), "%.2f") + " %";
+      }
+    }
+  md << "\nOn every one of the " << kSweepSeeds << " seeds, " << per_seed_within << " of " << count
+     << " metrics stay within 1 % of double under float, and " << perturbed_within << " of "
+     << count
+     << " under the 2⁻²³ plant perturbation of the double run: a per-run 1 % agreement of "
+        "the hold metrics is a property of the seed, for double as much as for float. The seed "
+        "means agree within 1 % for "
+     << mean_within << " of " << count << (beyond.empty() ? "" : " (beyond: " + beyond + ")")
+     << ".\n\n";
 }
 
 }  // namespace
@@ -127,6 +245,7 @@ void reproduce_ehb_float(const sim::EhbScenarioOptions& base, std::ostream& md) 
         "measurement's, not float's. With the 24-bit DAQ "
      << within_fine << " of " << count << " agree within 1 % (worst " << fmt(worst_fine, "%.2f")
      << " %).\n\n";
+  seed_sweep(base, md);
 }
 
 }  // namespace ehctl::cli
