@@ -36,3 +36,36 @@ def test_reproduce_without_plots_and_bad_input(ehctl, tmp_path):
     assert r.returncode == 2 and "nope" in r.stderr
     r = ehctl("reproduce", "ehb", "--out", "rep", "--set", "plant.inertia=0")
     assert r.returncode == 2 and "plant.inertia" in r.stderr
+
+
+def test_reproduce_ehb_seed_sweep_row_matches_separate_sim_runs(ehctl, tmp_path):
+    """The float table's seed sweep, recomputed from 40 `ehctl sim` runs: the seed means of
+    ehb-step's settled RMSE and the paired difference's mean ± standard error."""
+    import json
+    import math
+    r = ehctl("reproduce", "ehb", "--out", "rep", "--no-plots")
+    assert r.returncode == 0, r.stderr
+    report = (tmp_path / "rep" / "report.md").read_text(encoding="utf-8")
+    assert "#### The same over seeds 1–20" in report
+    sweep = report.split("#### The same over seeds 1–20", 1)[1]
+    row = re.search(r"^\| ehb-step \| rmse_mpa \| ([^|]*)\| ([^|]*)\| ([^|]*)\| ([^|]*)\| ([^|]*)\|",
+                    sweep, re.M)
+    assert row, "no ehb-step rmse_mpa row in the seed sweep"
+    mean_double, mean_float = float(row.group(3)), float(row.group(4))
+    diff, se = re.match(r"\s*([+-][0-9.]+) ± ([0-9.]+) %", row.group(5)).groups()
+
+    def rmse(scalar, seed):
+        out = ehctl("sim", "ehb-step", "--scalar", scalar, "--seed", seed, "--json", "-")
+        assert out.returncode == 0, out.stderr
+        return json.JSONDecoder().raw_decode(out.stdout)[0]["metrics"]["rmse_mpa"]
+
+    d = [rmse("double", s) for s in range(1, 21)]
+    f = [rmse("float", s) for s in range(1, 21)]
+    md, mf = sum(d) / 20, sum(f) / 20
+    diffs = [b - a for a, b in zip(d, f)]
+    mdiff = sum(diffs) / 20
+    sdiff = math.sqrt(sum((x - mdiff) ** 2 for x in diffs) / 19 / 20)
+    assert mean_double == pytest.approx(md, rel=1e-5)
+    assert mean_float == pytest.approx(mf, rel=1e-5)
+    assert float(diff) == pytest.approx(100 * mdiff / md, abs=0.006)
+    assert float(se) == pytest.approx(100 * sdiff / md, abs=0.006)
