@@ -336,9 +336,13 @@ TYPED_TEST(KalmanTypedTest, ValidationNamesTheField) {
 }
 
 TEST(PedalStrokeFilterTest, DefaultNoiseFollowsTheSensorDerivation) {
-  // 12 bit over 150 mm: q = 36.62 µm; sqrt(1/12 + 1)·q = 38.116 µm.
+  // 12 bit over 0.6 rad on a 0.25 m arm: q = 36.62 µm; sqrt(1/12 + 1)·q = 38.116 µm.
   EXPECT_NEAR(PedalStrokeFilterParams<double>{}.measurement_noise_std, 3.8116443e-5, 1e-11);
-  EXPECT_NEAR(ehctl::estimation::pedal_sensor_noise_std(1.0, 0, 0.0), std::sqrt(1.0 / 12), 1e-15);
+  EXPECT_NEAR(ehctl::estimation::pedal_sensor_noise_std(1.0, 0, 0.0, 1.0), std::sqrt(1.0 / 12),
+              1e-15);
+  // The stroke LSB is the angle LSB times the arm: 0.5 rad / 2 · 0.2 m = 0.05 m.
+  EXPECT_NEAR(ehctl::estimation::pedal_sensor_noise_std(0.5, 1, 1.0, 0.2),
+              0.05 * std::sqrt(1.0 / 12 + 1.0), 1e-15);
   const auto kp = PedalStrokeFilterParams<double>{}.kalman_params();
   EXPECT_DOUBLE_EQ(kp.F(0, 1), 1e-3);
   EXPECT_DOUBLE_EQ(kp.B(0), 0.5e-6);

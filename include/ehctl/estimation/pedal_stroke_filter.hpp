@@ -14,11 +14,12 @@
 ///
 /// Defaults and where they come from:
 /// - `Ts = 1 ms`: the DSP's 1 kHz sample rate (paper A §5).
-/// - `σ_y` from the sensor: a 12-bit angle sensor whose range spans 150 mm of pedal
-///   stroke (pedal pad travel of a passenger car is ~120–140 mm; the map in
-///   control/pressure_map.hpp reaches its 15 MPa clamp at 137 mm) has a quantum
-///   q = 0.150/4096 = 36.6 µm. Uniform quantisation adds q²/12; a low-cost Hall
-///   sensor adds electrical noise of about 1 LSB rms; independent, so
+/// - `σ_y` from the sensor (plant/ehb_sensors.hpp): a 12-bit pedal-link angle sensor
+///   over 0.6 rad on a 0.25 m pedal arm — 150 mm of pad travel (a passenger car's
+///   pedal travels ~120–140 mm; the map in control/pressure_map.hpp reaches its
+///   15 MPa clamp at 137 mm) — has a quantum of 0.6/4096 rad, i.e.
+///   q = 0.6/4096·0.25 m = 36.6 µm of stroke. Uniform quantisation adds q²/12; a
+///   low-cost Hall sensor adds electrical noise of about 1 LSB rms; independent, so
 ///   σ_y = q·sqrt(1/12 + 1) = 38.1 µm (pedal_sensor_noise_std()).
 /// - `σ_a = 2 m/s²`: a normal brake apply reaches ~0.2 m/s pedal speed within
 ///   ~0.1 s, i.e. ~2 m/s². λ = 2·1e-6/38.1e-6 = 0.0525 gives α ≈ 0.28, β ≈ 0.045:
@@ -41,12 +42,13 @@
 
 namespace ehctl::estimation {
 
-/// Standard deviation [m] of a quantised position sensor: quantum `span/2^bits`,
-/// uniform quantisation error (q²/12) plus independent white noise `noise_lsb_rms`
-/// [LSB]: `σ = q·sqrt(1/12 + noise_lsb_rms²)`.
+/// Standard deviation [m] of the pedal stroke read through a quantised angle sensor
+/// on the pedal arm: stroke per LSB `q = span_rad/2^bits·arm_radius_m`, uniform
+/// quantisation error (q²/12) plus independent white noise `noise_lsb_rms` [LSB]:
+/// `σ = q·sqrt(1/12 + noise_lsb_rms²)`.
 template <typename T>
-T pedal_sensor_noise_std(T span_m, int bits, T noise_lsb_rms) {
-  const T q = span_m / std::ldexp(T(1), bits);
+T pedal_sensor_noise_std(T span_rad, int bits, T noise_lsb_rms, T arm_radius_m) {
+  const T q = span_rad / std::ldexp(T(1), bits) * arm_radius_m;
   return q * std::sqrt(T(1) / T(12) + noise_lsb_rms * noise_lsb_rms);
 }
 
@@ -54,8 +56,8 @@ template <typename T>
 struct PedalStrokeFilterParams {
   T sample_time = T(1e-3);          ///< Ts [s], > 0
   T acceleration_noise_std = T(2);  ///< σ_a [m/s²], > 0
-  T measurement_noise_std =         ///< σ_y [m], > 0 (12 bit over 150 mm, 1 LSB rms)
-      pedal_sensor_noise_std(T(0.150), 12, T(1));
+  T measurement_noise_std =         ///< σ_y [m], > 0 (12 bit over 0.6 rad × 0.25 m, 1 LSB rms)
+      pedal_sensor_noise_std(T(0.6), 12, T(1), T(0.25));
   T initial_stroke = T(0);          ///< s(0) [m]
   T initial_velocity = T(0);        ///< ṡ(0) [m/s]
   T initial_stroke_std = T(1e-3);   ///< σ of s(0) [m], >= 0 (pedal at rest ± 1 mm)
