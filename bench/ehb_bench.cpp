@@ -25,7 +25,8 @@ void BM_ControllerStep(benchmark::State& state) {
   std::int64_t k = 0;
   for (auto _ : state) {
     // A moving pedal, encoder and pressure so every branch of the chain does work.
-    in.pedal_stroke = T(0.05) + T(0.03) * std::sin(T(k % 6283) * T(1e-3));
+    // 50 ± 30 mm of pad stroke on the default 0.25 m pedal arm.
+    in.pedal_angle = T(0.2) + T(0.12) * std::sin(T(k % 6283) * T(1e-3));
     in.encoder_counts = 8000 + (k % 400);
     in.master_pressure = T(3e6) + T(1e3) * T(k % 17);
     benchmark::DoNotOptimize(chain.step(s, in));
@@ -64,7 +65,7 @@ void BM_PedalScenarioRealTimeFactor(benchmark::State& state) {
       const auto m = sensors.sample(ps, pedal, 1);
       EhbPressureController<float>::Input in;
       in.source = EhbRequestSource::kPedal;
-      in.pedal_stroke = float(m.pedal_stroke);
+      in.pedal_angle = float(m.pedal_angle);
       in.encoder_counts = m.encoder_counts;
       in.master_pressure = float(m.master_pressure);
       ehctl::plant::EhbInput<double> u;

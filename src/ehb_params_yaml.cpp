@@ -117,10 +117,15 @@ void register_ehb_parameters(ParamSchema& schema, EhbParameters& params) {
 
   auto& s = o.sensors;
   schema.add_section_comment("sensors", "DAQ emulation at 1 kHz (ehb_sensors.hpp)");
-  schema.add_number("sensors.pedal_span", s.pedal_span, "pedal-stroke range of the angle sensor [m]");
-  schema.add_number("sensors.pedal_bits", params.pedal_bits, "pedal sensor resolution [bit]");
+  schema.add_number("sensors.pedal_arm_radius", s.pedal_arm_radius,
+                    "pedal pad to pivot [m]: cars 0.25-0.30 (push rod at /3.4 = 74 mm); "
+                    "angle = pad stroke (arc) / radius; the ECU takes stroke = angle * radius");
+  schema.add_number("sensors.pedal_angle_span", s.pedal_angle_span,
+                    "pedal-link angle sensor range [rad]: 34.4 deg = 150 mm of pad at 0.25 m, "
+                    "12 bit -> 36.6 um of stroke per LSB");
+  schema.add_number("sensors.pedal_bits", params.pedal_bits, "pedal angle sensor resolution [bit]");
   schema.add_number("sensors.pedal_noise_lsb", s.pedal_noise_lsb,
-                    "pedal sensor electrical noise [LSB rms]: low-cost Hall sensor");
+                    "pedal angle sensor electrical noise [LSB rms]: low-cost Hall sensor");
   schema.add_number("sensors.encoder_counts_per_rev", params.encoder_counts_per_rev,
                     "motor encoder [counts/rev]: 12-bit magnetic encoder");
   schema.add_number("sensors.pressure_range", s.pressure_range,

@@ -18,14 +18,14 @@ ControllerNode::ControllerNode(LcmInterface& lcm, const sim::EhbScenarioOptions&
 
 bool ControllerNode::sample_in_range(const ehctl_lcm::lcmt_ehctl_sensors& m) const {
   const double range = options_.sensors.pressure_range;
-  const double span = options_.sensors.pedal_span;
+  const double angle_span = options_.sensors.pedal_angle_span;
   const auto finite_in = [](double x, double lo, double hi) {
     return std::isfinite(x) && x >= lo && x <= hi;
   };
   if (m.request_source != 0 && m.request_source != 1) return false;
   if (m.circuit_count < 0 || m.circuit_count > 4) return false;
   if (!finite_in(m.master_pressure_pa, -0.01 * range, 1.01 * range)) return false;
-  if (!finite_in(m.pedal_stroke_m, -0.01 * span, 1.01 * span)) return false;
+  if (!finite_in(m.pedal_angle_rad, -0.01 * angle_span, 1.01 * angle_span)) return false;
   if (!finite_in(m.pressure_request_pa, 0.0, 2.0 * range)) return false;
   for (int i = 0; i < m.circuit_count; ++i)
     if (!finite_in(m.wheel_pressure_pa[i], -0.01 * range, 1.01 * range)) return false;
@@ -59,7 +59,7 @@ void ControllerNode::on_sensors(const void* data, int size) {
     ref.pedal = m.request_source == 1;
     ref.pressure_request_pa = m.pressure_request_pa;
     plant::EhbMeasurement<double> sample;
-    sample.pedal_stroke = m.pedal_stroke_m;
+    sample.pedal_angle = m.pedal_angle_rad;
     sample.encoder_counts = m.encoder_counts;
     sample.master_pressure = m.master_pressure_pa;
     for (int i = 0; i < m.circuit_count; ++i) sample.wheel_pressure[i] = m.wheel_pressure_pa[i];

@@ -70,7 +70,7 @@ void PlantNode::publish_sample(std::int64_t k) {
   msg.seq = k;
   msg.request_source = reference_.pedal ? 1 : 0;
   msg.pressure_request_pa = reference_.pressure_request_pa;
-  msg.pedal_stroke_m = m.pedal_stroke;
+  msg.pedal_angle_rad = m.pedal_angle;
   msg.encoder_counts = m.encoder_counts;
   msg.master_pressure_pa = m.master_pressure;
   msg.circuit_count = static_cast<std::int8_t>(options_.scenario.plant.circuit_count);

@@ -62,6 +62,20 @@ plant::EhbParams<To> cast_plant(const plant::EhbParams<From>& p) {
 }
 
 template <typename To>
+plant::EhbSensorParams<To> cast_sensors(const plant::EhbSensorParams<double>& s) {
+  plant::EhbSensorParams<To> q;
+  q.pedal_arm_radius = To(s.pedal_arm_radius);
+  q.pedal_angle_span = To(s.pedal_angle_span);
+  q.pedal_bits = s.pedal_bits;
+  q.pedal_noise_lsb = To(s.pedal_noise_lsb);
+  q.encoder_counts_per_rev = s.encoder_counts_per_rev;
+  q.pressure_range = To(s.pressure_range);
+  q.pressure_bits = s.pressure_bits;
+  q.pressure_noise = To(s.pressure_noise);
+  return q;
+}
+
+template <typename To>
 typename friction::Tustin<To>::Params cast_tustin(const friction::Tustin<double>::Params& p) {
   typename friction::Tustin<To>::Params q;
   q.shape = p.shape;
@@ -214,7 +228,7 @@ plant::EhbPlant<double> make_ehb_plant(const EhbScenarioOptions& o) {
 template <typename T>
 control::EhbPressureController<T> make_ehb_controller(const EhbScenarioOptions& o) {
   using Chain = control::EhbPressureController<T>;
-  auto p = Chain::Params::from_plant(cast_plant<T>(o.plant));
+  auto p = Chain::Params::from_plant(cast_plant<T>(o.plant), cast_sensors<T>(o.sensors));
   const auto& c = o.controller;
   p.controller = c.type;
   p.friction_compensation = c.friction_compensation;
@@ -237,7 +251,6 @@ control::EhbPressureController<T> make_ehb_controller(const EhbScenarioOptions& 
   p.prefill = c.prefill;
   p.speed_filter_time_constant = T(c.speed_filter_time_constant);
   p.smc.rest_speed_band = T(c.rest_speed_band);
-  p.radians_per_count = T(o.sensors.radians_per_count());
   p.sample_time = T(kTick);
   const auto tustin = cast_tustin<T>(c.compensator_tustin);
   if (const Status s = tustin.validate(); !s) bad("controller.compensator", s);

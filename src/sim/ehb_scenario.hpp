@@ -118,7 +118,7 @@ typename control::EhbPressureController<T>::Input ehb_controller_input(
   in.source = reference.pedal ? control::EhbRequestSource::kPedal
                               : control::EhbRequestSource::kPressure;
   in.pressure_request = T(reference.pressure_request_pa);
-  in.pedal_stroke = T(measurement.pedal_stroke);
+  in.pedal_angle = T(measurement.pedal_angle);
   in.encoder_counts = measurement.encoder_counts;
   in.master_pressure = T(measurement.master_pressure);
   return in;

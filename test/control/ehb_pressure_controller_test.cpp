@@ -39,7 +39,8 @@ TYPED_TEST(EhbChainTest, HeldPedalGivesTheMapPressureAndZeroRate) {
   auto s = chain.initial_state();
   typename EhbPressureController<T>::Input in;
   in.source = EhbRequestSource::kPedal;
-  in.pedal_stroke = T(0.080);  // 80 mm of pedal → 23.53 mm push rod → d = 20.73 mm
+  // 0.32 rad on the 0.25 m arm = 80 mm of pedal → 23.53 mm push rod → d = 20.73 mm
+  in.pedal_angle = T(0.32);
   for (int k = 0; k < 2000; ++k) chain.step(s, in);
   const double d = 0.080 / 3.4 - 2.8e-3;
   EXPECT_NEAR(double(s.pressure_desired), 1e8 * d + 8e9 * d * d, 2e3);
@@ -83,7 +84,7 @@ TYPED_TEST(EhbChainTest, NonFiniteSensorValuesNeverReachTheCommand) {
     }
     in.source = EhbRequestSource::kPedal;
     in.master_pressure = T(4e6);
-    in.pedal_stroke = std::numeric_limits<T>::quiet_NaN();
+    in.pedal_angle = std::numeric_limits<T>::quiet_NaN();
     EXPECT_TRUE(std::isfinite(chain.step(s, in)));
     // Inside the idle stroke, where the pressure signal is not fed back, too.
     const auto fresh = make_chain<T>(type);
@@ -100,7 +101,7 @@ TYPED_TEST(EhbChainTest, NonFiniteSensorValuesNeverReachTheCommand) {
 EhbPressureController<float>::Input pedal_input(const ehctl::plant::EhbMeasurement<double>& m) {
   EhbPressureController<float>::Input in;
   in.source = EhbRequestSource::kPedal;
-  in.pedal_stroke = float(m.pedal_stroke);
+  in.pedal_angle = float(m.pedal_angle);
   in.encoder_counts = m.encoder_counts;
   in.master_pressure = float(m.master_pressure);
   return in;

@@ -101,10 +101,11 @@ template class ehctl::plant::EhbPlant<float>;
 template class ehctl::plant::EhbSensors<float>;
 
 // `controller`: 0 sliding mode, 1 PID, 2 paper B's two-module fuzzy (EhbControllerType).
-extern "C" float ehctl_embedded_ehb_task(const float* pedal_stroke, const long long* counts,
+extern "C" float ehctl_embedded_ehb_task(const float* pedal_angle, const long long* counts,
                                          const float* pressure, int n, int controller) {
   using Chain = ehctl::control::EhbPressureController<float>;
-  auto params = Chain::Params::from_plant(ehctl::plant::EhbParams<float>{});
+  auto params = Chain::Params::from_plant(ehctl::plant::EhbParams<float>{},
+                                          ehctl::plant::EhbSensorParams<float>{});
   params.controller = static_cast<ehctl::control::EhbControllerType>(controller);
   const Chain chain(params);
   auto state = chain.initial_state();
@@ -112,7 +113,7 @@ extern "C" float ehctl_embedded_ehb_task(const float* pedal_stroke, const long l
   for (int k = 0; k < n; ++k) {
     Chain::Input in;
     in.source = ehctl::control::EhbRequestSource::kPedal;
-    in.pedal_stroke = pedal_stroke[k];
+    in.pedal_angle = pedal_angle[k];
     in.encoder_counts = counts[k];
     in.master_pressure = pressure[k];
     sum += chain.step(state, in);

@@ -120,7 +120,7 @@ def nan(lc, count):
             if which == 0:
                 m.master_pressure_pa = value
             elif which == 1:
-                m.pedal_stroke_m = value
+                m.pedal_angle_rad = value
             else:
                 m.pressure_request_pa = value
             bad[seq] = repr(value)

@@ -10,8 +10,11 @@
 ///
 /// Requests come from the pedal (brake-by-wire: p_des = map(filtered stroke),
 /// ṗ_des = map'(x)·ẋ from the filter's velocity) or as a pressure request (active
-/// braking from ACC/AEB/ESC: held, ṗ_des = 0). The motor speed is the backward
-/// difference of the encoder counts. Units: m, Pa, rad, rad/s, N·m, s.
+/// braking from ACC/AEB/ESC: held, ṗ_des = 0). The pedal sensor reads the pedal-link
+/// angle θ_p [rad] (plant/ehb_sensors.hpp); the chain turns it into pad stroke
+/// `s_p = r_p·θ_p` with its own copy of the arm radius r_p (`pedal_arm_radius`) before
+/// the filter. The motor speed is the backward difference of the encoder counts.
+/// Units: m, Pa, rad, rad/s, N·m, s.
 ///
 /// Two SMC gain sets, by request source. Active braking (ACC/AEB/ESC pressure
 /// requests, paper A Figs. 16–17) must be fast: `smc`. Brake-by-wire under the
@@ -31,7 +34,8 @@
 ///
 /// @code
 ///   using Chain = ehctl::control::EhbPressureController<float>;
-///   const Chain chain(Chain::Params::from_plant(ehctl::plant::EhbParams<float>{}));
+///   const Chain chain(Chain::Params::from_plant(ehctl::plant::EhbParams<float>{},
+///                                               ehctl::plant::EhbSensorParams<float>{}));
 ///   auto state = chain.initial_state();
 ///   const float torque = chain.step(state, input);   // input: request + DSP samples
 /// @endcode
@@ -48,6 +52,7 @@
 #include "ehctl/friction/four_line.hpp"
 #include "ehctl/plant/ehb_params.hpp"
 #include "ehctl/plant/ehb_plant.hpp"
+#include "ehctl/plant/ehb_sensors.hpp"
 
 namespace ehctl::control {
 
@@ -65,6 +70,7 @@ class EhbPressureController {
     bool friction_compensation = true;
     T sample_time = T(1e-3);               ///< Ts [s]
     T radians_per_count = T(2 * 3.14159265358979323846 / 4096);  ///< encoder [rad/count]
+    T pedal_arm_radius = T(0.25);  ///< pedal pad to pivot r_p [m] (sensors' pedal_arm_radius)
     typename Smc::Params smc = default_smc();             ///< active braking requests
     typename Smc::Params pedal_smc = default_pedal_smc(); ///< brake-by-wire pedal
     /// PID baseline on pressure error → torque [N·m/Pa]; tuned by a grid search on the
@@ -114,9 +120,11 @@ class EhbPressureController {
       return p;
     }
 
-    static Params from_plant(const plant::EhbParams<T>& plant) {
+    /// Model parameters from the plant and its sensors (the ECU's copies: encoder
+    /// resolution, pedal arm radius), design parameters from the defaults.
+    static Params from_plant(const plant::EhbParams<T>& plant,
+                             const plant::EhbSensorParams<T>& sensors = {}) {
       Params p;
-      // Model parameters from the plant, design parameters from the defaults.
       auto with_design = [&plant](const typename Smc::Params& design) {
         typename Smc::Params q = Smc::Params::from_plant(plant);
         q.lambda = design.lambda;
@@ -133,12 +141,15 @@ class EhbPressureController {
       p.fuzzy.output_scale = plant.torque_limit;
       p.fuzzy.friction_scale = plant.torque_limit;
       p.idle_stroke = plant.idle_stroke;
+      p.radians_per_count = sensors.radians_per_count();
+      p.pedal_arm_radius = sensors.pedal_arm_radius;
       return p;
     }
 
     Status validate() const {
       EHCTL_RETURN_IF_ERROR(check::positive(sample_time, "sample_time"));
       EHCTL_RETURN_IF_ERROR(check::positive(radians_per_count, "radians_per_count"));
+      EHCTL_RETURN_IF_ERROR(check::positive(pedal_arm_radius, "pedal_arm_radius"));
       EHCTL_RETURN_IF_ERROR(smc.validate());
       EHCTL_RETURN_IF_ERROR(pedal_smc.validate());
       EHCTL_RETURN_IF_ERROR(pid.validate());
@@ -157,7 +168,7 @@ class EhbPressureController {
   struct Input {
     EhbRequestSource source = EhbRequestSource::kPressure;
     T pressure_request = T(0);      ///< [Pa] (source = pressure)
-    T pedal_stroke = T(0);          ///< measured pedal stroke [m] (source = pedal)
+    T pedal_angle = T(0);           ///< measured pedal-link angle [rad] (source = pedal)
     std::int64_t encoder_counts = 0;  ///< motor angle [counts]
     T master_pressure = T(0);       ///< measured p_m [Pa]
   };
@@ -201,6 +212,9 @@ class EhbPressureController {
   const Params& params() const { return params_; }
   Status status() const { return status_; }
 
+  /// Pad stroke [m] at the measured pedal-link angle [rad]: `r_p·θ_p` (arc).
+  T pedal_stroke(T pedal_angle) const { return pedal_angle * params_.pedal_arm_radius; }
+
   State initial_state() const {
     State s;
     s.smc = smc_.initial_state();
@@ -232,7 +246,7 @@ class EhbPressureController {
     s.last_counts = in.encoder_counts;
 
     if (in.source == EhbRequestSource::kPedal) {
-      if (!pedal_filter_.step(s.pedal, in.pedal_stroke)) s.fault = true;
+      if (!pedal_filter_.step(s.pedal, pedal_stroke(in.pedal_angle))) s.fault = true;
       const T push_rod = map_.push_rod_stroke(pedal_filter_.stroke(s.pedal));
       const T push_rod_rate = map_.push_rod_stroke(pedal_filter_.velocity(s.pedal));
       s.pressure_desired = map_.pressure_from_push_rod(push_rod);

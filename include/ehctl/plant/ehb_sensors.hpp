@@ -1,14 +1,30 @@
 #pragma once
 /// @file
-/// The EHB's sensors as the DSP samples them (paper A §5, 1 kHz): a low-cost pedal
-/// angle sensor read as pedal stroke (quantised, noisy), the motor rotor encoder
-/// (integer counts), and master/wheel pressure transducers on a 12-bit ADC (noise,
+/// The EHB's sensors as the DSP samples them (paper A §5, 1 kHz): the low-cost
+/// angular sensor on the pedal link (paper A §4: "the pedal angle measured by a
+/// low-cost angular sensor"; quantised, noisy), the motor rotor encoder (integer
+/// counts), and master/wheel pressure transducers on a 12-bit ADC (noise,
 /// quantisation, range clamp). All noise comes from a seeded `ehctl::Random`, so a
 /// seed reproduces a run exactly.
 ///
+/// Pedal angle: `θ_p = s_p / r_p` [rad], pedal stroke s_p [m] over the pad-to-pivot
+/// arm radius r_p [m]. The stroke is the pad's travel along its arc, so the relation
+/// is exact; a straight-line (chord) travel `2·r_p·sin(θ_p/2)` would be shorter by
+/// θ_p²/24 relative, 1.3 % at full travel (0.55 rad). That small-angle error is
+/// neglected, as paper A neglects it in its constant pedal ratio 3.4. The ECU turns
+/// the angle back into stroke with its own copy of r_p
+/// (control/ehb_pressure_controller.hpp, `pedal_arm_radius`).
+///
 /// Defaults and sources:
-/// - pedal: 12 bit over 150 mm of pedal stroke (q = 36.6 µm), 1 LSB rms electrical
-///   noise — the sensor estimation/pedal_stroke_filter.hpp's R is derived from;
+/// - pedal arm r_p = 0.25 m: passenger-car brake pedals put the pad 0.25–0.30 m from
+///   the pivot; with paper A's pedal ratio 3.4 the push-rod clevis then sits 74 mm
+///   from the pivot (0.25/3.4), a usual layout. The low end of the range is chosen
+///   because it is a power of two: the angle codes are the old stroke codes exactly.
+/// - pedal angle sensor: 12 bit over 0.6 rad (34.4°; pad travel 150 mm at r_p,
+///   above the 120–140 mm of a passenger car's pedal and the 137 mm where the map in
+///   control/pressure_map.hpp clamps), q = 146.5 µrad = 36.6 µm of pad travel; 1 LSB
+///   rms electrical noise (low-cost Hall sensor) — the sensor
+///   estimation/pedal_stroke_filter.hpp's R is derived from (q·r_p, noise);
 /// - encoder: 4096 counts/rev (12-bit magnetic encoder typical of automotive BLDCs);
 /// - pressure: 0–25 MPa transducer (passenger-car brake sensors span 0–25 MPa),
 ///   12-bit ADC (6.1 kPa/LSB), 10 kPa rms noise (0.04 % FS).
@@ -26,8 +42,9 @@ namespace ehctl::plant {
 
 template <typename T>
 struct EhbSensorParams {
-  T pedal_span = T(0.150);          ///< pedal-stroke range of the angle sensor [m]
-  int pedal_bits = 12;              ///< resolution [bit]
+  T pedal_arm_radius = T(0.25);     ///< pedal pad to pivot r_p [m]
+  T pedal_angle_span = T(0.6);      ///< pedal-link angle range of the sensor [rad] (34.4°)
+  int pedal_bits = 12;              ///< angle sensor resolution [bit]
   T pedal_noise_lsb = T(1.0);       ///< electrical noise [LSB rms]
   int encoder_counts_per_rev = 4096;  ///< [counts/rev]
   T pressure_range = T(25e6);       ///< full scale [Pa]
@@ -35,7 +52,8 @@ struct EhbSensorParams {
   T pressure_noise = T(10e3);       ///< noise before quantisation [Pa rms]
 
   Status validate() const {
-    EHCTL_RETURN_IF_ERROR(check::positive(pedal_span, "pedal_span"));
+    EHCTL_RETURN_IF_ERROR(check::positive(pedal_arm_radius, "pedal_arm_radius"));
+    EHCTL_RETURN_IF_ERROR(check::positive(pedal_angle_span, "pedal_angle_span"));
     if (pedal_bits < 1 || pedal_bits > 24)
       return Status::error(StatusCode::kOutOfRange, "pedal_bits", "must be in 1..24");
     EHCTL_RETURN_IF_ERROR(check::non_negative(pedal_noise_lsb, "pedal_noise_lsb"));
@@ -47,7 +65,10 @@ struct EhbSensorParams {
     return check::non_negative(pressure_noise, "pressure_noise");
   }
 
-  T pedal_quantum() const { return pedal_span / std::ldexp(T(1), pedal_bits); }
+  /// One LSB of the pedal angle sensor [rad].
+  T pedal_angle_quantum() const { return pedal_angle_span / std::ldexp(T(1), pedal_bits); }
+  /// The pedal-link angle [rad] at pedal stroke `stroke` [m] (arc, see the file comment).
+  T pedal_angle(T stroke) const { return stroke / pedal_arm_radius; }
   T pressure_quantum() const { return pressure_range / std::ldexp(T(1), pressure_bits); }
   T radians_per_count() const {
     return T(2) * EhbParams<T>::kPi / T(encoder_counts_per_rev);
@@ -57,7 +78,7 @@ struct EhbSensorParams {
 /// One DSP sample.
 template <typename T>
 struct EhbMeasurement {
-  T pedal_stroke = T(0);              ///< [m], quantised
+  T pedal_angle = T(0);               ///< pedal-link angle [rad], quantised
   std::int64_t encoder_counts = 0;    ///< motor angle [counts]
   T master_pressure = T(0);           ///< [Pa], quantised
   T wheel_pressure[EhbParams<T>::kMaxCircuits] = {};  ///< [Pa], quantised
@@ -75,13 +96,15 @@ class EhbSensors {
   Status status() const { return status_; }
   void reseed(std::uint64_t seed) { random_.reseed(seed); }
 
-  /// Sample the true pedal stroke [m], motor angle [rad] and pressures [Pa].
+  /// Sample the pedal angle at the true pedal stroke [m], the motor angle [rad] and
+  /// the pressures [Pa].
   template <typename PlantState>
   EhbMeasurement<T> sample(const PlantState& s, T true_pedal_stroke, int circuits) {
     EhbMeasurement<T> m;
-    const T q_pedal = params_.pedal_quantum();
-    m.pedal_stroke = sample_adc(true_pedal_stroke, q_pedal * params_.pedal_noise_lsb, q_pedal,
-                                params_.pedal_span, random_);
+    const T q_pedal = params_.pedal_angle_quantum();
+    m.pedal_angle =
+        sample_adc(params_.pedal_angle(true_pedal_stroke), q_pedal * params_.pedal_noise_lsb,
+                   q_pedal, params_.pedal_angle_span, random_);
     m.encoder_counts =
         static_cast<std::int64_t>(std::floor(T(s.theta) / params_.radians_per_count()));
     m.master_pressure = adc(T(s.master_pressure));
