@@ -54,6 +54,27 @@ def test_runs_are_deterministic_per_seed(ehctl, tmp_path):
     assert summary(tmp_path)["metrics"] != first["metrics"]  # the noise is really seeded
 
 
+def test_pedal_angle_sensor_on_another_arm_with_the_same_stroke_lsb_changes_nothing(
+        ehctl, tmp_path):
+    # 0.5 rad / 4096 on a 0.3 m arm is 150 mm / 4096 of pad stroke, as the default
+    # 0.6 rad on 0.25 m: the same codes, and the same desired pressure only if the ECU
+    # turns the angle back into stroke with the file's arm radius too (with 0.25 m it
+    # would read the stroke 17 % short: 29 % less pressure at the 8.4 MPa peak).
+    def run(*extra):
+        sim(ehctl, "ehb-pedal", "--csv", "trace.csv", *extra)
+        lines = (tmp_path / "trace.csv").read_text(encoding="utf-8").splitlines()
+        column = lines[0].split(",").index("p_des_mpa")
+        peak = max(float(line.split(",")[column]) for line in lines[1:])
+        return peak, summary(tmp_path)["metrics"]
+
+    peak, default = run()
+    other_peak, other = run("--set", "sensors.pedal_arm_radius=0.3",
+                            "--set", "sensors.pedal_angle_span=0.5")
+    assert peak > 1.0 and other_peak == pytest.approx(peak, rel=1e-6)
+    for key in ("rmse_mpa", "max_abs_error_mpa"):
+        assert other[key] == pytest.approx(default[key], rel=1e-3), key
+
+
 def test_csv_trace_is_one_row_per_millisecond(ehctl, tmp_path):
     sim(ehctl, "ehb-rect", "--csv", "trace.csv")
     lines = (tmp_path / "trace.csv").read_text(encoding="utf-8").splitlines()
@@ -148,6 +169,10 @@ def test_friction_scale_changes_the_plant_not_the_compensator(ehctl, tmp_path):
     (("ehb-rect", "--set", "plant.friction.scale=-1"), "plant.friction.scale"),
     (("ehb-rect", "--set", "plant.friction.positive.f_s=0.01"), "plant.friction.positive.f_s"),
     (("ehb-rect", "--set", "sensors.pressure_bits=12.5"), "sensors.pressure_bits"),
+    (("ehb-pedal", "--set", "sensors.pedal_arm_radius=0"), "sensors.pedal_arm_radius"),
+    (("ehb-pedal", "--set", "sensors.pedal_angle_span=-0.6"), "sensors.pedal_angle_span"),
+    # The stroke-range key of the old pedal stroke sensor is gone (now angle span x arm).
+    (("ehb-pedal", "--set", "sensors.pedal_span=0.15"), "unknown key 'sensors.pedal_span'"),
     (("ehb-rect", "--set", "controller.nope=1"), "controller.nope"),
 ])
 def test_bad_input_exits_2_naming_the_problem(ehctl, args, needle):
