@@ -18,8 +18,9 @@
 /// Defaults and sources:
 /// - pedal arm r_p = 0.25 m: passenger-car brake pedals put the pad 0.25–0.30 m from
 ///   the pivot; with paper A's pedal ratio 3.4 the push-rod clevis then sits 74 mm
-///   from the pivot (0.25/3.4), a usual layout. The low end of the range is chosen
-///   because it is a power of two: the angle codes are the old stroke codes exactly.
+///   from the pivot (0.25/3.4). The low end of the range is chosen because it is a
+///   power of two: with the span below, the angle codes equal, bit for bit, those of
+///   a 12-bit stroke sensor over 150 mm of pad travel.
 /// - pedal angle sensor: 12 bit over 0.6 rad (34.4°; pad travel 150 mm at r_p,
 ///   above the 120–140 mm of a passenger car's pedal and the 137 mm where the map in
 ///   control/pressure_map.hpp clamps), q = 146.5 µrad = 36.6 µm of pad travel; 1 LSB
