@@ -17,6 +17,7 @@ add_library(ehctl_cli_core STATIC
   number_format.cpp
   param_schema.cpp
   parameters.cpp
+  scenario_choice.cpp
   friction_params_yaml.cpp
   commands/params.cpp
   commands/friction.cpp

@@ -14,7 +14,7 @@
 #include "csv.hpp"
 #include "errors.hpp"
 #include "parameters.hpp"
-#include "sim/ehb_scenario.hpp"
+#include "scenario_choice.hpp"
 
 namespace ehctl::cli {
 namespace {
@@ -30,75 +30,31 @@ struct SimOptions {
   std::string json;
 };
 
-void run_ehs_sim(const SimOptions& o);
-
-void run_sim(const SimOptions& given) {
-  if (sim::is_ehs_scenario(given.scenario)) return run_ehs_sim(given);
-  SimOptions o = given;
-  if (o.friction_comp.empty()) o.friction_comp = "on";
-  if (o.controller.empty()) o.controller = "smc";
-  if (!sim::is_ehb_scenario(o.scenario)) {
-    throw InputError("unknown scenario '" + o.scenario +
-                     "' (available: ehb-rect, ehb-step, ehb-pedal, ehs-sine, ehs-square)");
-  }
-  if (o.friction_comp != "on" && o.friction_comp != "off") {
-    throw InputError("--friction-comp " + o.friction_comp +
-                     ": the EHB scenarios take on|off (steady|dynamic are the EHS's LuGre "
-                     "compensators)");
-  }
-  const control::EhbControllerType controller = sim::ehb_controller_type(o.controller);
-  const auto store = load_parameters(o.params, "ehb");
-  auto options = store->values().ehb.scenario_options();
-  options.scenario = o.scenario;
-  options.seed = o.seed;
-  options.scalar = o.scalar == "float" ? sim::Scalar::kFloat : sim::Scalar::kDouble;
-  options.controller.friction_compensation = o.friction_comp == "on";
-  options.controller.type = controller;
-  const sim::EhbRunResult result = sim::run_ehb_scenario(options);
-
-  const nlohmann::json metrics = ehb_metrics_json(result.metrics);
-  nlohmann::json summary = {{"scenario", o.scenario},           {"seed", o.seed},
-                            {"scalar", o.scalar},               {"controller", o.controller},
-                            {"friction_comp", o.friction_comp}, {"metrics", metrics}};
-  if (!o.json.empty()) write_text_file(o.json, summary.dump(2) + "\n");
-  if (!o.csv.empty()) write_ehb_trace_csv(o.csv, result.trace);
-  print_metrics(std::cout, summary);
+sim::Scalar scalar_of(const SimOptions& o) {
+  return o.scalar == "float" ? sim::Scalar::kFloat : sim::Scalar::kDouble;
 }
 
-// EHS (paper B): --friction-comp none|steady|dynamic (off = none), --controller pid|fuzzy|smc.
-void run_ehs_sim(const SimOptions& given) {
-  SimOptions o = given;
-  if (o.friction_comp.empty()) o.friction_comp = "steady";
-  if (o.controller.empty()) o.controller = "pid";
-  if (o.friction_comp == "off") o.friction_comp = "none";
-  if (o.friction_comp != "none" && o.friction_comp != "steady" && o.friction_comp != "dynamic") {
-    throw InputError("--friction-comp " + o.friction_comp +
-                     ": the EHS scenarios take none|steady|dynamic (off = none): steady is the "
-                     "LuGre steady-state curve F_ss(v), dynamic the LuGre model integrated with "
-                     "the measured velocity; 'on' is ambiguous here");
+// EHB: --friction-comp on|off, --controller smc|pid|fuzzy; EHS (paper B):
+// --friction-comp none|steady|dynamic (off = none), --controller pid|fuzzy|smc.
+void run_sim(const SimOptions& o) {
+  const ScenarioChoice choice = resolve_scenario_choice(o.scenario, o.controller, o.friction_comp);
+  nlohmann::json summary = {{"scenario", o.scenario},
+                            {"seed", o.seed},
+                            {"scalar", o.scalar},
+                            {"controller", choice.controller},
+                            {"friction_comp", choice.friction_comp}};
+  if (choice.ehs) {
+    const sim::EhsRunResult result =
+        sim::run_ehs_scenario(ehs_scenario_options(choice, o.params, o.seed, scalar_of(o)));
+    summary["metrics"] = ehs_metrics_json(result.metrics);
+    if (!o.csv.empty()) write_ehs_trace_csv(o.csv, result.trace);
+  } else {
+    const sim::EhbRunResult result =
+        sim::run_ehb_scenario(ehb_scenario_options(choice, o.params, o.seed, scalar_of(o)));
+    summary["metrics"] = ehb_metrics_json(result.metrics);
+    if (!o.csv.empty()) write_ehb_trace_csv(o.csv, result.trace);
   }
-  if (o.controller != "pid" && o.controller != "fuzzy" && o.controller != "smc") {
-    throw InputError("--controller " + o.controller + ": the EHS scenarios take pid|fuzzy|smc");
-  }
-  const auto store = load_parameters(o.params, "ehs");
-  auto options = store->values().ehs.scenario_options();
-  options.scenario = o.scenario;
-  options.seed = o.seed;
-  options.scalar = o.scalar == "float" ? sim::Scalar::kFloat : sim::Scalar::kDouble;
-  options.controller.compensation = o.friction_comp == "steady"
-                                        ? control::EhsFrictionCompensation::kSteady
-                                        : o.friction_comp == "dynamic"
-                                              ? control::EhsFrictionCompensation::kDynamic
-                                              : control::EhsFrictionCompensation::kNone;
-  options.controller.type = o.controller == "fuzzy" ? control::EhsControllerType::kFuzzy
-                            : o.controller == "smc" ? control::EhsControllerType::kSlidingMode
-                                                    : control::EhsControllerType::kPid;
-  const sim::EhsRunResult result = sim::run_ehs_scenario(options);
-  nlohmann::json summary = {{"scenario", o.scenario},           {"seed", o.seed},
-                            {"scalar", o.scalar},               {"controller", o.controller},
-                            {"friction_comp", o.friction_comp}, {"metrics", ehs_metrics_json(result.metrics)}};
   if (!o.json.empty()) write_text_file(o.json, summary.dump(2) + "\n");
-  if (!o.csv.empty()) write_ehs_trace_csv(o.csv, result.trace);
   print_metrics(std::cout, summary);
 }
 

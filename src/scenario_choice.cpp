@@ -1,0 +1,81 @@
+#include "scenario_choice.hpp"
+
+#include <type_traits>
+
+#include "errors.hpp"
+
+namespace ehctl::cli {
+
+ScenarioChoice resolve_scenario_choice(const std::string& scenario, const std::string& controller,
+                                       const std::string& friction_comp) {
+  ScenarioChoice c{scenario, controller, friction_comp, sim::is_ehs_scenario(scenario)};
+  if (c.ehs) {
+    if (c.friction_comp.empty()) c.friction_comp = "steady";
+    if (c.controller.empty()) c.controller = "pid";
+    if (c.friction_comp == "off") c.friction_comp = "none";
+    if (c.friction_comp != "none" && c.friction_comp != "steady" && c.friction_comp != "dynamic") {
+      throw InputError("--friction-comp " + c.friction_comp +
+                       ": the EHS scenarios take none|steady|dynamic (off = none): steady is the "
+                       "LuGre steady-state curve F_ss(v), dynamic the LuGre model integrated with "
+                       "the measured velocity; 'on' is ambiguous here");
+    }
+    if (c.controller != "pid" && c.controller != "fuzzy" && c.controller != "smc")
+      throw InputError("--controller " + c.controller + ": the EHS scenarios take pid|fuzzy|smc");
+    return c;
+  }
+  if (c.friction_comp.empty()) c.friction_comp = "on";
+  if (c.controller.empty()) c.controller = "smc";
+  if (!sim::is_ehb_scenario(c.scenario)) {
+    throw InputError("unknown scenario '" + c.scenario +
+                     "' (available: ehb-rect, ehb-step, ehb-pedal, ehs-sine, ehs-square)");
+  }
+  if (c.friction_comp != "on" && c.friction_comp != "off") {
+    throw InputError("--friction-comp " + c.friction_comp +
+                     ": the EHB scenarios take on|off (steady|dynamic are the EHS's LuGre "
+                     "compensators)");
+  }
+  sim::ehb_controller_type(c.controller);  // smc|pid|fuzzy, else InputError
+  return c;
+}
+
+namespace {
+// The named set with --params/--set applied, then the scenario, seed and scalar.
+template <typename Options>
+Options base_options(const ScenarioChoice& c, const ParamOptions& params, std::uint64_t seed,
+                     sim::Scalar scalar) {
+  const auto store = load_parameters(params, c.parameter_set());
+  const auto& values = store->values();
+  Options options;
+  if constexpr (std::is_same_v<Options, sim::EhsScenarioOptions>)
+    options = values.ehs.scenario_options();
+  else
+    options = values.ehb.scenario_options();
+  options.scenario = c.scenario;
+  options.seed = seed;
+  options.scalar = scalar;
+  return options;
+}
+}  // namespace
+
+sim::EhbScenarioOptions ehb_scenario_options(const ScenarioChoice& c, const ParamOptions& params,
+                                             std::uint64_t seed, sim::Scalar scalar) {
+  auto options = base_options<sim::EhbScenarioOptions>(c, params, seed, scalar);
+  options.controller.friction_compensation = c.friction_comp == "on";
+  options.controller.type = sim::ehb_controller_type(c.controller);
+  return options;
+}
+
+sim::EhsScenarioOptions ehs_scenario_options(const ScenarioChoice& c, const ParamOptions& params,
+                                             std::uint64_t seed, sim::Scalar scalar) {
+  auto options = base_options<sim::EhsScenarioOptions>(c, params, seed, scalar);
+  options.controller.compensation =
+      c.friction_comp == "steady"    ? control::EhsFrictionCompensation::kSteady
+      : c.friction_comp == "dynamic" ? control::EhsFrictionCompensation::kDynamic
+                                     : control::EhsFrictionCompensation::kNone;
+  options.controller.type = c.controller == "fuzzy" ? control::EhsControllerType::kFuzzy
+                            : c.controller == "smc" ? control::EhsControllerType::kSlidingMode
+                                                    : control::EhsControllerType::kPid;
+  return options;
+}
+
+}  // namespace ehctl::cli

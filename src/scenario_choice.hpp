@@ -1,0 +1,39 @@
+#pragma once
+// The scenario, controller and friction compensation as `ehctl sim`, `ehctl hil` and
+// the HIL nodes take them on the command line: one parser, so that the three accept
+// and refuse the same combinations with the same messages (exit 2).
+#include <cstdint>
+#include <string>
+
+#include "parameters.hpp"
+#include "sim/ehb_scenario.hpp"
+#include "sim/ehs_scenario.hpp"
+
+namespace ehctl::cli {
+
+struct ScenarioChoice {
+  std::string scenario;
+  std::string controller;     ///< resolved: EHB smc|pid|fuzzy, EHS pid|fuzzy|smc
+  std::string friction_comp;  ///< resolved: EHB on|off, EHS none|steady|dynamic
+  bool ehs = false;           ///< an EHS scenario (paper B), else an EHB one (paper A)
+  /// The parameter set the scenario reads (`ehctl params ehb|ehs`).
+  const char* parameter_set() const { return ehs ? "ehs" : "ehb"; }
+};
+
+/// Fills in the scenario's defaults for empty `controller` / `friction_comp` (EHB smc
+/// and on, EHS pid and steady; on the EHS `off` means none) and checks the
+/// combination. Throws InputError naming the option.
+ScenarioChoice resolve_scenario_choice(const std::string& scenario, const std::string& controller,
+                                       const std::string& friction_comp);
+
+/// The EHB scenario's options: the `ehb` parameter set with --params/--set applied,
+/// then the choice, seed and scalar. Throws InputError.
+sim::EhbScenarioOptions ehb_scenario_options(const ScenarioChoice& choice,
+                                             const ParamOptions& params, std::uint64_t seed,
+                                             sim::Scalar scalar);
+/// The same for an EHS scenario (the `ehs` parameter set).
+sim::EhsScenarioOptions ehs_scenario_options(const ScenarioChoice& choice,
+                                             const ParamOptions& params, std::uint64_t seed,
+                                             sim::Scalar scalar);
+
+}  // namespace ehctl::cli
