@@ -69,66 +69,33 @@ typename control::EhsForceController<To>::Params cast_controller(
   return q;
 }
 
-// Error at the maximum force command (paper B's "Fmax error"): for the sine the mean
-// |F_cmd − F_loadcell| over ±50 ms around each instant of maximum command; for the
-// square the mean over the last 10 % of each high plateau ("at maximum compression").
-class MaxForceWindows {
- public:
-  explicit MaxForceWindows(const EhsScenarioOptions& o) : o_(o) {}
-  bool contains(double t) const {
-    const double P = o_.period_s;
-    if (o_.scenario == "ehs-sine") {
-      const double phase = std::fmod(t, P);  // maxima at P/2 + kP
-      return std::abs(phase - P / 2) <= 0.05;
-    }
-    // square: high on [P/2, P) of each period (starts low)
-    const double phase = std::fmod(t, P);
-    return phase >= P - 0.1 * P / 2 && phase < P;
-  }
-
- private:
-  const EhsScenarioOptions& o_;
-};
-
 template <typename T>
 EhsRunResult run_typed(const EhsScenarioOptions& o) {
   const auto plant = make_ehs_plant(o.plant, o.plant_friction, o.friction_scale);
-  if (const Status s = o.sensors.validate(); !s) bad_input("sensors", s);
-  if (const Status s = o.controller.validate(); !s) bad_input("controller", s);
-  const auto params = cast_controller<T>(o.controller);
-  const control::EhsForceController<T> controller(params);
-  if (const Status s = controller.status(); !s) bad_input("controller", s);
+  const control::EhsForceController<T> controller = make_ehs_controller<T>(o);
   plant::EhsSensors<double> sensors(o.sensors, o.seed);
 
   auto state = plant.equilibrium_state(ehs_force_command(o, 0.0));
   auto ctl = controller.initial_state();
   EhsRunResult r;
-  const auto n = static_cast<std::size_t>(std::llround(o.duration_s / kTick));
+  const auto n = static_cast<std::size_t>(ehs_scenario_ticks(o));
   auto& tr = r.trace;
   for (auto* v :
        {&tr.t_s, &tr.force_command_n, &tr.load_cell_n, &tr.spring_force_n, &tr.pressure_force_n,
         &tr.friction_n, &tr.friction_estimate_n, &tr.valve_command, &tr.spool, &tr.position_m,
         &tr.velocity_m_s, &tr.velocity_estimate_m_s, &tr.p1_pa, &tr.p2_pa, &tr.supply_pa})
     v->reserve(n + 1);
-  metrics::ErrorStatistics<double> all, at_max;
-  const MaxForceWindows windows(o);
+  EhsMetricsAccumulator scoring(o);
   for (std::size_t k = 0; k <= n; ++k) {
     const double t = double(k) * kTick;
     double rate = 0;
     const double command = ehs_force_command(o, t, &rate);
     const double spring = plant.spring_force(state);
     const auto m = sensors.sample(state, spring);
-    typename control::EhsForceController<T>::Input in;
-    in.force_command = T(command);
-    in.force_command_rate = T(rate);
-    in.p1 = T(m.p1);
-    in.p2 = T(m.p2);
-    in.supply_pressure = T(m.supply_pressure);
-    in.position = T(m.position);
-    const double u = double(controller.step(ctl, in, T(kTick)));
+    const double u =
+        double(controller.step(ctl, ehs_controller_input<T>(command, rate, m), T(kTick)));
 
-    all.add(t, command, m.load_cell);
-    if (windows.contains(t)) at_max.add(t, command, m.load_cell);
+    scoring.add(t, command, m.load_cell);
     tr.t_s.push_back(t);
     tr.force_command_n.push_back(command);
     tr.load_cell_n.push_back(m.load_cell);
@@ -147,13 +114,52 @@ EhsRunResult run_typed(const EhsScenarioOptions& o) {
     tr.fault.push_back(ctl.fault ? 1 : 0);
     if (k < n) plant.step(state, u, kTick);
   }
-  r.metrics.rmse_n = all.rmse();
-  r.metrics.max_abs_error_n = all.max_abs_error();
-  r.metrics.error_at_max_force_n = at_max.mean_abs_error();
+  r.metrics = scoring.metrics();
   return r;
 }
 
 }  // namespace
+
+std::int64_t ehs_scenario_ticks(const EhsScenarioOptions& o) {
+  return static_cast<std::int64_t>(std::llround(o.duration_s / kTick));
+}
+
+// Error at the maximum force command (paper B's "Fmax error"): for the sine the mean
+// |F_cmd − F_loadcell| over ±50 ms around each instant of maximum command; for the
+// square the mean over the last 10 % of each high plateau ("at maximum compression").
+EhsMetricsAccumulator::EhsMetricsAccumulator(const EhsScenarioOptions& o)
+    : scenario_(o.scenario), period_s_(o.period_s) {}
+
+void EhsMetricsAccumulator::add(double t, double command, double load_cell) {
+  all_.add(t, command, load_cell);
+  const double P = period_s_;
+  const double phase = std::fmod(t, P);
+  // sine: maxima at P/2 + kP; square: high on [P/2, P) of each period (starts low)
+  const bool at_max = scenario_ == "ehs-sine" ? std::abs(phase - P / 2) <= 0.05
+                                              : phase >= P - 0.1 * P / 2 && phase < P;
+  if (at_max) at_max_.add(t, command, load_cell);
+}
+
+EhsMetrics EhsMetricsAccumulator::metrics() const {
+  EhsMetrics m;
+  m.rmse_n = all_.rmse();
+  m.max_abs_error_n = all_.max_abs_error();
+  m.error_at_max_force_n = at_max_.mean_abs_error();
+  return m;
+}
+
+template <typename T>
+control::EhsForceController<T> make_ehs_controller(const EhsScenarioOptions& o) {
+  if (const Status s = o.sensors.validate(); !s) bad_input("sensors", s);
+  if (const Status s = o.controller.validate(); !s) bad_input("controller", s);
+  control::EhsForceController<T> controller(cast_controller<T>(o.controller));
+  if (const Status s = controller.status(); !s) bad_input("controller", s);
+  return controller;
+}
+
+template control::EhsForceController<double> make_ehs_controller<double>(
+    const EhsScenarioOptions&);
+template control::EhsForceController<float> make_ehs_controller<float>(const EhsScenarioOptions&);
 
 // The plant's true friction with the mismatch scale: every force term of LuGre
 // (f_c, f_s, σ0, σ1, σ2) times `scale`, so z_ss = g/σ0 and v_s are unchanged and

@@ -7,6 +7,7 @@
 
 #include "ehctl/control/ehs_force_controller.hpp"
 #include "ehctl/friction/lugre.hpp"
+#include "ehctl/metrics.hpp"
 #include "ehctl/plant/ehs_params.hpp"
 #include "ehctl/plant/ehs_plant.hpp"
 #include "ehctl/plant/ehs_sensors.hpp"
@@ -56,6 +57,45 @@ double ehs_force_command(const EhsScenarioOptions& o, double t, double* rate = n
 
 /// Runs one scenario. Throws InputError (exit 2) for invalid parameters.
 EhsRunResult run_ehs_scenario(const EhsScenarioOptions& options);
+
+/// Ticks of a scenario after t = 0: it samples at k·kEhsTick for k = 0..n (n + 1
+/// samples) and steps the plant between them.
+std::int64_t ehs_scenario_ticks(const EhsScenarioOptions& options);
+
+/// The metrics of a scenario, accumulated one sample at a time: the force command at
+/// t_k against the load cell's reading at t_k. `ehctl sim` and the HIL plant node
+/// both use it.
+class EhsMetricsAccumulator {
+ public:
+  explicit EhsMetricsAccumulator(const EhsScenarioOptions& options);
+  void add(double t, double force_command_n, double load_cell_n);
+  EhsMetrics metrics() const;
+
+ private:
+  std::string scenario_;
+  double period_s_;
+  metrics::ErrorStatistics<double> all_, at_max_;
+};
+
+/// The control computer's force controller on T (double or float), built from the
+/// double parameters; throws InputError for invalid sensor or controller parameters.
+template <typename T>
+control::EhsForceController<T> make_ehs_controller(const EhsScenarioOptions& options);
+
+/// The controller's input for one DAQ sample, cast to the controller's scalar.
+template <typename T>
+typename control::EhsForceController<T>::Input ehs_controller_input(
+    double force_command_n, double force_command_rate_n_s,
+    const plant::EhsMeasurement<double>& m) {
+  typename control::EhsForceController<T>::Input in;
+  in.force_command = T(force_command_n);
+  in.force_command_rate = T(force_command_rate_n_s);
+  in.p1 = T(m.p1);
+  in.p2 = T(m.p2);
+  in.supply_pressure = T(m.supply_pressure);
+  in.position = T(m.position);
+  return in;
+}
 
 /// The plant's true friction with the mismatch scale applied to every force term.
 friction::LugreParams<double> scaled_lugre(friction::LugreParams<double> p, double scale);
