@@ -40,7 +40,9 @@ target_link_libraries(ehctl_lcm_types INTERFACE ${LCM_LIBRARY})
 add_library(ehctl_bridge_core STATIC
   src/lcm_interface.cpp
   src/rt_util.cpp
+  src/plant_loop.cpp
   src/plant_node.cpp
+  src/controller_loop.cpp
   src/controller_node.cpp
   src/node_main.cpp)
 add_dependencies(ehctl_bridge_core ehctl_lcmtypes)

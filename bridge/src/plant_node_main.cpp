@@ -72,14 +72,14 @@ int main(int argc, char** argv) {
                       {"out_of_order", r.out_of_order}, {"invalid", r.invalid}}},
         {"commands_applied", stats.commands_applied},
         {"overruns", stats.overruns},
-        {"final_mode", plant::to_string(stats.final_mode)},
+        {"final_mode", stats.final_mode},
         {"interrupted", stats.interrupted},
         {"scenario", common.scenario},
         {"seed", common.seed},
         {"mode", mode},
         {"rate_hz", po.rate_hz},
         {"rt", rt},
-        {"metrics", cli::ehb_metrics_json(stats.metrics)}};
+        {"metrics", cli::ehb_metrics_json(node.metrics())}};
     if (!common.summary.empty()) cli::write_text_file(common.summary, summary.dump(2) + "\n");
     return stats.interrupted ? cli::kExitRunFailure : cli::kExitOk;
   });

@@ -187,7 +187,7 @@ TEST(Lockstep, BothNodesOverMemqEqualTheOfflineSimulation) {
   std::string error;
   ASSERT_TRUE(plant.run(error)) << error;
   const auto offline = sim::run_ehb_scenario(po.scenario).metrics;
-  const auto& hil = plant.stats().metrics;
+  const auto& hil = plant.metrics();
   EXPECT_EQ(plant.stats().deadline_misses, 0);
   EXPECT_EQ(hil.rmse_mpa, offline.rmse_mpa);
   EXPECT_EQ(hil.rmse_total_mpa, offline.rmse_total_mpa);

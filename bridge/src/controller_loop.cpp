@@ -1,0 +1,47 @@
+#include "controller_loop.hpp"
+
+namespace ehctl::bridge {
+
+ControllerLoop::ControllerLoop(LcmInterface& lcm) : lcm_(lcm) {
+  compute_ns_.reserve(1 << 20);
+  buffer_.resize(256);
+}
+
+bool ControllerLoop::admit_sample(std::int64_t seq, std::int64_t utime) {
+  if (const Verdict v = sequence_.check(seq); v != Verdict::kAccept) {
+    rejected_.count(v);
+    return false;
+  }
+  sequence_.accept(seq);
+  last_utime_ = utime;
+  return true;
+}
+
+void ControllerLoop::command_sent(bool fault, std::int32_t compute_ns) {
+  ++commands_sent_;
+  last_fault_ = fault;
+  if (fault) ++fault_count_;
+  compute_last_ns_ = compute_ns;
+  if (compute_last_ns_ > compute_max_ns_) compute_max_ns_ = compute_last_ns_;
+  compute_sum_ns_ += double(compute_last_ns_);
+  if (compute_ns_.size() < compute_ns_.capacity()) compute_ns_.push_back(double(compute_last_ns_));
+  if (commands_sent_ % 100 == 0) publish_status();
+}
+
+void ControllerLoop::publish_status() {
+  ehctl_lcm::lcmt_ehctl_controller_status s{};
+  s.utime = last_utime_;
+  s.seq = sequence_.last();
+  s.fault = last_fault_;
+  s.fault_count = fault_count_;
+  s.commands_sent = commands_sent_;
+  s.rejected_garbage = rejected_.garbage;
+  s.rejected_duplicate = rejected_.duplicate;
+  s.rejected_out_of_order = rejected_.stale + rejected_.out_of_order;
+  s.compute_time_ns_last = compute_last_ns_;
+  s.compute_time_ns_max = compute_max_ns_;
+  s.compute_time_ns_mean = commands_sent_ ? compute_sum_ns_ / double(commands_sent_) : 0.0;
+  publish_message(lcm_, kControllerStatusChannel, s, buffer_);
+}
+
+}  // namespace ehctl::bridge

@@ -1,0 +1,83 @@
+#pragma once
+/// @file
+/// The ECU side's bookkeeping, shared by every controller the bridge serves (EHB,
+/// EHS): the sensor channel's sequence check and rejection counts, compute-time
+/// accounting, and the status channel (EHCTL_CONTROLLER_STATUS). A controller node
+/// adds only its message types, its range check and its controller.
+#include <cstdint>
+#include <vector>
+
+#include "ehctl_lcm/lcmt_ehctl_controller_status.hpp"
+#include "lcm_interface.hpp"
+#include "message_gate.hpp"
+#include "rt_util.hpp"
+
+namespace ehctl::bridge {
+
+class ControllerLoop {
+ public:
+  virtual ~ControllerLoop() = default;
+  ControllerLoop(const ControllerLoop&) = delete;
+  ControllerLoop& operator=(const ControllerLoop&) = delete;
+
+  /// Publish the controller status (heartbeat).
+  void publish_status();
+
+  const RejectCounts& rejected() const { return rejected_; }
+  std::int64_t commands_sent() const { return commands_sent_; }
+  std::int64_t fault_count() const { return fault_count_; }
+  /// Compute time of every step so far [ns] (reserved up front).
+  std::vector<double>& compute_times_ns() { return compute_ns_; }
+
+ protected:
+  explicit ControllerLoop(LcmInterface& lcm);
+
+  /// Answer each sample of type Sample on `sensors_channel` with a Command on
+  /// `command_channel`: an undecodable sample is garbage, one whose seq is not above
+  /// the last accepted one stale or duplicate (counted, not answered); otherwise
+  /// `fill(sample, command)` sets the command's values and fault flag, and the command
+  /// goes out echoing seq and utime, with its compute time.
+  template <typename Sample, typename Command, typename Fill>
+  void answer_samples(const char* sensors_channel, const char* command_channel, Fill fill) {
+    lcm_.subscribe(sensors_channel, [this, command_channel, fill](const void* data, int size) {
+      Sample m;
+      if (!decode_message(data, size, m)) {
+        rejected_.count(Verdict::kGarbage);
+        return;
+      }
+      if (!admit_sample(m.seq, m.utime)) return;
+      Command cmd{};
+      cmd.utime = m.utime;
+      cmd.seq = m.seq;
+      const std::int64_t t0 = monotonic_ns();
+      fill(m, cmd);
+      cmd.compute_time_ns = static_cast<std::int32_t>(monotonic_ns() - t0);
+      publish_message(lcm_, command_channel, cmd, buffer_);
+      command_sent(cmd.fault, cmd.compute_time_ns);
+    });
+  }
+
+  LcmInterface& lcm_;
+
+ private:
+  /// The sequence check of a decoded sample: accepts it (true) or counts the reject.
+  bool admit_sample(std::int64_t seq, std::int64_t utime);
+  void command_sent(bool fault, std::int32_t compute_ns);
+
+  IncreasingSequence sequence_;
+  RejectCounts rejected_;
+  std::int64_t commands_sent_ = 0, fault_count_ = 0, last_utime_ = 0;
+  bool last_fault_ = false;
+  std::int32_t compute_last_ns_ = 0, compute_max_ns_ = 0;
+  double compute_sum_ns_ = 0;
+  std::vector<double> compute_ns_;
+  std::vector<std::uint8_t> buffer_;
+};
+
+/// An encoder word within ±2^40 counts (far beyond any piston's travel); beyond it, a
+/// corrupted one.
+inline bool plausible_encoder_counts(std::int64_t counts) {
+  return counts > -(std::int64_t(1) << 40) && counts < (std::int64_t(1) << 40);
+}
+
+}  // namespace ehctl::bridge

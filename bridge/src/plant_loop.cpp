@@ -1,0 +1,139 @@
+#include "plant_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace ehctl::bridge {
+namespace {
+constexpr std::int64_t kStatusEveryTicks = 10;
+}
+
+PlantLoop::PlantLoop(LcmInterface& lcm, const PlantLoopOptions& options, std::int64_t ticks)
+    : lcm_(lcm), loop_options_(options), watchdog_(options.watchdog_ticks) {
+  stats_.ticks = ticks;
+  stats_.rtt_us.reserve(static_cast<std::size_t>(ticks));
+  stats_.jitter_us.reserve(static_cast<std::size_t>(ticks));
+  buffer_.resize(256);
+  lcm_.subscribe(kControllerStatusChannel,
+                 [this](const void* d, int n) { on_controller_status(d, n); });
+}
+
+bool PlantLoop::admit_command(std::int64_t seq, std::int64_t utime, bool usable,
+                              std::int64_t received_ns) {
+  Verdict v = slot_.check(seq, utime);
+  if (v == Verdict::kAccept && !usable) v = Verdict::kInvalid;
+  if (v != Verdict::kAccept) {
+    stats_.rejected.count(v);
+    return false;
+  }
+  slot_.accept();
+  controller_seen_ = true;
+  last_rtt_us_ = double(received_ns - publish_ns_) * 1e-3;
+  stats_.rtt_us.push_back(last_rtt_us_);
+  return true;
+}
+
+// Apply tick k's command (or hold the last one; the fail-safe once the watchdog
+// trips) over [t_k, t_k+1).
+void PlantLoop::finish_tick(std::int64_t k) {
+  const bool fresh = slot_.received();
+  if (!fresh) ++stats_.deadline_misses;
+  if (fresh) ++stats_.commands_applied;
+  if (watchdog_.tick(fresh)) {
+    watchdog_changed(watchdog_.tripped());
+    publish_status(k);
+  }
+  apply_tick(k, fresh);
+  if (k % kStatusEveryTicks == 0) publish_status(k);
+}
+
+void PlantLoop::publish_status(std::int64_t k) {
+  const StatusView view = status_view();
+  ehctl_lcm::lcmt_ehctl_plant_status s{};
+  s.utime = static_cast<std::int64_t>(std::llround(double(k) * kPlantTick * 1e6));
+  s.seq = k;
+  s.mode = view.mode;
+  s.watchdog_tripped = watchdog_.tripped();
+  s.ticks_since_command = watchdog_.ticks_since_command();
+  s.watchdog_trips = watchdog_.trips();
+  s.commands_applied = stats_.commands_applied;
+  s.rejected_garbage = stats_.rejected.garbage;
+  s.rejected_stale = stats_.rejected.stale;
+  s.rejected_duplicate = stats_.rejected.duplicate;
+  s.rejected_out_of_order = stats_.rejected.out_of_order;
+  s.rejected_invalid = stats_.rejected.invalid;
+  s.deadline_misses = stats_.deadline_misses;
+  s.master_pressure_pa = view.pressure_pa;
+  s.last_rtt_us = last_rtt_us_;
+  publish_message(lcm_, kPlantStatusChannel, s, buffer_);
+}
+
+bool PlantLoop::wait_for_controller(std::string& error) {
+  if (loop_options_.wait_controller_s <= 0) return true;
+  const std::int64_t give_up =
+      monotonic_ns() + static_cast<std::int64_t>(loop_options_.wait_controller_s * 1e9);
+  while (!controller_seen_ && !stop_requested()) {
+    if (monotonic_ns() >= give_up) {
+      error = "no controller status on " + std::string(kControllerStatusChannel) + " within " +
+              std::to_string(loop_options_.wait_controller_s) + " s";
+      return false;
+    }
+    lcm_.handle_until(std::min(give_up, monotonic_ns() + 50000000));
+  }
+  return true;
+}
+
+bool PlantLoop::run(std::string& error) {
+  if (!wait_for_controller(error)) return false;
+  const auto& o = loop_options_;
+  const bool realtime = o.mode == TimingMode::kRealtime;
+  const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / o.rate_hz));
+  const auto lockstep_timeout_ns = static_cast<std::int64_t>(o.lockstep_timeout_s * 1e9);
+  const std::int64_t progress_every = std::max<std::int64_t>(1, stats_.ticks / 10);
+  const auto spin_ns = static_cast<std::int64_t>(o.spin_us * 1e3);
+  const std::int64_t start_ns = monotonic_ns() + 2 * period_ns;
+  if (realtime) sleep_until_spinning(start_ns, spin_ns);
+
+  for (std::int64_t k = 0; k < stats_.ticks; ++k) {
+    if (stop_requested()) {
+      stats_.interrupted = true;
+      stats_.ticks = k;
+      break;
+    }
+    const std::int64_t deadline = start_ns + (k + 1) * period_ns;
+    const bool late_start = realtime && monotonic_ns() - (deadline - period_ns) > period_ns / 2;
+    const std::int64_t misses_before = stats_.deadline_misses;
+    publish_sample(k);
+    if (realtime) {
+      // Handle messages until the command of tick k is in, then sleep to the next
+      // deadline on the absolute clock; the plant steps in the slack.
+      while (!slot_.received() && monotonic_ns() < deadline && !stop_requested())
+        lcm_.handle_until(deadline);
+      while (lcm_.handle_until(0) > 0) {
+      }  // drain what else is queued (late duplicates, injected traffic)
+      finish_tick(k);
+      if (late_start && stats_.deadline_misses > misses_before) ++stats_.misses_late_start;
+      if (monotonic_ns() > deadline) ++stats_.overruns;
+      sleep_until_spinning(deadline, spin_ns);
+      stats_.jitter_us.push_back(double(monotonic_ns() - deadline) * 1e-3);
+    } else {
+      const std::int64_t give_up = monotonic_ns() + lockstep_timeout_ns;
+      while (!slot_.received() && monotonic_ns() < give_up && !stop_requested())
+        lcm_.handle_until(give_up);
+      finish_tick(k);
+    }
+    if (o.progress && (k + 1) % progress_every == 0) {
+      std::fprintf(stderr, "[plant] tick %lld/%lld  mode %s  misses %lld  rejected %lld\n",
+                   static_cast<long long>(k + 1), static_cast<long long>(stats_.ticks),
+                   status_view().mode_name, static_cast<long long>(stats_.deadline_misses),
+                   static_cast<long long>(stats_.rejected.total()));
+    }
+  }
+  publish_status(stats_.ticks);
+  stats_.watchdog_trips = watchdog_.trips();
+  stats_.final_mode = status_view().mode_name;
+  return true;
+}
+
+}  // namespace ehctl::bridge
