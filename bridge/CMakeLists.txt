@@ -11,7 +11,8 @@ find_path(LCM_INCLUDE_DIR lcm/lcm-cpp.hpp REQUIRED)
 # Link liblcm directly: Debian's lcm.pc asks for glib, which the C++ API does not need.
 find_library(LCM_LIBRARY lcm REQUIRED)
 
-set(EHCTL_LCM_TYPES sensors actuator_command plant_status controller_status)
+set(EHCTL_LCM_TYPES sensors actuator_command plant_status controller_status ehs_sensors
+    ehs_command)
 set(lcm_cpp_dir ${CMAKE_CURRENT_BINARY_DIR}/lcmtypes_cpp)
 set(lcm_py_dir ${CMAKE_CURRENT_BINARY_DIR}/python)
 set(lcm_sources)
@@ -42,8 +43,10 @@ add_library(ehctl_bridge_core STATIC
   src/rt_util.cpp
   src/plant_loop.cpp
   src/plant_node.cpp
+  src/ehs_plant_node.cpp
   src/controller_loop.cpp
   src/controller_node.cpp
+  src/ehs_controller_node.cpp
   src/node_main.cpp)
 add_dependencies(ehctl_bridge_core ehctl_lcmtypes)
 target_include_directories(ehctl_bridge_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -59,7 +62,8 @@ endforeach()
 
 if(EHCTL_BUILD_TESTS)
   find_package(GTest REQUIRED)
-  add_executable(bridge_test test/message_gate_test.cpp test/memq_nodes_test.cpp)
+  add_executable(bridge_test test/message_gate_test.cpp test/memq_nodes_test.cpp
+                 test/memq_ehs_nodes_test.cpp)
   target_link_libraries(bridge_test PRIVATE ehctl_bridge_core GTest::gtest_main)
   target_compile_options(bridge_test PRIVATE ${EHCTL_WARNINGS})
   include(GoogleTest)

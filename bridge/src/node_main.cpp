@@ -11,8 +11,12 @@
 namespace ehctl::bridge {
 
 void add_common_options(CLI::App& app, CommonNodeOptions& o) {
-  app.add_option("--scenario", o.scenario, "ehb-rect | ehb-step | ehb-pedal")
-      ->check(CLI::IsMember(sim::ehb_scenarios()));
+  std::vector<std::string> scenarios = sim::ehb_scenarios();
+  for (const auto& s : sim::ehs_scenarios()) scenarios.push_back(s);
+  app.add_option("--scenario", o.scenario,
+                 "ehb-rect | ehb-step | ehb-pedal (default; paper A's EHB) | ehs-sine | "
+                 "ehs-square (paper B's EHS)")
+      ->check(CLI::IsMember(scenarios));
   app.add_option("--seed", o.seed, "seed of the sensor noise (default 1)");
   cli::add_param_options(app, o.params);
   app.add_option("--lcm-url", o.lcm_url,
@@ -21,24 +25,24 @@ void add_common_options(CLI::App& app, CommonNodeOptions& o) {
   app.add_option("--rt-priority", o.rt_priority, "SCHED_FIFO priority with --rt (default 80)");
   app.add_option("--cpu", o.cpu, "with --rt: pin the node (and LCM's receive thread) to this CPU");
   app.add_option("--controller", o.controller,
-                 "smc (paper A, default) | pid (baseline) | fuzzy (paper B's two modules), as "
-                 "`ehctl sim`")
-      ->check(CLI::IsMember({"smc", "pid", "fuzzy"}));
+                 "as `ehctl sim`: EHB smc (default) | pid | fuzzy; EHS pid (default) | fuzzy | "
+                 "smc");
   app.add_option("--friction-comp", o.friction_comp,
-                 "on (default) | off: the controller's friction compensation, as `ehctl sim`")
-      ->check(CLI::IsMember({"on", "off"}));
+                 "as `ehctl sim`: EHB on (default) | off; EHS none | steady (default) | dynamic "
+                 "(off = none)");
   app.add_option("--summary", o.summary, "write the node's summary JSON here")->type_name("OUT.json");
 }
 
+cli::ScenarioChoice scenario_choice(const CommonNodeOptions& o) {
+  return cli::resolve_scenario_choice(o.scenario, o.controller, o.friction_comp);
+}
+
 sim::EhbScenarioOptions scenario_options(const CommonNodeOptions& o) {
-  const auto store = cli::load_parameters(o.params, "ehb");
-  auto options = store->values().ehb.scenario_options();
-  options.scenario = o.scenario;
-  options.seed = o.seed;
-  options.scalar = sim::Scalar::kFloat;
-  options.controller.friction_compensation = o.friction_comp == "on";
-  options.controller.type = sim::ehb_controller_type(o.controller);
-  return options;
+  return cli::ehb_scenario_options(scenario_choice(o), o.params, o.seed, sim::Scalar::kFloat);
+}
+
+sim::EhsScenarioOptions ehs_scenario_options(const CommonNodeOptions& o) {
+  return cli::ehs_scenario_options(scenario_choice(o), o.params, o.seed, sim::Scalar::kFloat);
 }
 
 nlohmann::json apply_rt(const CommonNodeOptions& o, const char* node) {

@@ -9,7 +9,7 @@
 
 #include "parameters.hpp"
 #include "rt_util.hpp"
-#include "sim/ehb_scenario.hpp"
+#include "scenario_choice.hpp"
 
 namespace CLI {
 class App;
@@ -26,13 +26,18 @@ struct CommonNodeOptions {
   int rt_priority = 80;
   int cpu = -1;         ///< --cpu: pin to this CPU with --rt
   std::string summary;  ///< write the node's summary JSON here
-  std::string controller = "smc";     ///< smc (paper A) | pid (baseline), as `ehctl sim`
-  std::string friction_comp = "on";   ///< on | off, as `ehctl sim`
+  std::string controller;     ///< as `ehctl sim` (empty: the scenario's default)
+  std::string friction_comp;  ///< as `ehctl sim` (empty: the scenario's default)
 };
 
 void add_common_options(CLI::App& app, CommonNodeOptions& options);
+/// The scenario, controller and friction compensation checked and resolved as
+/// `ehctl sim` does (InputError).
+cli::ScenarioChoice scenario_choice(const CommonNodeOptions& options);
 /// The `ehb` parameter set with --params/--set applied, scenario and seed set.
 sim::EhbScenarioOptions scenario_options(const CommonNodeOptions& options);
+/// The same for an EHS scenario (the `ehs` parameter set).
+sim::EhsScenarioOptions ehs_scenario_options(const CommonNodeOptions& options);
 /// `--rt` if asked (says on stderr what was refused), as JSON for the summary. Call it
 /// before creating the Lcm: its receive thread inherits SCHED_FIFO and the CPU mask.
 nlohmann::json apply_rt(const CommonNodeOptions& options, const char* node);

@@ -1,13 +1,16 @@
-// plant_node: the EHB plant and its DAQ behind LCM (DESIGN §4). See --help.
+// plant_node: the EHB (ehb-* scenarios) or EHS (ehs-*) plant and its DAQ behind LCM
+// (DESIGN §4). See --help.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <iostream>
+#include <memory>
 
 #include "commands/sim_output.hpp"
 #include "csv.hpp"
 #include "errors.hpp"
 #include "node_main.hpp"
+#include "ehs_plant_node.hpp"
 #include "plant_node.hpp"
 
 using namespace ehctl;
@@ -15,9 +18,10 @@ using namespace ehctl::bridge;
 
 int main(int argc, char** argv) {
   CLI::App app{"plant_node: EHB plant (double) + DAQ emulation, publishes EHCTL_SENSORS at 1 kHz, "
-               "applies EHCTL_COMMAND"};
+               "applies EHCTL_COMMAND; with an ehs-* scenario the EHS plant on "
+               "EHCTL_EHS_SENSORS / EHCTL_EHS_COMMAND"};
   CommonNodeOptions common;
-  PlantNodeOptions po;
+  PlantLoopOptions loop;
   std::string mode = "lockstep";
   add_common_options(app, common);
   app.add_option("--mode", mode,
@@ -25,40 +29,58 @@ int main(int argc, char** argv) {
                  "`ehctl sim --scalar float`); realtime: absolute-deadline clock, a late "
                  "command is a deadline miss")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
-  app.add_option("--duration", po.duration_s,
+  app.add_option("--duration", loop.duration_s,
                  "run length [s] (default: the scenario's; longer runs repeat it, metrics "
                  "cover the first pass)");
-  app.add_option("--rate-hz", po.rate_hz,
+  app.add_option("--rate-hz", loop.rate_hz,
                  "wall-clock tick rate (default 1000; the model's tick stays 1 ms)")
       ->check(CLI::Range(1.0, 20000.0));
-  app.add_option("--watchdog-ticks", po.watchdog_ticks,
-                 "ticks without a valid command before backup mode (default 5)")
+  app.add_option("--watchdog-ticks", loop.watchdog_ticks,
+                 "ticks without a valid command before the fail-safe: EHB backup mode, EHS valve "
+                 "centred (default 5)")
       ->check(CLI::Range(1, 100000));
-  app.add_option("--lockstep-timeout", po.lockstep_timeout_s,
+  app.add_option("--lockstep-timeout", loop.lockstep_timeout_s,
                  "lockstep: seconds to wait for a command before counting a miss (default 1)");
-  app.add_option("--wait-controller", po.wait_controller_s,
+  app.add_option("--wait-controller", loop.wait_controller_s,
                  "seconds to wait for a controller heartbeat before tick 0 (default 10; 0: "
                  "start at once)");
-  app.add_flag("--progress", po.progress, "progress lines on stderr");
-  app.add_option("--spin-us", po.spin_us,
+  app.add_flag("--progress", loop.progress, "progress lines on stderr");
+  app.add_option("--spin-us", loop.spin_us,
                  "realtime: busy-wait this long before each deadline instead of sleeping "
                  "through it (default 80; 0: sleep only)")
       ->check(CLI::Range(0.0, 900.0));
 
   return run_node(app, argc, argv, [&]() -> int {
-    if (!(po.duration_s >= 0)) throw cli::InputError("--duration must be >= 0");
-    po.scenario = scenario_options(common);
-    po.mode = mode == "realtime" ? TimingMode::kRealtime : TimingMode::kLockstep;
+    if (!(loop.duration_s >= 0)) throw cli::InputError("--duration must be >= 0");
+    loop.mode = mode == "realtime" ? TimingMode::kRealtime : TimingMode::kLockstep;
+    const bool ehs = scenario_choice(common).ehs;
+    PlantNodeOptions ehb_options;
+    EhsPlantNodeOptions ehs_options;
+    static_cast<PlantLoopOptions&>(ehb_options) = loop;
+    static_cast<PlantLoopOptions&>(ehs_options) = loop;
+    if (ehs)
+      ehs_options.scenario = ehs_scenario_options(common);
+    else
+      ehb_options.scenario = scenario_options(common);
     install_stop_handlers();
     const nlohmann::json rt = apply_rt(common, "plant");  // before LCM's threads exist
     Lcm lcm(common.lcm_url);
-    PlantNode node(lcm, po);
+    std::unique_ptr<PlantLoop> plant;
+    nlohmann::json metrics;
+    if (ehs)
+      plant = std::make_unique<EhsPlantNode>(lcm, ehs_options);
+    else
+      plant = std::make_unique<PlantNode>(lcm, ehb_options);
     std::string error;
-    if (!node.run(error)) {
+    if (!plant->run(error)) {
       std::cerr << "error: " << error << '\n';
       return cli::kExitRunFailure;
     }
-    auto stats = node.stats();
+    if (ehs)
+      metrics = cli::ehs_metrics_json(static_cast<const EhsPlantNode&>(*plant).metrics());
+    else
+      metrics = cli::ehb_metrics_json(static_cast<const PlantNode&>(*plant).metrics());
+    auto stats = plant->stats();
     const auto& r = stats.rejected;
     nlohmann::json summary = {
         {"ticks", stats.ticks},
@@ -77,9 +99,9 @@ int main(int argc, char** argv) {
         {"scenario", common.scenario},
         {"seed", common.seed},
         {"mode", mode},
-        {"rate_hz", po.rate_hz},
+        {"rate_hz", loop.rate_hz},
         {"rt", rt},
-        {"metrics", cli::ehb_metrics_json(node.metrics())}};
+        {"metrics", metrics}};
     if (!common.summary.empty()) cli::write_text_file(common.summary, summary.dump(2) + "\n");
     return stats.interrupted ? cli::kExitRunFailure : cli::kExitOk;
   });

@@ -1,0 +1,35 @@
+#pragma once
+/// @file
+/// The control computer's side of the bridge for paper B's EHS:
+/// EhsForceController<float> (the DSP side on float, as the EHB's) behind LCM, built as
+/// `ehctl sim ehs-* --scalar float` builds it. One accepted EHCTL_EHS_SENSORS message →
+/// one EHCTL_EHS_COMMAND echoing its seq and utime.
+#include "controller_loop.hpp"
+#include "ehctl_lcm/lcmt_ehctl_ehs_command.hpp"
+#include "ehctl_lcm/lcmt_ehctl_ehs_sensors.hpp"
+#include "ehs_plant_node.hpp"  // channel names
+#include "sim/ehs_scenario.hpp"
+
+namespace ehctl::bridge {
+
+class EhsControllerNode final : public ControllerLoop {
+ public:
+  using Controller = control::EhsForceController<float>;
+
+  /// Subscribes to EHCTL_EHS_SENSORS of `lcm`. Throws cli::InputError for invalid
+  /// parameters.
+  EhsControllerNode(LcmInterface& lcm, const sim::EhsScenarioOptions& options);
+
+  /// Every value finite and within the transducers' ranges; otherwise the safe
+  /// command (valve centre) and the fault flag, the controller's state untouched.
+  bool sample_in_range(const ehctl_lcm::lcmt_ehctl_ehs_sensors& m) const;
+
+ private:
+  void compute(const ehctl_lcm::lcmt_ehctl_ehs_sensors& m, ehctl_lcm::lcmt_ehctl_ehs_command& cmd);
+
+  sim::EhsScenarioOptions options_;
+  Controller controller_;
+  Controller::State state_;
+};
+
+}  // namespace ehctl::bridge

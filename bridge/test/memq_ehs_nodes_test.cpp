@@ -1,0 +1,177 @@
+// The EHS plant and controller nodes over memq:// (in-process LCM, nothing on the
+// network): a lockstep run equal to `ehctl sim ehs-* --scalar float`, the fail-safe
+// (valve centre) on a silent controller and its end, and non-finite samples never
+// reaching the valve command.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "ehs_controller_node.hpp"
+#include "ehs_plant_node.hpp"
+#include "rt_util.hpp"
+
+namespace ehctl::bridge {
+namespace {
+
+using ehctl_lcm::lcmt_ehctl_ehs_command;
+using ehctl_lcm::lcmt_ehctl_ehs_sensors;
+
+sim::EhsScenarioOptions sine(control::EhsControllerType type,
+                             control::EhsFrictionCompensation compensation) {
+  sim::EhsScenarioOptions o;
+  o.scenario = "ehs-sine";
+  o.seed = 4;
+  o.scalar = sim::Scalar::kFloat;
+  o.duration_s = 6;  // one period (one maximum): shorter than the scenario, the same code
+  o.controller.type = type;
+  o.controller.compensation = compensation;
+  return o;
+}
+
+void pump(LcmInterface& lcm) {
+  while (lcm.handle_until(monotonic_ns()) > 0) {
+  }
+}
+
+TEST(EhsLockstep, BothNodesOverMemqEqualTheOfflineSimulation) {
+  for (const auto type : {control::EhsControllerType::kPid, control::EhsControllerType::kFuzzy,
+                          control::EhsControllerType::kSlidingMode}) {
+    Lcm lcm("memq://");
+    EhsPlantNodeOptions po;
+    po.scenario = sine(type, control::EhsFrictionCompensation::kDynamic);
+    po.wait_controller_s = 0;
+    EhsPlantNode plant(lcm, po);
+    EhsControllerNode controller(lcm, po.scenario);
+    std::string error;
+    ASSERT_TRUE(plant.run(error)) << error;
+    const auto offline = sim::run_ehs_scenario(po.scenario).metrics;
+    const auto& hil = plant.metrics();
+    EXPECT_EQ(plant.stats().ticks, 6001);
+    EXPECT_EQ(plant.stats().deadline_misses, 0);
+    EXPECT_EQ(hil.rmse_n, offline.rmse_n);
+    EXPECT_EQ(hil.error_at_max_force_n, offline.error_at_max_force_n);
+    EXPECT_EQ(hil.max_abs_error_n, offline.max_abs_error_n);
+  }
+}
+
+TEST(EhsPlantNode, SilentControllerCentresTheValveAndTheNextCommandResumes) {
+  Lcm lcm("memq://");
+  EhsPlantNodeOptions po;
+  po.scenario = sine(control::EhsControllerType::kPid, control::EhsFrictionCompensation::kSteady);
+  po.watchdog_ticks = 5;
+  EhsPlantNode plant(lcm, po);
+  std::vector<std::uint8_t> buf;
+  const auto answer = [&](std::int64_t k, double u) {
+    lcmt_ehctl_ehs_command c{};
+    c.seq = k;
+    c.utime = k * 1000;
+    c.valve_command = u;
+    publish_message(lcm, kEhsCommandChannel, c, buf);
+    pump(lcm);
+  };
+  std::int64_t k = 0;
+  plant.publish_sample(k);
+  answer(k, 0.3);
+  plant.finish_tick(k++);
+  EXPECT_EQ(plant.applied_valve_command(), 0.3);
+  for (int silent = 1; silent <= 5; ++silent, ++k) {
+    plant.publish_sample(k);
+    plant.finish_tick(k);
+    EXPECT_EQ(plant.fail_safe(), silent == 5) << silent;
+    EXPECT_EQ(plant.applied_valve_command(), silent < 5 ? 0.3 : 0.0)
+        << silent;  // held, then centred
+  }
+  plant.publish_sample(k);
+  auto nan = std::numeric_limits<double>::quiet_NaN();
+  answer(k, nan);  // not a valid command: still the fail-safe
+  plant.finish_tick(k++);
+  EXPECT_TRUE(plant.fail_safe());
+  EXPECT_EQ(plant.stats().rejected.invalid, 1);
+  plant.publish_sample(k);
+  answer(k, -0.2);
+  plant.finish_tick(k);
+  EXPECT_FALSE(plant.fail_safe());
+  EXPECT_EQ(plant.applied_valve_command(), -0.2);
+}
+
+TEST(EhsControllerNode, NonFiniteSampleGivesValveCentreAndAFaultAndIsCounted) {
+  Lcm lcm("memq://");
+  const auto options =
+      sine(control::EhsControllerType::kFuzzy, control::EhsFrictionCompensation::kDynamic);
+  EhsControllerNode node(lcm, options);
+  std::vector<lcmt_ehctl_ehs_command> commands;
+  lcm.subscribe(kEhsCommandChannel, [&](const void* d, int n) {
+    lcmt_ehctl_ehs_command c;
+    ASSERT_TRUE(decode_message(d, n, c));
+    commands.push_back(c);
+  });
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<std::uint8_t> buf;
+  std::int64_t seq = 0;
+  std::vector<bool> bad;
+  const auto send = [&](lcmt_ehctl_ehs_sensors m, bool is_bad) {
+    m.seq = seq;
+    m.utime = seq * 1000;
+    ++seq;
+    publish_message(lcm, kEhsSensorsChannel, m, buf);
+    bad.push_back(is_bad);
+  };
+  lcmt_ehctl_ehs_sensors good{};
+  good.force_command_n = 2000;
+  good.p1_pa = 6e6;
+  good.p2_pa = 3e6;
+  good.supply_pressure_pa = 10e6;
+  good.encoder_counts = 120;
+  good.load_cell_n = 1900;
+  send(good, false);
+  for (double lcmt_ehctl_ehs_sensors::* field :
+       {&lcmt_ehctl_ehs_sensors::force_command_n, &lcmt_ehctl_ehs_sensors::force_command_rate_n_s,
+        &lcmt_ehctl_ehs_sensors::p1_pa, &lcmt_ehctl_ehs_sensors::p2_pa,
+        &lcmt_ehctl_ehs_sensors::supply_pressure_pa, &lcmt_ehctl_ehs_sensors::load_cell_n}) {
+    for (const double value : {nan, inf, -inf}) {
+      auto m = good;
+      m.*field = value;
+      send(m, true);
+      send(good, false);
+    }
+  }
+  auto far = good;
+  far.p1_pa = 1e12;  // beyond the transducer's range
+  send(far, true);
+  send(good, false);
+  pump(lcm);
+  ASSERT_EQ(commands.size(), bad.size());
+  for (std::size_t i = 0; i < commands.size(); ++i) {
+    const auto& c = commands[i];
+    EXPECT_EQ(c.seq, std::int64_t(i));
+    EXPECT_TRUE(std::isfinite(c.valve_command)) << i;
+    EXPECT_LE(std::abs(c.valve_command), 1.0) << i;
+    EXPECT_TRUE(std::isfinite(c.friction_estimate_n)) << i;
+    EXPECT_EQ(bool(c.fault), bool(bad[i])) << i;
+    if (bad[i]) {
+      EXPECT_EQ(c.valve_command, 0.0) << i;
+    }
+  }
+  EXPECT_EQ(node.fault_count(), 19);
+  EXPECT_NE(commands.back().valve_command, 0.0);  // the good samples still drive the valve
+
+  // stale, duplicate and garbage samples: counted, not answered
+  auto old = good;
+  old.seq = 3;
+  publish_message(lcm, kEhsSensorsChannel, old, buf);
+  old.seq = seq - 1;
+  publish_message(lcm, kEhsSensorsChannel, old, buf);
+  const char junk[] = "garbage";
+  lcm.publish(kEhsSensorsChannel, junk, sizeof junk);
+  pump(lcm);
+  EXPECT_EQ(commands.size(), bad.size());
+  EXPECT_EQ(node.rejected().stale, 1);
+  EXPECT_EQ(node.rejected().duplicate, 1);
+  EXPECT_EQ(node.rejected().garbage, 1);
+}
+
+}  // namespace
+}  // namespace ehctl::bridge
