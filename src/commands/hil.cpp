@@ -1,5 +1,5 @@
 // ehctl hil [--scenario S] [--duration SEC] [--mode lockstep|realtime] [--rt] [--seed N]
-//   [--controller smc|pid|fuzzy] [--friction-comp on|off]
+//   [--controller smc|pid|fuzzy] [--friction-comp on|off|none|steady|dynamic]
 //   [--summary OUT.json] [--log OUT.lcmlog] [--params F] [--set k=v]...
 //
 // Launcher of the HIL bridge (DESIGN §4, §8): a private network namespace so LCM's
@@ -30,7 +30,7 @@
 #include "csv.hpp"
 #include "errors.hpp"
 #include "parameters.hpp"
-#include "sim/ehb_scenario.hpp"
+#include "scenario_choice.hpp"
 
 namespace ehctl::cli {
 namespace {
@@ -50,8 +50,8 @@ struct HilOptions {
   std::string summary;
   std::string log;
   int watchdog_ticks = 5;
-  std::string controller = "smc";
-  std::string friction_comp = "on";
+  std::string controller;     // empty: the scenario's default, as `ehctl sim`
+  std::string friction_comp;  // empty: the scenario's default, as `ehctl sim`
   ParamOptions params;
 };
 
@@ -231,7 +231,10 @@ nlohmann::json read_json(const fs::path& path, const char* what) {
 
 void run_hil(const HilOptions& o) {
   if (!(o.duration >= 0)) throw InputError("--duration must be >= 0");
-  load_parameters(o.params, "ehb");  // bad --params/--set: exit 2 before anything starts
+  // The combination and --params/--set checked as `ehctl sim` checks them: exit 2
+  // before anything starts.
+  const ScenarioChoice choice = resolve_scenario_choice(o.scenario, o.controller, o.friction_comp);
+  load_parameters(o.params, choice.parameter_set());
   const fs::path plant_bin = find_node("plant_node");
   const fs::path controller_bin = find_node("controller_node");
 
@@ -252,8 +255,8 @@ void run_hil(const HilOptions& o) {
   } remove_work{work};
 
   std::vector<std::string> common{"--scenario", o.scenario, "--seed", std::to_string(o.seed),
-                                  "--lcm-url", kHilLcmUrl, "--controller", o.controller,
-                                  "--friction-comp", o.friction_comp};
+                                  "--lcm-url", kHilLcmUrl, "--controller", choice.controller,
+                                  "--friction-comp", choice.friction_comp};
   if (!o.params.file.empty()) common.insert(common.end(), {"--params", o.params.file});
   for (const auto& s : o.params.sets) common.insert(common.end(), {"--set", s});
   if (o.rt) common.push_back("--rt");
@@ -329,8 +332,8 @@ void run_hil(const HilOptions& o) {
   auto rtt = plant["rtt_us"];
   nlohmann::json summary = {
       {"scenario", o.scenario},
-      {"controller", o.controller},
-      {"friction_comp", o.friction_comp},
+      {"controller", choice.controller},
+      {"friction_comp", choice.friction_comp},
       {"scalar", "float"},
       {"seed", o.seed},
       {"mode", o.mode},
@@ -380,8 +383,13 @@ void register_hil_command(CLI::App& app) {
   auto o = std::make_shared<HilOptions>();
   CLI::App* command = app.add_subcommand(
       "hil", "Run the plant and controller processes over LCM (hardware-in-the-loop bridge)");
-  command->add_option("--scenario", o->scenario, "ehb-rect | ehb-step | ehb-pedal (default)")
-      ->check(CLI::IsMember(sim::ehb_scenarios()));
+  std::vector<std::string> scenarios = sim::ehb_scenarios();
+  for (const auto& s : sim::ehs_scenarios()) scenarios.push_back(s);
+  command
+      ->add_option("--scenario", o->scenario,
+                   "ehb-rect | ehb-step | ehb-pedal (default; paper A's EHB) | ehs-sine | "
+                   "ehs-square (paper B's EHS), as `ehctl sim`")
+      ->check(CLI::IsMember(scenarios));
   command->add_option("--duration", o->duration,
                       "seconds (default: the scenario's length; longer runs repeat it)");
   command->add_option("--mode", o->mode,
@@ -394,20 +402,22 @@ void register_hil_command(CLI::App& app) {
   command->add_option("--log", o->log, "record every LCM message with lcm-logger")
       ->type_name("OUT.lcmlog");
   command->add_option("--watchdog-ticks", o->watchdog_ticks,
-                      "ticks without a valid command before backup mode (default 5)")
+                      "ticks without a valid command before the fail-safe: EHB backup mode, EHS "
+                      "valve centred (default 5)")
       ->check(CLI::Range(1, 100000));
   command->add_option("--controller", o->controller,
-                      "smc (paper A, default) | pid (baseline) | fuzzy (paper B's two "
-                      "modules), as `ehctl sim`")
-      ->check(CLI::IsMember({"smc", "pid", "fuzzy"}));
+                      "as `ehctl sim`: EHB smc (default) | pid | fuzzy; EHS pid (default) | "
+                      "fuzzy | smc");
   command->add_option("--friction-comp", o->friction_comp,
-                      "on (default) | off: the controller's friction compensation, as `ehctl sim`")
-      ->check(CLI::IsMember({"on", "off"}));
+                      "as `ehctl sim`: EHB on (default) | off; EHS none | steady (default) | "
+                      "dynamic (off = none)");
   add_param_options(*command, o->params);
   command->footer(
       "Needs root (or CAP_SYS_ADMIN) for the private network namespace ehctl-<pid>; LCM\n"
       "traffic (udpm://239.255.76.67:7667?ttl=0) never leaves its loopback. The nodes\n"
-      "plant_node and controller_node also run on their own with --lcm-url.\n"
+      "plant_node and controller_node also run on their own with --lcm-url. EHB channels\n"
+      "EHCTL_SENSORS / EHCTL_COMMAND, EHS EHCTL_EHS_SENSORS / EHCTL_EHS_COMMAND; both\n"
+      "EHCTL_PLANT_STATUS (mode 0 active, 3 fail-safe) and EHCTL_CONTROLLER_STATUS.\n"
       "Summary: {ticks, deadline_misses, rtt_us{p50,p99,p999,max}, watchdog_trips,\n"
       "rejected_messages, metrics{...as in sim}} plus jitter, compute time and rt status.");
   command->callback([o] { run_hil(*o); });
