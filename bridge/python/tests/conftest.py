@@ -92,3 +92,43 @@ def wait_ready(p, timeout=5.0):
 
 def read_json(path):
     return json.loads(Path(path).read_text(encoding="utf-8"))
+
+
+def kill_9_and_restart_controller(netns, tmp_path, scenario, sensors_channel, kill_after_s):
+    """A realtime run of `scenario` whose controller_node is killed with SIGKILL after
+    `kill_after_s` and restarted 0.6 s later: the plant reports the fail-safe (mode 3,
+    watchdog tripped after 5 silent ticks) within the watchdog time, keeps publishing
+    on `sensors_channel`, and is active (mode 0) again after the restart."""
+    watcher = netns.agent("watch", 3.5, "--sensors-channel", sensors_channel)
+    wait_ready(watcher)
+    controller = netns.node("controller_node", "--scenario", scenario)
+    plant = netns.node("plant_node", "--scenario", scenario, "--mode", "realtime", "--rt",
+                       "--duration", "3", "--watchdog-ticks", "5",
+                       "--summary", tmp_path / "plant.json")
+    time.sleep(kill_after_s)
+    controller.send_signal(signal.SIGKILL)
+    t_kill = time.monotonic()
+    controller.wait()
+    time.sleep(0.6)
+    t_restart = time.monotonic()
+    again = netns.node("controller_node", "--scenario", scenario)
+    out, err = plant.communicate(timeout=10)
+    assert plant.returncode == 0, err
+    netns.stop(again)
+    seen = json.loads(watcher.communicate(timeout=10)[0].splitlines()[-1])
+    status, sensors = seen["status"], seen["sensor_times"]
+    before = [s for s in status if s["t"] < t_kill]
+    assert before and before[-1]["mode"] == 0  # active while the controller ran
+    fail_safe = [s for s in status if s["t"] >= t_kill and s["mode"] == 3]
+    assert fail_safe, "no fail-safe status after kill -9"
+    first = fail_safe[0]
+    assert first["tripped"] and first["since"] == 5
+    assert first["t"] - t_kill < 0.05, "fail-safe later than the watchdog time (5 ms) + slack"
+    # the plant kept publishing sensors while the controller was dead
+    dead = [t for t in sensors if t_kill + 0.05 < t < t_restart]
+    assert len(dead) > 400
+    resumed = [s for s in status if s["t"] > t_restart and s["mode"] == 0]
+    assert resumed, "not active again after the restart"
+    summary = read_json(tmp_path / "plant.json")
+    assert summary["watchdog_trips"] >= 1 and summary["final_mode"] == "active"
+    return summary

@@ -3,6 +3,7 @@ namespace (`ip netns exec`). It uses only the PyPI `lcm` package and the Python 
 lcm-gen generated at build time (PYTHONPATH=<build>/bridge/python).
 
   watch  SECONDS             record plant status and count sensor messages
+                             (--sensors-channel: EHCTL_SENSORS by default)
   inject SECONDS             garbage, truncated, foreign-fingerprint, stale and
                              future messages on the command and sensor channels
   nan    COUNT               play the plant: samples with NaN/inf/out-of-range values
@@ -36,14 +37,14 @@ def pump(lc, seconds):
         lc.handle_timeout(max(1, int((end - time.monotonic()) * 1000)))
 
 
-def watch(lc, seconds):
+def watch(lc, seconds, sensors_channel=SENSORS):
     status, sensors = [], []
     def on_status(_, data):
         s = lcmt_ehctl_plant_status.decode(data)
         status.append({"t": time.monotonic(), "seq": s.seq, "mode": s.mode,
                        "tripped": bool(s.watchdog_tripped), "since": s.ticks_since_command})
     lc.subscribe(PLANT_STATUS, on_status)
-    lc.subscribe(SENSORS, lambda _, d: sensors.append(time.monotonic()))
+    lc.subscribe(sensors_channel, lambda _, d: sensors.append(time.monotonic()))
     ready()
     pump(lc, seconds)
     return {"status": status, "sensor_times": sensors}
@@ -154,9 +155,11 @@ def main():
     ap.add_argument("--lcm-url", required=True)
     ap.add_argument("what", choices=["watch", "inject", "nan", "client"])
     ap.add_argument("amount", type=float)
+    ap.add_argument("--sensors-channel", default=SENSORS,
+                    help="watch: the plant's sensor channel (EHCTL_EHS_SENSORS for the EHS)")
     a = ap.parse_args()
     lc = lcm.LCM(a.lcm_url)
-    result = {"watch": watch, "inject": inject, "nan": lambda l, n: nan(l, int(n)),
+    result = {"watch": lambda l, s: watch(l, s, a.sensors_channel), "inject": inject, "nan": lambda l, n: nan(l, int(n)),
               "client": client}[a.what](lc, a.amount)
     print(json.dumps(result), flush=True)
 

@@ -10,7 +10,7 @@ import time
 
 import pytest
 
-from conftest import read_json, wait_ready
+from conftest import kill_9_and_restart_controller, read_json, wait_ready
 
 
 def metric_lines(text):
@@ -68,38 +68,8 @@ def test_hil_bad_input_exits_2(ehctl):
 
 
 def test_kill_9_controller_gives_backup_within_watchdog_and_restart_gives_active(netns, tmp_path):
-    watcher = netns.agent("watch", 3.5)
-    wait_ready(watcher)
-    controller = netns.node("controller_node", "--scenario", "ehb-pedal")
-    plant = netns.node("plant_node", "--scenario", "ehb-pedal", "--mode", "realtime", "--rt",
-                       "--duration", "3", "--watchdog-ticks", "5",
-                       "--summary", tmp_path / "plant.json")
-    time.sleep(1.2)  # braking: the pedal is pressed from 0.2 s on
-    controller.send_signal(signal.SIGKILL)
-    t_kill = time.monotonic()
-    controller.wait()
-    time.sleep(0.6)
-    t_restart = time.monotonic()
-    again = netns.node("controller_node", "--scenario", "ehb-pedal")
-    out, err = plant.communicate(timeout=10)
-    assert plant.returncode == 0, err
-    netns.stop(again)
-    seen = json.loads(watcher.communicate(timeout=10)[0].splitlines()[-1])
-    status, sensors = seen["status"], seen["sensor_times"]
-    before = [s for s in status if s["t"] < t_kill]
-    assert before and before[-1]["mode"] == 0  # active while the controller ran
-    backup = [s for s in status if s["t"] >= t_kill and s["mode"] == 3]
-    assert backup, "no backup status after kill -9"
-    first = backup[0]
-    assert first["tripped"] and first["since"] == 5
-    assert first["t"] - t_kill < 0.05, "backup later than the watchdog time (5 ms) + slack"
-    # the plant kept publishing sensors while the controller was dead
-    dead = [t for t in sensors if t_kill + 0.05 < t < t_restart]
-    assert len(dead) > 400
-    resumed = [s for s in status if s["t"] > t_restart and s["mode"] == 0]
-    assert resumed, "not active again after the restart"
-    summary = read_json(tmp_path / "plant.json")
-    assert summary["watchdog_trips"] >= 1 and summary["final_mode"] == "active"
+    # braking: the pedal is pressed from 0.2 s on
+    kill_9_and_restart_controller(netns, tmp_path, "ehb-pedal", "EHCTL_SENSORS", kill_after_s=1.2)
 
 
 def test_hostile_traffic_is_counted_and_ignored(netns, tmp_path):
