@@ -1,10 +1,14 @@
 #!/usr/bin/env python3
 """Read an LCM log of the HIL bridge (`ehctl hil --log OUT.lcmlog`, or lcm-logger run
 by hand) with the PyPI `lcm` package and the Python types lcm-gen generated at build
-time (<build>/bridge/python/ehctl_lcm), summarise it and plot it.
+time (<build>/bridge/python/ehctl_lcm), summarise it and plot it. The plant is told by
+the channels the log holds: EHB (paper A: EHCTL_SENSORS / EHCTL_COMMAND) or EHS
+(paper B: EHCTL_EHS_SENSORS / EHCTL_EHS_COMMAND); a log with neither is an error.
 
-  hil_log.py summary LOG [--json OUT.json]   channels, ticks, answered samples, latency
-  hil_log.py plot LOG --out OUT.png          pressures, motor command, latency
+  hil_log.py summary LOG [--json OUT.json]   plant, channels, ticks, answered samples, latency
+  hil_log.py plot LOG --out OUT.png          EHB: pressures and p_des, motor torque, latency;
+                                             EHS: force command vs load cell, valve command
+                                             and friction estimate, p1/p2/supply, latency
 
 Latency is the logger's view: receive time of the command echoing seq k minus that of
 sensor sample k (lcm-logger timestamps, µs), next to the plant's own round trip
@@ -16,13 +20,89 @@ import json
 import math
 import os
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 
 import lcm
 
-SENSORS, COMMAND = "EHCTL_SENSORS", "EHCTL_COMMAND"
 PLANT_STATUS, CONTROLLER_STATUS = "EHCTL_PLANT_STATUS", "EHCTL_CONTROLLER_STATUS"
 LOG_MAGIC = b"\xed\xa1\xda\x01"  # every event of an LCM log starts with this word
+
+
+@dataclass(frozen=True)
+class Trace:
+    """One line of a plot panel: `value(sensor, command)` of each sample (the command is
+    None for an unanswered one; a trace `of` "command" is drawn only where it exists)."""
+    label: str
+    value: object
+    of: str = "sensor"  # "sensor" | "command"
+    style: str = "-"
+    lw: float = 0.8
+    right: bool = False  # on the panel's second y axis
+
+
+@dataclass(frozen=True)
+class Panel:
+    ylabel: str
+    traces: tuple
+    ylabel_right: str = None
+    faults: bool = False  # mark samples answered with the safe command (at 0)
+
+
+@dataclass(frozen=True)
+class Plant:
+    """What tells one plant's log apart and how to read and draw it."""
+    name: str
+    sensors: str  # channel
+    command: str
+    sensors_type: str  # class in ehctl_lcm
+    command_type: str
+    panels: object  # sensors_by_seq -> [Panel] (the latency panel comes last, for all)
+    fault_label: str = "fault (safe command)"
+
+
+MPA, KN = 1e-6, 1e-3  # Pa -> MPa, N -> kN
+
+
+def _ehb_panels(sensors):
+    n_wheels = max((m.circuit_count for _, m in sensors.values()), default=0)
+    wheels = tuple(Trace(f"wheel {i + 1} (sensor)",
+                         lambda s, c, i=i: s.wheel_pressure_pa[i] * MPA, lw=0.6)
+                   for i in range(n_wheels))
+    pressures = (Trace("master p_m (sensor)", lambda s, c: s.master_pressure_pa * MPA),
+                 *wheels,
+                 Trace("p_des (controller)", lambda s, c: c.pressure_desired_pa * MPA,
+                       of="command", style="k--", lw=0.9))
+    command = (Trace("motor torque", lambda s, c: c.motor_torque_nm, of="command"),
+               Trace("friction compensation", lambda s, c: c.friction_estimate_nm, of="command"))
+    return [Panel("pressure [MPa]", pressures),
+            Panel("command [N·m]", command, faults=True)]
+
+
+def _ehs_panels(sensors):
+    force = (Trace("F_cmd (scenario)", lambda s, c: s.force_command_n * KN, style="k--"),
+             Trace("load cell (sensor)", lambda s, c: s.load_cell_n * KN),
+             Trace("(p1 − p2)·A fed back (controller)", lambda s, c: c.pressure_force_n * KN,
+                   of="command"))
+    valve = (Trace("valve command u", lambda s, c: c.valve_command, of="command"),
+             Trace("friction estimate F̂ (right axis)", lambda s, c: c.friction_estimate_n,
+                   of="command", style="C1-", right=True))
+    pressures = (Trace("p1 (sensor)", lambda s, c: s.p1_pa * MPA),
+                 Trace("p2 (sensor)", lambda s, c: s.p2_pa * MPA),
+                 Trace("supply (sensor)", lambda s, c: s.supply_pressure_pa * MPA))
+    return [Panel("force [kN]", force),
+            Panel("valve command u [-1…1]", valve, ylabel_right="friction estimate F̂ [N]",
+                  faults=True),
+            Panel("pressure [MPa]", pressures)]
+
+
+PLANTS = (
+    Plant("ehb", "EHCTL_SENSORS", "EHCTL_COMMAND", "lcmt_ehctl_sensors",
+          "lcmt_ehctl_actuator_command", _ehb_panels),
+    Plant("ehs", "EHCTL_EHS_SENSORS", "EHCTL_EHS_COMMAND", "lcmt_ehctl_ehs_sensors",
+          "lcmt_ehctl_ehs_command", _ehs_panels, fault_label="fault (valve centred)"),
+)
+SENSORS, COMMAND = PLANTS[0].sensors, PLANTS[0].command  # the EHB's, as before
 
 
 def _import_types(types_dir=None):
@@ -46,20 +126,22 @@ def _import_types(types_dir=None):
 
 class HilLog:
     """The bridge's messages of one log, decoded. Messages that do not decode (hostile
-    traffic, foreign types) are counted in `undecodable`, never raised."""
+    traffic, foreign types) are counted in `undecodable`, never raised. `plant` is the
+    Plant whose sensor or command channel the log holds (None if neither or both:
+    `plant_error` says which); `sensors` and `commands` are that plant's messages."""
 
     def __init__(self, path, types_dir=None):
         t = _import_types(types_dir)
-        decoders = {SENSORS: t.lcmt_ehctl_sensors, COMMAND: t.lcmt_ehctl_actuator_command,
-                    PLANT_STATUS: t.lcmt_ehctl_plant_status,
+        decoders = {PLANT_STATUS: t.lcmt_ehctl_plant_status,
                     CONTROLLER_STATUS: t.lcmt_ehctl_controller_status}
+        for p in PLANTS:
+            decoders[p.sensors] = getattr(t, p.sensors_type)
+            decoders[p.command] = getattr(t, p.command_type)
         self.path = str(path)
         self.counts = {}
         self.undecodable = 0
-        # (logger timestamp [µs], message), in log order
-        self.sensors, self.commands, self.plant_status, self.controller_status = [], [], [], []
-        lists = {SENSORS: self.sensors, COMMAND: self.commands,
-                 PLANT_STATUS: self.plant_status, CONTROLLER_STATUS: self.controller_status}
+        # channel -> [(logger timestamp [µs], message)], in log order
+        self.by_channel = {ch: [] for ch in decoders}
         with open(self.path, "rb") as f:  # OSError for a missing file
             magic = f.read(4)
         if magic and magic != LOG_MAGIC:
@@ -75,8 +157,22 @@ class HilLog:
             except Exception:  # garbage, truncated, another fingerprint
                 self.undecodable += 1
                 continue
-            lists[event.channel].append((event.timestamp, msg))
+            self.by_channel[event.channel].append((event.timestamp, msg))
         log.close()
+        self.plant_status = self.by_channel[PLANT_STATUS]
+        self.controller_status = self.by_channel[CONTROLLER_STATUS]
+        present = [p for p in PLANTS if self.counts.get(p.sensors) or self.counts.get(p.command)]
+        self.plant = present[0] if len(present) == 1 else None
+        if not present:
+            self.plant_error = "no sensor or command channel of a known plant (" + ", ".join(
+                f"{p.name.upper()}: {p.sensors} / {p.command}" for p in PLANTS) + ")"
+        elif len(present) > 1:
+            self.plant_error = "holds the channels of more than one plant (" + ", ".join(
+                p.name for p in present) + ")"
+        else:
+            self.plant_error = None
+        self.sensors = self.by_channel[self.plant.sensors] if self.plant else []
+        self.commands = self.by_channel[self.plant.command] if self.plant else []
 
     def sensors_by_seq(self):
         """First sensor message of each seq (a replayed log may repeat none)."""
@@ -103,6 +199,7 @@ class HilLog:
         rtt = sorted(m.last_rtt_us for _, m in self.plant_status if m.last_rtt_us > 0)
         return {
             "log": self.path,
+            "plant": self.plant.name if self.plant else None,
             "channels": self.counts,
             "undecodable": self.undecodable,
             "sensor_samples": len(s),
@@ -123,43 +220,44 @@ class HilLog:
 
         s, c = self.sensors_by_seq(), self.commands_by_seq()
         seqs = sorted(s)
-        t = [s[k][1].utime * 1e-6 for k in seqs]
-        fig, ax = plt.subplots(3, 1, figsize=(10, 9), sharex=True)
-        ax[0].plot(t, [s[k][1].master_pressure_pa * 1e-6 for k in seqs], lw=0.8,
-                   label="master p_m (sensor)")
-        n_wheels = max((s[k][1].circuit_count for k in seqs), default=0)
-        for i in range(n_wheels):
-            ax[0].plot(t, [s[k][1].wheel_pressure_pa[i] * 1e-6 for k in seqs], lw=0.6,
-                       label=f"wheel {i + 1} (sensor)")
-        cs = [k for k in seqs if k in c]
-        tc = [s[k][1].utime * 1e-6 for k in cs]
-        ax[0].plot(tc, [c[k][1].pressure_desired_pa * 1e-6 for k in cs], "k--", lw=0.9,
-                   label="p_des (controller)")
-        ax[0].set_ylabel("pressure [MPa]")
-        ax[0].legend(loc="best", fontsize=8)
-        ax[1].plot(tc, [c[k][1].motor_torque_nm for k in cs], lw=0.8, label="motor torque")
-        ax[1].plot(tc, [c[k][1].friction_estimate_nm for k in cs], lw=0.8,
-                   label="friction compensation")
-        faults = [k for k in cs if c[k][1].fault]
-        if faults:
-            ax[1].plot([s[k][1].utime * 1e-6 for k in faults], [0.0] * len(faults), "rx",
-                       label="fault (safe command)")
-        ax[1].set_ylabel("command [N·m]")
-        ax[1].legend(loc="best", fontsize=8)
+        answered = [k for k in seqs if k in c]
+        panels = self.plant.panels(s)
+        fig, axes = plt.subplots(len(panels) + 1, 1, figsize=(10, 3 * len(panels) + 3),
+                                 sharex=True)
+        for ax, panel in zip(axes, panels):
+            right = ax.twinx() if panel.ylabel_right else None
+            for tr in panel.traces:
+                ks = answered if tr.of == "command" else seqs
+                (right if tr.right else ax).plot(
+                    [s[k][1].utime * 1e-6 for k in ks],
+                    [tr.value(s[k][1], c[k][1] if k in c else None) for k in ks],
+                    tr.style, lw=tr.lw, label=tr.label)
+            faults = [k for k in answered if c[k][1].fault] if panel.faults else []
+            if faults:
+                ax.plot([s[k][1].utime * 1e-6 for k in faults], [0.0] * len(faults), "rx",
+                        label=self.plant.fault_label)
+            ax.set_ylabel(panel.ylabel)
+            handles, labels = ax.get_legend_handles_labels()
+            if right is not None:
+                right.set_ylabel(panel.ylabel_right)
+                more = right.get_legend_handles_labels()
+                handles, labels = handles + more[0], labels + more[1]
+            ax.legend(handles, labels, loc="best", fontsize=8)
+        ax = axes[-1]
         lat = self.latency_us()
         lk = sorted(lat)
-        ax[2].plot([s[k][1].utime * 1e-6 for k in lk], [lat[k] for k in lk], ".", ms=1.5,
-                   label="sensor → command (logger)")
+        ax.plot([s[k][1].utime * 1e-6 for k in lk], [lat[k] for k in lk], ".", ms=1.5,
+                label="sensor → command (logger)")
         ps = [(m.utime * 1e-6, m.last_rtt_us) for _, m in self.plant_status if m.last_rtt_us > 0]
         if ps:
-            ax[2].plot(*zip(*ps), ".", ms=2, label="plant round trip (status)")
-        ax[2].set_yscale("log")
-        ax[2].set_ylabel("latency [µs]")
-        ax[2].set_xlabel("plant time [s]")
-        ax[2].legend(loc="best", fontsize=8)
+            ax.plot(*zip(*ps), ".", ms=2, label="plant round trip (status)")
+        ax.set_yscale("log")
+        ax.set_ylabel("latency [µs]")
+        ax.set_xlabel("plant time [s]")
+        ax.legend(loc="best", fontsize=8)
         summ = self.summary()
-        fig.suptitle(title or f"{Path(self.path).name}: {summ['sensor_samples']} samples, "
-                              f"{summ['answered']} answered")
+        fig.suptitle(title or f"{Path(self.path).name} ({self.plant.name.upper()}): "
+                              f"{summ['sensor_samples']} samples, {summ['answered']} answered")
         fig.tight_layout()
         fig.savefig(out_png, dpi=110)
         plt.close(fig)
@@ -182,7 +280,7 @@ def main(argv=None):
     a_sum = sub.add_parser("summary", help="print a JSON summary of the log")
     a_sum.add_argument("log")
     a_sum.add_argument("--json", help="also write it here")
-    a_plot = sub.add_parser("plot", help="pressures, command and latency to PNG")
+    a_plot = sub.add_parser("plot", help="the plant's signals, command and latency to PNG")
     a_plot.add_argument("log")
     a_plot.add_argument("--out", required=True)
     a_plot.add_argument("--title")
@@ -192,6 +290,9 @@ def main(argv=None):
     except (OSError, ValueError) as e:
         print(f"error: {a.log}: {e}", file=sys.stderr)
         return 2
+    if log.plant is None:
+        print(f"error: {a.log}: {log.plant_error}", file=sys.stderr)
+        return 2
     if a.what == "summary":
         text = json.dumps(log.summary(), indent=2)
         print(text)
@@ -199,7 +300,7 @@ def main(argv=None):
             Path(a.json).write_text(text + "\n", encoding="utf-8")
     else:
         if not log.sensors:
-            print(f"error: {a.log}: no {SENSORS} messages", file=sys.stderr)
+            print(f"error: {a.log}: no {log.plant.sensors} messages", file=sys.stderr)
             return 2
         log.plot(a.out, a.title)
         print(a.out)
