@@ -1,8 +1,10 @@
 """Record and replay (issue 5 item 6): `ehctl hil --log` records a run with lcm-logger;
 lcm-logplayer replays its sensor channel into a fresh controller_node inside the test's
 own network namespace; bridge/python/hil_log.py (PyPI `lcm` + the generated types)
-reads both logs and plots one to PNG."""
+reads both logs and plots one to PNG, and does the same for a recorded EHS run
+(ehs-square), telling the plant by the log's channels."""
 import json
+import math
 import os
 import struct
 import subprocess
@@ -10,6 +12,7 @@ import sys
 import time
 from pathlib import Path
 
+import lcm
 import pytest
 
 from conftest import BRIDGE, URL
@@ -24,11 +27,18 @@ sys.path.insert(0, str(HERE.parent))
 import hil_log  # noqa: E402
 
 
+def most(ticks):
+    """At least 95 % of a lockstep run's samples (see the replay test for why not all):
+    lockstep runs as fast as the nodes go, and a logger descheduled for a few ms by
+    hypervisor steal lost up to 2 % of the datagrams on this VM."""
+    return math.ceil(0.95 * ticks)
 
-# At least 95 % of ehb-rect's 1500 samples (see the replay test for why not all):
-# lockstep runs as fast as the nodes go, and a logger descheduled for a few ms by
-# hypervisor steal lost up to 2 % of the datagrams on this VM.
-MOST = 1425
+
+EHB_RECT_TICKS = 1500
+MOST = most(EHB_RECT_TICKS)  # 1425
+# ehs-square for 3 s samples t = 0 … 3 s inclusive, as `ehctl sim` does
+EHS_TICKS = 3001
+
 
 def try_read(path):
     try:
@@ -42,28 +52,33 @@ def command_fields(c):
             bool(c.fault))
 
 
+def record(directory, scenario, ticks, *args):
+    """One lockstep run of `scenario` recorded by `ehctl hil --log`: (path, HilLog)."""
+    from conftest import EHCTL
+    # A lockstep run sends its messages as fast as the nodes go; a logger descheduled
+    # by hypervisor steal can lose a burst of them (28 % once on this VM). That is the
+    # logger's loss, not the bridge's: record again, up to 3 times.
+    for attempt in range(3):
+        path = directory / f"{scenario}-{attempt}.lcmlog"
+        r = subprocess.run([str(EHCTL), "hil", "--scenario", scenario, "--mode", "lockstep",
+                            *args, "--log", str(path)], capture_output=True, text=True, timeout=120)
+        assert r.returncode == 0, r.stderr
+        log = hil_log.HilLog(path, BRIDGE / "python")
+        if len(log.sensors_by_seq()) >= most(ticks) and len(log.commands_by_seq()) >= most(ticks):
+            break
+    return path, log
+
+
 @pytest.fixture(scope="module")
 def recorded(tmp_path_factory):
-    """One lockstep run per controller, recorded by `ehctl hil --log`."""
-    from conftest import EHCTL
+    """One lockstep run of ehb-rect per controller, recorded by `ehctl hil --log`."""
     cache = {}
 
     def get(controller):
         if controller not in cache:
-            # A lockstep run sends its 3000 messages as fast as the nodes go; a logger
-            # descheduled by hypervisor steal can lose a burst of them (28 % once on this
-            # VM). That is the logger's loss, not the bridge's: record again, up to 3 times.
-            for attempt in range(3):
-                path = tmp_path_factory.mktemp("rec") / f"{controller}-{attempt}.lcmlog"
-                r = subprocess.run([str(EHCTL), "hil", "--scenario", "ehb-rect", "--mode",
-                                    "lockstep",
-                                    *(["--controller", controller] if controller != "smc" else []),
-                                    "--log", str(path)], capture_output=True, text=True, timeout=120)
-                assert r.returncode == 0, r.stderr
-                log = hil_log.HilLog(path, BRIDGE / "python")
-                if len(log.sensors_by_seq()) >= MOST and len(log.commands_by_seq()) >= MOST:
-                    break
-            cache[controller] = (path, log)
+            cache[controller] = record(
+                tmp_path_factory.mktemp(f"rec-{controller}"), "ehb-rect", EHB_RECT_TICKS,
+                *(["--controller", controller] if controller != "smc" else []))
         return cache[controller]
     return get
 
@@ -127,34 +142,96 @@ def test_replayed_sensors_give_the_recorded_commands(netns, tmp_path, recorded, 
     assert max(abs(c.motor_torque_nm) for _, c in replay.commands) > 1.0  # it did brake
 
 
-def test_plot_log_to_png(tmp_path, recorded):
-    rec_path, _ = recorded("smc")
-    png = tmp_path / "hil.png"
-    r = subprocess.run([sys.executable, TOOL, "--types", BRIDGE / "python", "plot", rec_path,
-                        "--out", png], capture_output=True, text=True, timeout=120,
-                       env=dict(os.environ, MPLBACKEND="Agg"))
+def run_tool(*args):
+    return subprocess.run([sys.executable, TOOL, "--types", BRIDGE / "python", *map(str, args)],
+                          capture_output=True, text=True, timeout=120,
+                          env=dict(os.environ, MPLBACKEND="Agg"))
+
+
+def assert_plots_to_png(log_path, png):
+    r = run_tool("plot", log_path, "--out", png)
     assert r.returncode == 0, r.stderr
     data = png.read_bytes()
     assert data[:8] == b"\x89PNG\r\n\x1a\n"
     width, height = struct.unpack(">II", data[16:24])
     assert width >= 800 and height >= 600 and len(data) > 20000
 
-    r = subprocess.run([sys.executable, TOOL, "--types", BRIDGE / "python", "summary", rec_path,
-                        "--json", tmp_path / "s.json"], capture_output=True, text=True, timeout=60)
+
+def summary_of(log_path, plant, sensors_channel, ticks, json_path):
+    """`hil_log.py summary --json` of a recorded lockstep run of `ticks` ticks, checked:
+    up to 5 % of the datagrams may have escaped the logger (see above)."""
+    r = run_tool("summary", log_path, "--json", json_path)
     assert r.returncode == 0, r.stderr
-    s = json.loads((tmp_path / "s.json").read_text())
-    # up to 5 % of the datagrams may have escaped the logger (see above)
-    assert MOST <= s["sensor_samples"] <= 1500 and s["answered"] >= MOST
-    assert len(s["unanswered"]) <= 1500 - MOST
-    assert MOST <= s["channels"]["EHCTL_SENSORS"] <= 1500
-    assert s["logger_latency_us"]["count"] >= MOST and s["plant_rtt_us"]["count"] > 100
+    s = json.loads(json_path.read_text())
+    assert s["plant"] == plant
+    assert most(ticks) <= s["sensor_samples"] <= ticks and s["answered"] >= most(ticks)
+    assert len(s["unanswered"]) <= ticks - most(ticks)
+    assert most(ticks) <= s["channels"][sensors_channel] <= ticks
+    assert s["logger_latency_us"]["count"] >= most(ticks) and s["plant_rtt_us"]["count"] > 100
+    return s
+
+
+def test_plot_log_to_png(tmp_path, recorded):
+    rec_path, _ = recorded("smc")
+    assert_plots_to_png(rec_path, tmp_path / "hil.png")
+    summary_of(rec_path, "ehb", "EHCTL_SENSORS", EHB_RECT_TICKS, tmp_path / "s.json")
+
+
+def ehs_square_command_n(utime):
+    """Paper B's square force command as ehs-square runs it: 300 N, and 3000 N on the
+    second half of every 6 s period (it starts low); utime in µs, exact."""
+    high = utime >= 3_000_000 and (utime - 3_000_000) % 6_000_000 < 3_000_000
+    return 3000.0 if high else 300.0
+
+
+def test_ehs_log_summary_and_plot(tmp_path):
+    path, log = record(tmp_path, "ehs-square", EHS_TICKS, "--duration", "3")
+    s = summary_of(path, "ehs", "EHCTL_EHS_SENSORS", EHS_TICKS, tmp_path / "s.json")
+    assert not {"EHCTL_SENSORS", "EHCTL_COMMAND"} & set(s["channels"])
+    assert s["undecodable"] == 0 and s["final_mode"] == 0 and s["watchdog_trips"] == 0
+
+    # what can be checked without the plant model: the samples are ticks of 1 ms
+    # carrying the scenario's force command, and each command echoes its sample and
+    # fed back (p1 − p2)·A of exactly that sample (A: the annulus of paper B's bore
+    # 40 mm, rod 28 mm; the controller computes in float)
+    area = math.pi / 4 * (0.040 ** 2 - 0.028 ** 2)
+    sensors, commands = log.sensors_by_seq(), log.commands_by_seq()
+    assert set(sensors) <= set(range(EHS_TICKS)) and set(commands) <= set(range(EHS_TICKS))
+    assert len(log.commands) == len(commands)  # no sample answered twice
+    for k, (_, m) in sensors.items():
+        assert m.utime == 1000 * k
+        assert (m.force_command_n, m.force_command_rate_n_s) == (ehs_square_command_n(m.utime), 0)
+    assert {m.force_command_n for _, m in sensors.values()} == (
+        {300.0, 3000.0} if EHS_TICKS - 1 in sensors else {300.0})  # high from t = 3 s
+    for k, (_, c) in commands.items():
+        assert c.utime == 1000 * k and not c.fault and -1 <= c.valve_command <= 1
+        if k in sensors:
+            m = sensors[k][1]
+            assert c.pressure_force_n == pytest.approx((m.p1_pa - m.p2_pa) * area, abs=0.05), k
+    assert max(abs(c.valve_command) for _, c in log.commands) > 0.01  # it did move the valve
+
+    assert_plots_to_png(path, tmp_path / "ehs.png")
 
 
 def test_log_tool_rejects_a_missing_or_foreign_file(tmp_path):
     bad = tmp_path / "not.lcmlog"
     bad.write_bytes(b"this is not an LCM log")
     for path in (bad, tmp_path / "missing.lcmlog"):
-        r = subprocess.run([sys.executable, TOOL, "--types", BRIDGE / "python", "summary", path],
-                           capture_output=True, text=True, timeout=60)
+        r = run_tool("summary", path)
         assert r.returncode == 2, (r.returncode, r.stderr)
         assert str(path.name) in r.stderr
+
+
+def test_log_tool_rejects_a_log_of_no_known_plant(tmp_path):
+    """A valid LCM log with neither the EHB's nor the EHS's sensor or command channel
+    (here: plant status only) is bad input for summary and plot alike."""
+    types = hil_log._import_types(BRIDGE / "python")
+    path = tmp_path / "status-only.lcmlog"
+    log = lcm.EventLog(str(path), "w")
+    log.write_event(0, "EHCTL_PLANT_STATUS", types.lcmt_ehctl_plant_status().encode())
+    log.close()
+    for args in (("summary", path), ("plot", path, "--out", tmp_path / "x.png")):
+        r = run_tool(*args)
+        assert r.returncode == 2, (args, r.returncode, r.stderr)
+        assert path.name in r.stderr and "EHCTL_EHS_SENSORS" in r.stderr, r.stderr
+    assert not (tmp_path / "x.png").exists()
