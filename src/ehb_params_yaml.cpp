@@ -86,6 +86,8 @@ void register_ehb_parameters(ParamSchema& schema, EhbParameters& params) {
                     "beta [Pa]: DOT 4 with hose compliance (pure fluid 1.5-1.7 GPa)");
   schema.add_number("plant.fluid_viscosity", p.fluid_viscosity,
                     "mu_p [Pa*s]: DOT 4 at 20 C, 10 mm^2/s x 1050 kg/m^3");
+  schema.add_number("plant.pedal_ratio", p.pedal_ratio,
+                    "pedal stroke / push-rod stroke [-]: paper A 4 (3.4, clevis linkage)");
   schema.add_number("plant.backup_ratio", p.backup_ratio,
                     "piston per push-rod travel in backup mode [-]: area ratio, " + car);
   schema.add_number("plant.substeps", params.substeps,

@@ -71,7 +71,7 @@ void PlantNode::apply_tick(std::int64_t k, bool fresh) {
 
   plant::EhbInput<double> u;
   u.motor_torque = watchdog_.tripped() ? 0.0 : torque_;
-  u.push_rod_stroke = sim::ehb_push_rod_stroke(reference_.pedal_stroke_m);
+  u.push_rod_stroke = plant_.params().push_rod_stroke(reference_.pedal_stroke_m);
   plant_.step(state_, u, sim::kEhbTick);
 }
 

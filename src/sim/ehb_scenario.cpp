@@ -56,6 +56,7 @@ plant::EhbParams<To> cast_plant(const plant::EhbParams<From>& p) {
     q.circuits[i].wheel_area = To(p.circuits[i].wheel_area);
     q.circuits[i].wheel_stiffness = To(p.circuits[i].wheel_stiffness);
   }
+  q.pedal_ratio = To(p.pedal_ratio);
   q.backup_ratio = To(p.backup_ratio);
   q.substeps = p.substeps;
   return q;
@@ -147,7 +148,7 @@ EhbRunResult run(const EhbScenarioOptions& o) {
 
     plant::EhbInput<double> u;
     u.motor_torque = torque;
-    u.push_rod_stroke = ehb_push_rod_stroke(ref.pedal_stroke_m);
+    u.push_rod_stroke = ehb.params().push_rod_stroke(ref.pedal_stroke_m);
     ehb.step(plant_state, u, kTick);
     tr.motor_torque_nm.push_back(plant_state.motor_torque);  // applied over [t_k, t_k+1)
   }

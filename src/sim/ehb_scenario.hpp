@@ -123,8 +123,6 @@ typename control::EhbPressureController<T>::Input ehb_controller_input(
   in.master_pressure = T(measurement.master_pressure);
   return in;
 }
-/// The push-rod stroke the driver's pedal stroke gives (pedal ratio 3.4) [m].
-inline double ehb_push_rod_stroke(double pedal_stroke_m) { return pedal_stroke_m / 3.4; }
 
 /// The scenarios, for --help and validation.
 const std::vector<std::string>& ehb_scenarios();

@@ -75,6 +75,25 @@ def test_pedal_angle_sensor_on_another_arm_with_the_same_stroke_lsb_changes_noth
         assert other[key] == pytest.approx(default[key], rel=1e-3), key
 
 
+def test_pedal_ratio_is_one_linkage_for_plant_and_map(ehctl, tmp_path):
+    # The map p = a·d + b·d², d = x_pr − 2.8 mm (pressure_map.hpp defaults). The filtered
+    # pedal stroke at the peak is the same in both runs (same sensor, same filter); the
+    # desired pressure follows the file's ratio only if the ECU's map takes it too.
+    a, b, idle = 1e8, 8e9, 2.8e-3
+
+    def peak(*extra):
+        sim(ehctl, "ehb-pedal", "--csv", "trace.csv", *extra)
+        lines = (tmp_path / "trace.csv").read_text(encoding="utf-8").splitlines()
+        column = lines[0].split(",").index("p_des_mpa")
+        return max(float(line.split(",")[column]) for line in lines[1:]) * 1e6
+
+    p_default = peak()
+    d = (-a + (a * a + 4 * b * p_default) ** 0.5) / (2 * b)
+    pedal = (d + idle) * 3.4
+    d4 = pedal / 4 - idle
+    assert peak("--set", "plant.pedal_ratio=4") == pytest.approx(a * d4 + b * d4 * d4, rel=1e-5)
+
+
 def test_csv_trace_is_one_row_per_millisecond(ehctl, tmp_path):
     sim(ehctl, "ehb-rect", "--csv", "trace.csv")
     lines = (tmp_path / "trace.csv").read_text(encoding="utf-8").splitlines()

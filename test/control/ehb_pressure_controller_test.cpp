@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 #include <type_traits>
 
 #include "ehctl/plant/ehb_plant.hpp"
@@ -30,6 +31,20 @@ EhbPressureController<T> make_chain(EhbControllerType type = EhbControllerType::
   auto p = EhbPressureController<T>::Params::from_plant(ehctl::plant::EhbParams<T>{});
   p.controller = type;
   return EhbPressureController<T>(p);
+}
+
+// One pedal linkage: the plant's push rod and the controller's map use the plant's ratio.
+TYPED_TEST(EhbChainTest, PedalRatioIsThePlantsOneOnBothSides) {
+  using T = TypeParam;
+  ehctl::plant::EhbParams<T> plant;
+  EXPECT_EQ(plant.pedal_ratio, T(3.4));  // paper A §4
+  plant.pedal_ratio = T(4);
+  EXPECT_EQ(plant.push_rod_stroke(T(0.1)), T(0.025));
+  const auto p = EhbPressureController<T>::Params::from_plant(plant);
+  EXPECT_EQ(p.map.pedal_ratio, T(4));
+  EXPECT_EQ(ehctl::control::PressureMap<T>(p.map).push_rod_stroke(T(0.1)), T(0.025));
+  plant.pedal_ratio = T(0);
+  EXPECT_EQ(std::string(plant.validate().field()), "pedal_ratio");
 }
 
 TYPED_TEST(EhbChainTest, HeldPedalGivesTheMapPressureAndZeroRate) {

@@ -141,6 +141,7 @@ class EhbPressureController {
       p.fuzzy.output_scale = plant.torque_limit;
       p.fuzzy.friction_scale = plant.torque_limit;
       p.idle_stroke = plant.idle_stroke;
+      p.map.pedal_ratio = plant.pedal_ratio;
       p.radians_per_count = sensors.radians_per_count();
       p.pedal_arm_radius = sensors.pedal_arm_radius;
       return p;

@@ -87,6 +87,14 @@ struct EhbParams {
   int circuit_count = 1;
   std::array<EhbCircuit<T>, kMaxCircuits> circuits{};
 
+  // --- pedal linkage ------------------------------------------------------------
+  /// Pedal stroke per push-rod stroke [-]: paper A §4, "the ratio of the brake pedal
+  /// stroke to the push rod stroke for the EHB prototype ... is 3.4" (clevis linkage).
+  T pedal_ratio = T(3.4);
+
+  /// The push-rod stroke a pedal stroke [m] gives [m].
+  T push_rod_stroke(T pedal_stroke) const { return pedal_stroke / pedal_ratio; }
+
   // --- backup braking (pedal cylinder → low-pressure chamber) ------------------
   /// Piston travel per push-rod travel in backup mode [-]: pedal-cylinder area over the
   /// low-pressure chamber area, volume transfer with incompressible fluid. 1 means the
@@ -144,6 +152,7 @@ struct EhbParams {
       return Status::error(StatusCode::kOutOfRange, "circuit_count", "must be in 1..4");
     for (int i = 0; i < circuit_count; ++i)
       EHCTL_RETURN_IF_ERROR(circuits[static_cast<std::size_t>(i)].validate());
+    EHCTL_RETURN_IF_ERROR(check::positive(pedal_ratio, "pedal_ratio"));
     EHCTL_RETURN_IF_ERROR(check::positive(backup_ratio, "backup_ratio"));
     if (substeps < 1)
       return Status::error(StatusCode::kOutOfRange, "substeps", "must be >= 1");
