@@ -22,6 +22,9 @@ PlantLoop::PlantLoop(LcmInterface& lcm, const PlantLoopOptions& options, std::in
 bool PlantLoop::admit_command(std::int64_t seq, std::int64_t utime, bool usable,
                               std::int64_t received_ns) {
   Verdict v = slot_.check(seq, utime);
+  // Handled after the tick's deadline (it came late, or the plant was held up before it
+  // got to it): too late for [t_k, t_k+1), a miss like one that never came.
+  if (v == Verdict::kAccept && received_ns > accept_until_ns_) v = Verdict::kStale;
   if (v == Verdict::kAccept && !usable) v = Verdict::kInvalid;
   if (v != Verdict::kAccept) {
     stats_.rejected.count(v);
@@ -104,6 +107,7 @@ bool PlantLoop::run(std::string& error) {
     const std::int64_t deadline = start_ns + (k + 1) * period_ns;
     const bool late_start = realtime && monotonic_ns() - (deadline - period_ns) > period_ns / 2;
     const std::int64_t misses_before = stats_.deadline_misses;
+    if (realtime) accept_until_ns_ = deadline;
     publish_sample(k);
     if (realtime) {
       // Handle messages until the command of tick k is in, then sleep to the next

@@ -6,6 +6,7 @@
 /// rejection counts, round-trip / jitter / deadline accounting and the status channel
 /// live here; a plant node adds only its model, its messages and its fail-safe.
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -117,6 +118,8 @@ class PlantLoop {
   bool wait_for_controller(std::string& error);
 
   std::int64_t publish_ns_ = 0;
+  /// realtime: a command handled after this instant (tick k's deadline) is stale.
+  std::int64_t accept_until_ns_ = std::numeric_limits<std::int64_t>::max();
   bool controller_seen_ = false;
   double last_rtt_us_ = 0;
 };
