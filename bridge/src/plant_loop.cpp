@@ -107,7 +107,7 @@ bool PlantLoop::run(std::string& error) {
     const std::int64_t deadline = start_ns + (k + 1) * period_ns;
     const bool late_start = realtime && monotonic_ns() - (deadline - period_ns) > period_ns / 2;
     const std::int64_t misses_before = stats_.deadline_misses;
-    if (realtime) accept_until_ns_ = deadline;
+    if (realtime) set_deadline_ns(deadline);
     publish_sample(k);
     if (realtime) {
       // Handle messages until the command of tick k is in, then sleep to the next
@@ -127,7 +127,7 @@ bool PlantLoop::run(std::string& error) {
         lcm_.handle_until(give_up);
       finish_tick(k);
     }
-    if (o.progress && (k + 1) % progress_every == 0) {
+    if (o.progress && ((k + 1) % progress_every == 0 || k + 1 == stats_.ticks)) {
       std::fprintf(stderr, "[plant] tick %lld/%lld  mode %s  misses %lld  rejected %lld\n",
                    static_cast<long long>(k + 1), static_cast<long long>(stats_.ticks),
                    status_view().mode_name, static_cast<long long>(stats_.deadline_misses),

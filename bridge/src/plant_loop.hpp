@@ -63,6 +63,8 @@ class PlantLoop {
   /// [t_k, t_k+1) (apply_tick).
   void finish_tick(std::int64_t k);
   void publish_status(std::int64_t k);
+  /// realtime: tick k's deadline [monotonic ns]; a command handled after it is stale.
+  void set_deadline_ns(std::int64_t deadline_ns) { accept_until_ns_ = deadline_ns; }
 
  protected:
   /// `ticks`: samples in the run.

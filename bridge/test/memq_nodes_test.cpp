@@ -155,6 +155,35 @@ TEST(PlantNode, RejectsStaleDuplicateFutureAndGarbageCommands) {
   EXPECT_EQ(r.garbage, 1);
 }
 
+// realtime: the echo of tick k handled after tick k's deadline is a miss and stale; the
+// plant holds the last command and applies none.
+TEST(PlantNode, CommandHandledAfterItsDeadlineIsAMissNotApplied) {
+  Lcm lcm("memq://");
+  PlantNodeOptions po;
+  po.scenario = rect();
+  PlantNode plant(lcm, po);
+  lcmt_ehctl_actuator_command c{};
+  c.motor_torque_nm = 0.1;
+  plant.set_deadline_ns(monotonic_ns() + 1000000000);  // 1 s ahead: in time
+  plant.publish_sample(0);
+  publish(lcm, kCommandChannel, c);
+  pump(lcm);
+  EXPECT_TRUE(plant.slot().received());
+  plant.finish_tick(0);
+  plant.set_deadline_ns(monotonic_ns() - 1);  // already past
+  plant.publish_sample(1);
+  c.seq = 1;
+  c.utime = 1000;
+  publish(lcm, kCommandChannel, c);
+  pump(lcm);
+  EXPECT_FALSE(plant.slot().received());
+  plant.finish_tick(1);
+  EXPECT_EQ(plant.stats().deadline_misses, 1);
+  EXPECT_EQ(plant.stats().commands_applied, 1);
+  EXPECT_EQ(plant.stats().rejected.stale, 1);
+  EXPECT_EQ(plant.stats().rtt_us.size(), 1u);  // the late one has no round trip
+}
+
 TEST(PlantNode, WatchdogFallsBackToBackupAndRecovers) {
   Lcm lcm("memq://");
   PlantNodeOptions po;
