@@ -4,14 +4,22 @@ namespace ehctl::bridge {
 
 ControllerLoop::ControllerLoop(LcmInterface& lcm) : lcm_(lcm) {
   compute_ns_.reserve(1 << 20);
+  interval_ns_.reserve(1 << 20);
   buffer_.resize(256);
 }
 
-bool ControllerLoop::admit_sample(std::int64_t seq, std::int64_t utime) {
+bool ControllerLoop::admit_sample(std::int64_t seq, std::int64_t utime,
+                                  std::int64_t received_ns) {
   if (const Verdict v = sequence_.check(seq); v != Verdict::kAccept) {
     rejected_.count(v);
     return false;
   }
+  if (sequence_.last() >= 0) {
+    missed_samples_ += seq - sequence_.last() - 1;
+    if (interval_ns_.size() < interval_ns_.capacity())
+      interval_ns_.push_back(double(received_ns - last_received_ns_));
+  }
+  last_received_ns_ = received_ns;
   sequence_.accept(seq);
   last_utime_ = utime;
   return true;
@@ -35,6 +43,7 @@ void ControllerLoop::publish_status() {
   s.fault = last_fault_;
   s.fault_count = fault_count_;
   s.commands_sent = commands_sent_;
+  s.missed_samples = missed_samples_;
   s.rejected_garbage = rejected_.garbage;
   s.rejected_duplicate = rejected_.duplicate;
   s.rejected_out_of_order = rejected_.stale + rejected_.out_of_order;

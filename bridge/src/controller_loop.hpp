@@ -28,6 +28,11 @@ class ControllerLoop {
   std::int64_t fault_count() const { return fault_count_; }
   /// Compute time of every step so far [ns] (reserved up front).
   std::vector<double>& compute_times_ns() { return compute_ns_; }
+  /// The DSP's view of the DAQ: samples that never arrived (gaps in the accepted seq;
+  /// in realtime, ticks the plant did not send in time or that were lost) and the wall
+  /// time between consecutive accepted samples [ns] (reserved up front).
+  std::int64_t missed_samples() const { return missed_samples_; }
+  std::vector<double>& sample_intervals_ns() { return interval_ns_; }
 
  protected:
   explicit ControllerLoop(LcmInterface& lcm);
@@ -40,12 +45,13 @@ class ControllerLoop {
   template <typename Sample, typename Command, typename Fill>
   void answer_samples(const char* sensors_channel, const char* command_channel, Fill fill) {
     lcm_.subscribe(sensors_channel, [this, command_channel, fill](const void* data, int size) {
+      const std::int64_t received_ns = monotonic_ns();
       Sample m;
       if (!decode_message(data, size, m)) {
         rejected_.count(Verdict::kGarbage);
         return;
       }
-      if (!admit_sample(m.seq, m.utime)) return;
+      if (!admit_sample(m.seq, m.utime, received_ns)) return;
       Command cmd{};
       cmd.utime = m.utime;
       cmd.seq = m.seq;
@@ -61,16 +67,17 @@ class ControllerLoop {
 
  private:
   /// The sequence check of a decoded sample: accepts it (true) or counts the reject.
-  bool admit_sample(std::int64_t seq, std::int64_t utime);
+  bool admit_sample(std::int64_t seq, std::int64_t utime, std::int64_t received_ns);
   void command_sent(bool fault, std::int32_t compute_ns);
 
   IncreasingSequence sequence_;
   RejectCounts rejected_;
   std::int64_t commands_sent_ = 0, fault_count_ = 0, last_utime_ = 0;
+  std::int64_t missed_samples_ = 0, last_received_ns_ = 0;
   bool last_fault_ = false;
   std::int32_t compute_last_ns_ = 0, compute_max_ns_ = 0;
   double compute_sum_ns_ = 0;
-  std::vector<double> compute_ns_;
+  std::vector<double> compute_ns_, interval_ns_;
   std::vector<std::uint8_t> buffer_;
 };
 

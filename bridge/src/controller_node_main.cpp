@@ -55,6 +55,8 @@ int main(int argc, char** argv) {
     const auto& r = node.rejected();
     auto compute_us = node.compute_times_ns();
     for (auto& x : compute_us) x *= 1e-3;
+    auto interval_us = node.sample_intervals_ns();
+    for (auto& x : interval_us) x *= 1e-3;
     const nlohmann::json summary = {
         {"commands_sent", node.commands_sent()},
         {"faults", node.fault_count()},
@@ -62,6 +64,8 @@ int main(int argc, char** argv) {
         {"rejected", {{"garbage", r.garbage}, {"duplicate", r.duplicate},
                       {"out_of_order", r.stale + r.out_of_order}}},
         {"compute_us", percentiles_json(compute_us)},
+        {"missed_samples", node.missed_samples()},
+        {"sample_interval_us", percentiles_json(interval_us)},
         {"rt", rt}};
     if (!common.summary.empty()) cli::write_text_file(common.summary, summary.dump(2) + "\n");
     return cli::kExitOk;

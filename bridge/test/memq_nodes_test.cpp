@@ -92,6 +92,21 @@ TEST(ControllerNode, AnswersEachSampleEchoingSeqAndCountsRejects) {
   EXPECT_EQ(sink.commands[1].seq, 11);
 }
 
+// The DSP's view of the DAQ: seq 0, 1, 4, 5 arrive (2 and 3 never do); rejected
+// samples are neither gaps nor intervals.
+TEST(ControllerNode, CountsSamplesThatNeverArrivedAndTheirArrivalIntervals) {
+  Lcm lcm("memq://");
+  ControllerNode node(lcm, rect());
+  for (std::int64_t seq : {0, 1, 1, 4, 3, 5}) {
+    publish(lcm, kSensorsChannel, sample(seq));
+    pump(lcm);
+  }
+  EXPECT_EQ(node.commands_sent(), 4);
+  EXPECT_EQ(node.missed_samples(), 2);
+  ASSERT_EQ(node.sample_intervals_ns().size(), 3u);
+  for (double gap : node.sample_intervals_ns()) EXPECT_GE(gap, 0.0);
+}
+
 TEST(ControllerNode, NonFiniteOrOutOfRangeSampleGivesTheSafeCommandAndAFault) {
   Lcm lcm("memq://");
   ControllerNode node(lcm, rect());

@@ -348,6 +348,9 @@ void run_hil(const HilOptions& o) {
        plant["rejected_messages"].get<long long>() + controller["rejected_messages"].get<long long>()},
       {"rejected", {{"plant", plant["rejected"]}, {"controller", controller["rejected"]}}},
       {"compute_us", controller["compute_us"]},
+      // the controller's view: sensor samples it never got, and their arrival interval
+      {"controller_missed_samples", controller["missed_samples"]},
+      {"controller_sample_interval_us", controller["sample_interval_us"]},
       {"rt", {{"plant", plant["rt"]}, {"controller", controller["rt"]}}},
       {"host", {{"cpu_s", cpu_total},
                 {"steal_s", steal},
