@@ -12,9 +12,10 @@ bool ControllerLoop::admit_sample(std::int64_t seq, std::int64_t utime,
                                   std::int64_t received_ns) {
   if (const Verdict v = sequence_.check(seq); v != Verdict::kAccept) {
     rejected_.count(v);
+    sequence_.reject(seq);
     return false;
   }
-  if (sequence_.last() >= 0) {
+  if (sequence_.last() >= 0 && seq > sequence_.last()) {  // not across a resync
     missed_samples_ += seq - sequence_.last() - 1;
     if (interval_ns_.size() < interval_ns_.capacity())
       interval_ns_.push_back(double(received_ns - last_received_ns_));

@@ -29,21 +29,37 @@ struct RejectCounts {
   std::int64_t total() const { return garbage + stale + duplicate + out_of_order + invalid; }
 };
 
-/// Strictly increasing sequence numbers (controller side).
+/// Increasing sequence numbers (controller side). A seq at most kMaxStep above the last
+/// accepted one is accepted (gaps are lost samples); the same one is a duplicate, a
+/// lower one stale, and one further ahead out of order — one injected jump must not
+/// lock the real stream out. A restarted plant counts from 0 again: kResyncRun rejected
+/// seqs in a row, each one above the previous, are a real stream, and the gate follows it.
 class IncreasingSequence {
  public:
+  static constexpr std::int64_t kMaxStep = 1000;  ///< 1 s of samples at 1 kHz
+  static constexpr int kResyncRun = 20;           ///< 20 ms of a new stream at 1 kHz
+
   Verdict check(std::int64_t seq) const {
-    if (!any_ || seq > last_) return Verdict::kAccept;
-    return seq == last_ ? Verdict::kDuplicate : Verdict::kStale;
+    if (!any_ || (seq > last_ && seq - last_ <= kMaxStep)) return Verdict::kAccept;
+    if (run_ >= kResyncRun - 1 && seq == run_last_ + 1) return Verdict::kAccept;
+    if (seq == last_) return Verdict::kDuplicate;
+    return seq < last_ ? Verdict::kStale : Verdict::kOutOfOrder;
   }
   void accept(std::int64_t seq) {
     last_ = seq;
     any_ = true;
+    run_ = 0;
+  }
+  /// Record a seq that check() refused (the run a resync needs).
+  void reject(std::int64_t seq) {
+    run_ = run_ > 0 && seq == run_last_ + 1 ? run_ + 1 : 1;
+    run_last_ = seq;
   }
   std::int64_t last() const { return any_ ? last_ : -1; }
 
  private:
-  std::int64_t last_ = -1;
+  std::int64_t last_ = -1, run_last_ = 0;
+  int run_ = 0;
   bool any_ = false;
 };
 

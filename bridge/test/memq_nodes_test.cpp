@@ -107,6 +107,27 @@ TEST(ControllerNode, CountsSamplesThatNeverArrivedAndTheirArrivalIntervals) {
   for (double gap : node.sample_intervals_ns()) EXPECT_GE(gap, 0.0);
 }
 
+// A plant restarted under a running controller counts from 0 again: after kResyncRun
+// samples in a row the controller answers it; an injected far-future seq on the way is
+// refused and does not lock the stream out.
+TEST(ControllerNode, FollowsARestartedPlantAndRefusesAnInjectedJump) {
+  Lcm lcm("memq://");
+  ControllerNode node(lcm, rect());
+  CommandSink sink(lcm);
+  for (std::int64_t seq = 0; seq < 50; ++seq) publish(lcm, kSensorsChannel, sample(seq));
+  publish(lcm, kSensorsChannel, sample(1000000000));  // injected
+  publish(lcm, kSensorsChannel, sample(50));
+  pump(lcm);
+  ASSERT_EQ(sink.commands.size(), 51u);
+  EXPECT_EQ(sink.commands.back().seq, 50);
+  for (std::int64_t seq = 0; seq < 30; ++seq) publish(lcm, kSensorsChannel, sample(seq));
+  pump(lcm);
+  const auto resync = std::size_t(IncreasingSequence::kResyncRun - 1);
+  ASSERT_EQ(sink.commands.size(), 51u + 30u - resync);
+  EXPECT_EQ(sink.commands[51].seq, std::int64_t(resync));
+  EXPECT_EQ(node.missed_samples(), 0);
+}
+
 TEST(ControllerNode, NonFiniteOrOutOfRangeSampleGivesTheSafeCommandAndAFault) {
   Lcm lcm("memq://");
   ControllerNode node(lcm, rect());

@@ -17,6 +17,31 @@ TEST(IncreasingSequence, AcceptsIncreasingRejectsDuplicateAndStale) {
   EXPECT_EQ(s.last(), 9);
 }
 
+TEST(IncreasingSequence, AnInjectedJumpIsRefusedAndARestartedStreamIsFollowed) {
+  IncreasingSequence s;
+  s.accept(100);
+  EXPECT_EQ(s.check(100 + IncreasingSequence::kMaxStep), Verdict::kAccept);
+  EXPECT_EQ(s.check(101 + IncreasingSequence::kMaxStep), Verdict::kOutOfOrder);
+  s.reject(101 + IncreasingSequence::kMaxStep);
+  EXPECT_EQ(s.check(101), Verdict::kAccept);  // the real stream goes on
+  s.accept(101);
+  // A plant restarted from 0: refused until kResyncRun seqs in a row, then followed.
+  for (std::int64_t seq = 0; seq < IncreasingSequence::kResyncRun - 1; ++seq) {
+    EXPECT_EQ(s.check(seq), Verdict::kStale) << seq;
+    s.reject(seq);
+  }
+  EXPECT_EQ(s.check(IncreasingSequence::kResyncRun - 1), Verdict::kAccept);
+  s.accept(IncreasingSequence::kResyncRun - 1);
+  EXPECT_EQ(s.check(3), Verdict::kStale);
+  // A run broken by a gap does not resync.
+  IncreasingSequence t;
+  t.accept(500);
+  for (std::int64_t seq = 0; seq < 40; seq += 2) {
+    EXPECT_NE(t.check(seq), Verdict::kAccept) << seq;
+    t.reject(seq);
+  }
+}
+
 TEST(CommandSlot, OnlyTheEchoOfTheTickInFlight) {
   CommandSlot slot;
   EXPECT_EQ(slot.check(0, 0), Verdict::kOutOfOrder);  // nothing published yet
