@@ -63,6 +63,15 @@ double median(std::vector<double> v) {
   return n == 0 ? std::nan("") : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+double max_or_nan(const std::vector<double>& v) {
+  return v.empty() ? std::nan("") : *std::max_element(v.begin(), v.end());
+}
+
+// The controllers and scenarios of the float table and of its seed sweep.
+constexpr std::pair<control::EhbControllerType, const char*> kFloatControllers[] = {
+    {control::EhbControllerType::kSlidingMode, ""}, {control::EhbControllerType::kFuzzy, ", fuzzy"}};
+constexpr const char* kFloatScenarios[] = {"ehb-rect", "ehb-step", "ehb-pedal"};
+
 // Per metric over the seeds: the float-vs-double and the double-vs-perturbed-double
 // differences of each seed, and the seed means of double and float.
 struct SweepRow {
@@ -75,7 +84,6 @@ struct SweepRow {
 // differences are distributed like those of the double run with the plant perturbed
 // by 2^-23, and the seed means agree.
 void seed_sweep(const sim::EhbScenarioOptions& base, std::ostream& md) {
-  using control::EhbControllerType;
   using sim::Scalar;
   md << "#### The same over seeds 1–" << kSweepSeeds << "\n\n"
      << "Per seed: float vs double, and double vs double with the rotor inertia × (1 + 2⁻²³) "
@@ -88,9 +96,8 @@ void seed_sweep(const sim::EhbScenarioOptions& base, std::ostream& md) {
         "|\n|---|---|---|---|---|---|---|\n";
   int count = 0, per_seed_within = 0, mean_within = 0, perturbed_within = 0;
   std::string beyond;  // the seed means that differ by more than 1 %
-  for (const auto& [type, suffix] : {std::pair{EhbControllerType::kSlidingMode, ""},
-                                     std::pair{EhbControllerType::kFuzzy, ", fuzzy"}})
-    for (const char* scenario : {"ehb-rect", "ehb-step", "ehb-pedal"}) {
+  for (const auto& [type, suffix] : kFloatControllers)
+    for (const char* scenario : kFloatScenarios) {
       std::map<std::string, SweepRow> rows;
       std::vector<std::string> order;
       for (int seed = 1; seed <= kSweepSeeds; ++seed) {
@@ -119,42 +126,38 @@ void seed_sweep(const sim::EhbScenarioOptions& base, std::ostream& md) {
       for (const std::string& key : order) {
         const SweepRow& row = rows[key];
         const std::size_t n = row.doubles.size();
-        double mean_d = 0, mean_f = 0, mean_diff = 0, var_diff = 0;
+        double mean_d = 0, mean_f = 0, var_diff = 0;
         for (std::size_t i = 0; i < n; ++i) {
           mean_d += row.doubles[i] / double(n);
           mean_f += row.floats[i] / double(n);
-          mean_diff += (row.floats[i] - row.doubles[i]) / double(n);
         }
+        if (mean_d == 0.0) continue;  // 0 on every seed (no overshoot)
+        const double mean_diff = mean_f - mean_d;
         for (std::size_t i = 0; i < n; ++i) {
           const double e = row.floats[i] - row.doubles[i] - mean_diff;
           var_diff += e * e / double(n > 1 ? n - 1 : 1);
         }
         const double se_diff = std::sqrt(var_diff / double(n));  // standard error of the paired mean
-        if (mean_d == 0.0) continue;                      // 0 on every seed (no overshoot)
-        const bool any = !row.float_vs_double.empty();
-        const double max_f = any ? *std::max_element(row.float_vs_double.begin(),
-                                                      row.float_vs_double.end())
-                                 : std::nan("");
-        const double max_p = any ? *std::max_element(row.perturbed_vs_double.begin(),
-                                                      row.perturbed_vs_double.end())
-                                 : std::nan("");
-        const double mean_rel = relative_percent(mean_d, mean_f);
+        const double mean_rel = 100.0 * mean_diff / mean_d;     // signed, % of the double mean
+        const std::string difference = fmt(mean_rel, "%+.2f") + " ± " +
+                                       fmt(100.0 * se_diff / std::abs(mean_d), "%.2f") + " %";
+        const double max_f = max_or_nan(row.float_vs_double);
+        const double max_p = max_or_nan(row.perturbed_vs_double);
         md << "| " << scenario << suffix << " | " << key;
         if (row.float_vs_double.size() != n)
           md << " (≠ 0 on " << row.float_vs_double.size() << " of " << n << " seeds)";
         md << " | " << fmt(median(row.float_vs_double), "%.2f") << " / " << fmt(max_f, "%.2f")
            << " % | " << fmt(median(row.perturbed_vs_double), "%.2f") << " / "
            << fmt(max_p, "%.2f") << " % | " << fmt(mean_d, "%.6g") << " | " << fmt(mean_f, "%.6g")
-           << " | " << fmt(100.0 * mean_diff / mean_d, "%+.2f") << " ± "
-           << fmt(100.0 * se_diff / std::abs(mean_d), "%.2f") << " % |\n";
+           << " | " << difference << " |\n";
         ++count;
         per_seed_within += max_f <= 1.0;
         perturbed_within += max_p <= 1.0;
-        mean_within += mean_rel <= 1.0;
-        if (mean_rel > 1.0)
+        const bool mean_agrees = std::abs(mean_rel) <= 1.0;
+        mean_within += mean_agrees;
+        if (!mean_agrees)
           beyond += (beyond.empty() ? "" : "; ") + std::string(scenario) + suffix + " " + key +
-                    " " + fmt(100.0 * mean_diff / mean_d, "%+.2f") + " ± " +
-                    fmt(100.0 * se_diff / std::abs(mean_d), "%.2f") + " %";
+                    " " + difference;
       }
     }
   md << "\nOn every one of the " << kSweepSeeds << " seeds, " << per_seed_within << " of " << count
@@ -183,10 +186,8 @@ void reproduce_ehb_float(const sim::EhbScenarioOptions& base, std::ostream& md) 
   int count = 0, within = 0, within_fine = 0;
   double worst = 0, worst_fine = 0;
   std::string worst_name;
-  using control::EhbControllerType;
-  for (const auto& [type, suffix] : {std::pair{EhbControllerType::kSlidingMode, ""},
-                                     std::pair{EhbControllerType::kFuzzy, ", fuzzy"}})
-    for (const char* scenario : {"ehb-rect", "ehb-step", "ehb-pedal"}) {
+  for (const auto& [type, suffix] : kFloatControllers)
+    for (const char* scenario : kFloatScenarios) {
       const std::string name = std::string(scenario) + suffix;
       const auto d = ehb_run_options(base, scenario, true, type, Scalar::kDouble);
       // Three plant parameters, each up and down; the sensitivity is the largest change.
