@@ -57,7 +57,7 @@ def run_sim(ehctl, out, name, args):
 
 def run_reproduce(ehctl, out, which):
     d = out / f"reproduce_{which}"
-    r = subprocess.run([ehctl, "reproduce", which, "--out", str(d)], capture_output=True,
+    r = subprocess.run([ehctl, "reproduce", which, "--out", str(d), "--no-plots"], capture_output=True,
                        text=True)
     if r.returncode != 0:
         return f"reproduce_{which}", {"exit": r.returncode, "stderr": r.stderr.strip()}
