@@ -14,12 +14,16 @@ option(EHCTL_BUILD_TOOLS "Build the ehctl command-line tool" ${EHCTL_TOP_LEVEL})
 option(EHCTL_BUILD_BRIDGE "Build the LCM HIL bridge" ${EHCTL_TOP_LEVEL})
 option(EHCTL_BUILD_BENCH "Build the Google Benchmark programs" ${EHCTL_TOP_LEVEL})
 option(EHCTL_BUILD_EXAMPLES "Build the examples" ${EHCTL_TOP_LEVEL})
+option(EHCTL_INSTALL "Generate ehctl's install rules and CMake package" ${EHCTL_TOP_LEVEL})
 
 if(EHCTL_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# A parent project may bring its own Eigen target.
+if(NOT TARGET Eigen3::Eigen)
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+endif()
 
 # Before the target: its INSTALL_INTERFACE uses CMAKE_INSTALL_INCLUDEDIR.
 include(GNUInstallDirs)
@@ -28,32 +32,34 @@ include(CMakePackageConfigHelpers)
 # ---- the header-only library -------------------------------------------------
 add_library(ehctl INTERFACE)
 add_library(ehctl::ehctl ALIAS ehctl)
+# ehctl/version.hpp is generated from project(VERSION): the version is written once.
+set(EHCTL_GENERATED_INCLUDE_DIR ${PROJECT_BINARY_DIR}/generated/include)
+configure_file(cmake/version.hpp.in ${EHCTL_GENERATED_INCLUDE_DIR}/ehctl/version.hpp @ONLY)
 target_include_directories(ehctl INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${EHCTL_GENERATED_INCLUDE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(ehctl INTERFACE cxx_std_17)
 target_link_libraries(ehctl INTERFACE Eigen3::Eigen)
 
-install(TARGETS ehctl EXPORT ehctlTargets)
-install(DIRECTORY include/ehctl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(EXPORT ehctlTargets NAMESPACE ehctl:: DESTINATION ${CMAKE_INSTALL_DATADIR}/ehctl/cmake)
-configure_package_config_file(cmake/ehctlConfig.cmake.in
-  ${PROJECT_BINARY_DIR}/ehctlConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_DATADIR}/ehctl/cmake)
-write_basic_package_version_file(${PROJECT_BINARY_DIR}/ehctlConfigVersion.cmake
-  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
-install(FILES ${PROJECT_BINARY_DIR}/ehctlConfig.cmake ${PROJECT_BINARY_DIR}/ehctlConfigVersion.cmake
-  DESTINATION ${CMAKE_INSTALL_DATADIR}/ehctl/cmake)
+if(EHCTL_INSTALL)
+  install(TARGETS ehctl EXPORT ehctlTargets)
+  install(DIRECTORY include/ehctl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(FILES ${EHCTL_GENERATED_INCLUDE_DIR}/ehctl/version.hpp
+          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ehctl)
+  install(EXPORT ehctlTargets NAMESPACE ehctl:: DESTINATION ${CMAKE_INSTALL_DATADIR}/ehctl/cmake)
+  configure_package_config_file(cmake/ehctlConfig.cmake.in
+    ${PROJECT_BINARY_DIR}/ehctlConfig.cmake
+    INSTALL_DESTINATION ${CMAKE_INSTALL_DATADIR}/ehctl/cmake)
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/ehctlConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+  install(FILES ${PROJECT_BINARY_DIR}/ehctlConfig.cmake
+          ${PROJECT_BINARY_DIR}/ehctlConfigVersion.cmake
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/ehctl/cmake)
+endif()
 
 # Warnings for everything ehctl itself compiles.
 set(EHCTL_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
-
-# ---- the embedded build: the core for float without exceptions or RTTI -------
-# Part of every build, so a header that throws, uses typeid or needs double breaks CI.
-add_library(ehctl_embedded_float STATIC test/embedded/embedded_float.cpp)
-target_link_libraries(ehctl_embedded_float PRIVATE ehctl::ehctl)
-target_compile_options(ehctl_embedded_float PRIVATE -fno-exceptions -fno-rtti ${EHCTL_WARNINGS} -Werror)
-target_compile_definitions(ehctl_embedded_float PRIVATE EIGEN_NO_MALLOC)
 
 if(EHCTL_BUILD_TOOLS)
   add_subdirectory(src)

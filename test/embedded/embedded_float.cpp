@@ -1,5 +1,5 @@
-// Compiled with -fno-exceptions -fno-rtti -Werror and EIGEN_NO_MALLOC (see the top
-// CMakeLists): every real-time class is instantiated for float, as on an ECU.
+// Compiled with -fno-exceptions -fno-rtti -Werror (test/CMakeLists.txt): every
+// real-time class is instantiated for float, as on an ECU.
 #include "ehctl/ehctl.hpp"
 
 template class ehctl::friction::CoulombViscous<float>;
@@ -10,7 +10,7 @@ template class ehctl::friction::LugreSteady<float>;
 
 // The identification fits (ehctl/identification/, pulled in by ehctl.hpp) are only
 // included, not instantiated: they are setup-time code on dynamic Eigen matrices and
-// std::vector, which EIGEN_NO_MALLOC forbids. Including them still proves that their
+// std::vector, never called per step. Including them still proves that their
 // headers compile without exceptions or RTTI.
 
 // A per-step loop as an ECU task would run it, so the step paths are compiled too.

@@ -23,3 +23,19 @@ set_tests_properties(ehctl_install_consumer PROPERTIES
   TIMEOUT 600
   LABELS "packaging"
   RUN_SERIAL TRUE)
+
+# Vendoring: add_subdirectory(ehctl) gives the interface target and nothing else.
+add_test(NAME ehctl_subdirectory_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DEHCTL_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/subdirectory_consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/subdirectory_consumer_work
+    "-DGENERATOR=${CMAKE_GENERATOR}"
+    "-DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}"
+    "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}"
+    "-DEIGEN3_DIR=${Eigen3_DIR}"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/subdirectory_consumer.cmake)
+set_tests_properties(ehctl_subdirectory_consumer PROPERTIES
+  TIMEOUT 600
+  LABELS "packaging"
+  RUN_SERIAL TRUE)
