@@ -10,18 +10,22 @@ find_program(LCM_GEN lcm-gen REQUIRED)
 find_path(LCM_INCLUDE_DIR lcm/lcm-cpp.hpp REQUIRED)
 # Link liblcm directly: Debian's lcm.pc asks for glib, which the C++ API does not need.
 find_library(LCM_LIBRARY lcm REQUIRED)
+# libsodium: HMAC-SHA-256 of the authenticated messages (message_auth.hpp).
+find_path(SODIUM_INCLUDE_DIR sodium.h REQUIRED)
+find_library(SODIUM_LIBRARY sodium REQUIRED)
 
-set(EHCTL_LCM_TYPES sensors actuator_command plant_status controller_status ehs_sensors
-    ehs_command)
+# Per plant: lcmt_<plant>_{sensors,command,plant_status}; one controller status for all.
+set(EHCTL_LCM_TYPES ehb_sensors ehb_command ehb_plant_status ehs_sensors ehs_command
+    ehs_plant_status controller_status)
 set(lcm_cpp_dir ${CMAKE_CURRENT_BINARY_DIR}/lcmtypes_cpp)
 set(lcm_py_dir ${CMAKE_CURRENT_BINARY_DIR}/python)
 set(lcm_sources)
 set(lcm_cpp_headers)
 set(lcm_py_files ${lcm_py_dir}/ehctl_lcm/__init__.py)
 foreach(type IN LISTS EHCTL_LCM_TYPES)
-  list(APPEND lcm_sources ${CMAKE_CURRENT_SOURCE_DIR}/lcmtypes/lcmt_ehctl_${type}.lcm)
-  list(APPEND lcm_cpp_headers ${lcm_cpp_dir}/ehctl_lcm/lcmt_ehctl_${type}.hpp)
-  list(APPEND lcm_py_files ${lcm_py_dir}/ehctl_lcm/lcmt_ehctl_${type}.py)
+  list(APPEND lcm_sources ${CMAKE_CURRENT_SOURCE_DIR}/lcmtypes/lcmt_${type}.lcm)
+  list(APPEND lcm_cpp_headers ${lcm_cpp_dir}/ehctl_lcm/lcmt_${type}.hpp)
+  list(APPEND lcm_py_files ${lcm_py_dir}/ehctl_lcm/lcmt_${type}.py)
 endforeach()
 add_custom_command(
   OUTPUT ${lcm_cpp_headers} ${lcm_py_files}
@@ -40,6 +44,8 @@ target_link_libraries(ehctl_lcm_types INTERFACE ${LCM_LIBRARY})
 
 add_library(ehctl_bridge_core STATIC
   src/lcm_interface.cpp
+  src/message_auth.cpp
+  src/plant_descriptor.cpp
   src/rt_util.cpp
   src/plant_loop.cpp
   src/plant_node.cpp
@@ -50,7 +56,8 @@ add_library(ehctl_bridge_core STATIC
   src/node_main.cpp)
 add_dependencies(ehctl_bridge_core ehctl_lcmtypes)
 target_include_directories(ehctl_bridge_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(ehctl_bridge_core PUBLIC ehctl_lcm_types ehctl_cli_core)
+target_include_directories(ehctl_bridge_core PUBLIC ${SODIUM_INCLUDE_DIR})
+target_link_libraries(ehctl_bridge_core PUBLIC ehctl_lcm_types ehctl_cli_core ${SODIUM_LIBRARY})
 target_compile_options(ehctl_bridge_core PRIVATE ${EHCTL_WARNINGS})
 
 foreach(node plant_node controller_node)
@@ -63,7 +70,8 @@ endforeach()
 if(EHCTL_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_executable(bridge_test test/message_gate_test.cpp test/memq_nodes_test.cpp
-                 test/memq_ehs_nodes_test.cpp)
+                 test/memq_ehs_nodes_test.cpp test/message_auth_test.cpp
+                 test/alloc_free_loops_test.cpp ${PROJECT_SOURCE_DIR}/test/support/malloc_counter.cpp)
   target_link_libraries(bridge_test PRIVATE ehctl_bridge_core GTest::gtest_main)
   target_compile_options(bridge_test PRIVATE ${EHCTL_WARNINGS})
   include(GoogleTest)

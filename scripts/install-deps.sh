@@ -21,6 +21,7 @@ apt_packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libgtest-dev googletest libbenchmark-dev
   liblcm-dev liblcm-bin libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
+  libsodium-dev
   python3 python3-venv python3-pip iproute2
 )
 

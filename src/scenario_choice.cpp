@@ -8,8 +8,8 @@ namespace ehctl::cli {
 
 ScenarioChoice resolve_scenario_choice(const std::string& scenario, const std::string& controller,
                                        const std::string& friction_comp) {
-  ScenarioChoice c{scenario, controller, friction_comp, sim::is_ehs_scenario(scenario)};
-  if (c.ehs) {
+  ScenarioChoice c{scenario, controller, friction_comp, sim::is_ehs_scenario(scenario) ? "ehs" : "ehb"};
+  if (c.plant == "ehs") {
     if (c.friction_comp.empty()) c.friction_comp = "steady";
     if (c.controller.empty()) c.controller = "pid";
     if (c.friction_comp == "off") c.friction_comp = "none";

@@ -15,9 +15,10 @@ struct ScenarioChoice {
   std::string scenario;
   std::string controller;     ///< resolved: EHB smc|pid|fuzzy, EHS pid|fuzzy|smc
   std::string friction_comp;  ///< resolved: EHB on|off, EHS none|steady|dynamic
-  bool ehs = false;           ///< an EHS scenario (paper B), else an EHB one (paper A)
-  /// The parameter set the scenario reads (`ehctl params ehb|ehs`).
-  const char* parameter_set() const { return ehs ? "ehs" : "ehb"; }
+  /// The plant the scenario runs, "ehb" (paper A) or "ehs" (paper B); also the name of
+  /// the parameter set it reads (`ehctl params ehb|ehs`).
+  std::string plant;
+  const char* parameter_set() const { return plant.c_str(); }
 };
 
 /// Fills in the scenario's defaults for empty `controller` / `friction_comp` (EHB smc

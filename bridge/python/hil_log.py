@@ -1,18 +1,27 @@
 #!/usr/bin/env python3
 """Read an LCM log of the HIL bridge (`ehctl hil --log OUT.lcmlog`, or lcm-logger run
 by hand) with the PyPI `lcm` package and the Python types lcm-gen generated at build
-time (<build>/bridge/python/ehctl_lcm), summarise it and plot it. The plant is told by
-the channels the log holds: EHB (paper A: EHCTL_SENSORS / EHCTL_COMMAND) or EHS
-(paper B: EHCTL_EHS_SENSORS / EHCTL_EHS_COMMAND); a log with neither is an error.
+time (<build>/bridge/python/ehctl_lcm), summarise it, plot it and replay it. The plant
+is told by the channels the log holds: EHB (paper A: EHCTL_EHB_SENSORS /
+EHCTL_EHB_COMMAND) or EHS (paper B: EHCTL_EHS_SENSORS / EHCTL_EHS_COMMAND); a log with
+neither is an error.
 
   hil_log.py summary LOG [--json OUT.json]   plant, channels, ticks, answered samples, latency
   hil_log.py plot LOG --out OUT.png          EHB: pressures and p_des, motor torque, latency;
                                              EHS: force command vs load cell, valve command
                                              and friction estimate, p1/p2/supply, latency
+  hil_log.py replay LOG --key-file KEY --lcm-url URL [--speed S]
+                                             publish the log's sensor samples again, each
+                                             with a new freshness value and MAC
+
+Replay: the nodes drop a copy of an old message (its freshness value is spent), so the
+samples are re-stamped and signed again with the run's key. `ehctl hil --log OUT` keeps
+that key beside the log in OUT.key (mode 0600); give the same file to the controller_node
+that is to answer the replay (--key-file OUT.key).
 
 Latency is the logger's view: receive time of the command echoing seq k minus that of
 sensor sample k (lcm-logger timestamps, µs), next to the plant's own round trip
-(`last_rtt_us` of EHCTL_PLANT_STATUS, every 10 ticks). The types are found through
+(`last_rtt_us` of the plant's status, every 10 ticks). The types are found through
 PYTHONPATH, --types DIR, $EHCTL_BUILD_DIR/bridge/python or <repo>/build*/bridge/python.
 """
 import argparse
@@ -25,7 +34,7 @@ from pathlib import Path
 
 import lcm
 
-PLANT_STATUS, CONTROLLER_STATUS = "EHCTL_PLANT_STATUS", "EHCTL_CONTROLLER_STATUS"
+CONTROLLER_STATUS = "EHCTL_CONTROLLER_STATUS"
 LOG_MAGIC = b"\xed\xa1\xda\x01"  # every event of an LCM log starts with this word
 
 
@@ -55,8 +64,10 @@ class Plant:
     name: str
     sensors: str  # channel
     command: str
+    status: str
     sensors_type: str  # class in ehctl_lcm
     command_type: str
+    status_type: str
     panels: object  # sensors_by_seq -> [Panel] (the latency panel comes last, for all)
     fault_label: str = "fault (safe command)"
 
@@ -97,12 +108,12 @@ def _ehs_panels(sensors):
 
 
 PLANTS = (
-    Plant("ehb", "EHCTL_SENSORS", "EHCTL_COMMAND", "lcmt_ehctl_sensors",
-          "lcmt_ehctl_actuator_command", _ehb_panels),
-    Plant("ehs", "EHCTL_EHS_SENSORS", "EHCTL_EHS_COMMAND", "lcmt_ehctl_ehs_sensors",
-          "lcmt_ehctl_ehs_command", _ehs_panels, fault_label="fault (valve centred)"),
+    Plant("ehb", "EHCTL_EHB_SENSORS", "EHCTL_EHB_COMMAND", "EHCTL_EHB_PLANT_STATUS",
+          "lcmt_ehb_sensors", "lcmt_ehb_command", "lcmt_ehb_plant_status", _ehb_panels),
+    Plant("ehs", "EHCTL_EHS_SENSORS", "EHCTL_EHS_COMMAND", "EHCTL_EHS_PLANT_STATUS",
+          "lcmt_ehs_sensors", "lcmt_ehs_command", "lcmt_ehs_plant_status", _ehs_panels,
+          fault_label="fault (valve centred)"),
 )
-SENSORS, COMMAND = PLANTS[0].sensors, PLANTS[0].command  # the EHB's, as before
 
 
 def _import_types(types_dir=None):
@@ -132,11 +143,11 @@ class HilLog:
 
     def __init__(self, path, types_dir=None):
         t = _import_types(types_dir)
-        decoders = {PLANT_STATUS: t.lcmt_ehctl_plant_status,
-                    CONTROLLER_STATUS: t.lcmt_ehctl_controller_status}
+        decoders = {CONTROLLER_STATUS: t.lcmt_controller_status}
         for p in PLANTS:
             decoders[p.sensors] = getattr(t, p.sensors_type)
             decoders[p.command] = getattr(t, p.command_type)
+            decoders[p.status] = getattr(t, p.status_type)
         self.path = str(path)
         self.counts = {}
         self.undecodable = 0
@@ -159,7 +170,6 @@ class HilLog:
                 continue
             self.by_channel[event.channel].append((event.timestamp, msg))
         log.close()
-        self.plant_status = self.by_channel[PLANT_STATUS]
         self.controller_status = self.by_channel[CONTROLLER_STATUS]
         present = [p for p in PLANTS if self.counts.get(p.sensors) or self.counts.get(p.command)]
         self.plant = present[0] if len(present) == 1 else None
@@ -171,6 +181,7 @@ class HilLog:
                 p.name for p in present) + ")"
         else:
             self.plant_error = None
+        self.plant_status = self.by_channel[self.plant.status] if self.plant else []
         self.sensors = self.by_channel[self.plant.sensors] if self.plant else []
         self.commands = self.by_channel[self.plant.command] if self.plant else []
 
@@ -263,6 +274,26 @@ class HilLog:
         plt.close(fig)
 
 
+def replay(log, key_file, url, speed=1.0):
+    """Publish the log's sensor samples on `url` again, in order, spaced as they were
+    recorded (divided by `speed`), each re-stamped and signed with the key in
+    `key_file`. Returns the number sent."""
+    import time
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    import hil_auth
+    signer = hil_auth.Signer(hil_auth.read_key(key_file))
+    lc = lcm.LCM(url)
+    start_wall, start_log, sent = time.monotonic(), None, 0
+    for ts, m in log.sensors:
+        start_log = ts if start_log is None else start_log
+        wait = start_wall + (ts - start_log) * 1e-6 / speed - time.monotonic()
+        if wait > 0:
+            time.sleep(wait)
+        lc.publish(log.plant.sensors, signer.encode(m))
+        sent += 1
+    return sent
+
+
 def _percentiles(values):
     if not values:
         return None
@@ -284,6 +315,11 @@ def main(argv=None):
     a_plot.add_argument("log")
     a_plot.add_argument("--out", required=True)
     a_plot.add_argument("--title")
+    a_rep = sub.add_parser("replay", help="publish the sensor samples again, re-signed")
+    a_rep.add_argument("log")
+    a_rep.add_argument("--key-file", required=True, help="the run's key (OUT.key of --log OUT)")
+    a_rep.add_argument("--lcm-url", required=True)
+    a_rep.add_argument("--speed", type=float, default=1.0, help="pace relative to the recording")
     a = ap.parse_args(argv)
     try:
         log = HilLog(a.log, a.types)
@@ -293,6 +329,13 @@ def main(argv=None):
     if log.plant is None:
         print(f"error: {a.log}: {log.plant_error}", file=sys.stderr)
         return 2
+    if a.what == "replay":
+        try:
+            print(replay(log, a.key_file, a.lcm_url, a.speed))
+        except (OSError, ValueError) as e:
+            print(f"error: {a.key_file}: {e}", file=sys.stderr)
+            return 2
+        return 0
     if a.what == "summary":
         text = json.dumps(log.summary(), indent=2)
         print(text)

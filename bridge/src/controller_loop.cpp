@@ -2,7 +2,8 @@
 
 namespace ehctl::bridge {
 
-ControllerLoop::ControllerLoop(LcmInterface& lcm) : lcm_(lcm) {
+ControllerLoop::ControllerLoop(LcmInterface& lcm, const MessageAuth& auth)
+    : lcm_(lcm), auth_(auth) {
   compute_ns_.reserve(1 << 20);
   interval_ns_.reserve(1 << 20);
   buffer_.resize(256);
@@ -38,7 +39,7 @@ void ControllerLoop::command_sent(bool fault, std::int32_t compute_ns) {
 }
 
 void ControllerLoop::publish_status() {
-  ehctl_lcm::lcmt_ehctl_controller_status s{};
+  auto& s = status_;
   s.utime = last_utime_;
   s.seq = sequence_.last();
   s.fault = last_fault_;
@@ -46,12 +47,14 @@ void ControllerLoop::publish_status() {
   s.commands_sent = commands_sent_;
   s.missed_samples = missed_samples_;
   s.rejected_garbage = rejected_.garbage;
+  s.rejected_unauthenticated = rejected_.unauthenticated;
+  s.rejected_replayed = rejected_.replayed;
   s.rejected_duplicate = rejected_.duplicate;
   s.rejected_out_of_order = rejected_.stale + rejected_.out_of_order;
   s.compute_time_ns_last = compute_last_ns_;
   s.compute_time_ns_max = compute_max_ns_;
   s.compute_time_ns_mean = commands_sent_ ? compute_sum_ns_ / double(commands_sent_) : 0.0;
-  publish_message(lcm_, kControllerStatusChannel, s, buffer_);
+  publish_signed(lcm_, kControllerStatusChannel, s, auth_, freshness_, buffer_);
 }
 
 }  // namespace ehctl::bridge

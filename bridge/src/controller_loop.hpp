@@ -7,8 +7,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "ehctl_lcm/lcmt_ehctl_controller_status.hpp"
+#include "ehctl_lcm/lcmt_controller_status.hpp"
 #include "lcm_interface.hpp"
+#include "message_auth.hpp"
 #include "message_gate.hpp"
 #include "rt_util.hpp"
 
@@ -35,10 +36,12 @@ class ControllerLoop {
   std::vector<double>& sample_intervals_ns() { return interval_ns_; }
 
  protected:
-  explicit ControllerLoop(LcmInterface& lcm);
+  /// `auth`: the run's key (disabled: --no-auth).
+  ControllerLoop(LcmInterface& lcm, const MessageAuth& auth);
 
   /// Answer each sample of type Sample on `sensors_channel` with a Command on
-  /// `command_channel`: an undecodable sample is garbage, one whose seq is not above
+  /// `command_channel`: an undecodable sample is garbage, one failing the MAC
+  /// unauthenticated, a copy of an earlier one replayed, one whose seq is not above
   /// the last accepted one stale or duplicate (counted, not answered); otherwise
   /// `fill(sample, command)` sets the command's values and fault flag, and the command
   /// goes out echoing seq and utime, with its compute time.
@@ -47,8 +50,9 @@ class ControllerLoop {
     lcm_.subscribe(sensors_channel, [this, command_channel, fill](const void* data, int size) {
       const std::int64_t received_ns = monotonic_ns();
       Sample m;
-      if (!decode_message(data, size, m)) {
-        rejected_.count(Verdict::kGarbage);
+      const Verdict v = receive_signed(data, size, m, auth_, sample_freshness_, received_ns);
+      if (v != Verdict::kAccept) {
+        rejected_.count(v);
         return;
       }
       if (!admit_sample(m.seq, m.utime, received_ns)) return;
@@ -58,7 +62,7 @@ class ControllerLoop {
       const std::int64_t t0 = monotonic_ns();
       fill(m, cmd);
       cmd.compute_time_ns = static_cast<std::int32_t>(monotonic_ns() - t0);
-      publish_message(lcm_, command_channel, cmd, buffer_);
+      publish_signed(lcm_, command_channel, cmd, auth_, freshness_, buffer_);
       command_sent(cmd.fault, cmd.compute_time_ns);
     });
   }
@@ -70,6 +74,9 @@ class ControllerLoop {
   bool admit_sample(std::int64_t seq, std::int64_t utime, std::int64_t received_ns);
   void command_sent(bool fault, std::int32_t compute_ns);
 
+  MessageAuth auth_;
+  FreshnessSource freshness_;
+  FreshnessCheck sample_freshness_;
   IncreasingSequence sequence_;
   RejectCounts rejected_;
   std::int64_t commands_sent_ = 0, fault_count_ = 0, last_utime_ = 0;
@@ -79,6 +86,7 @@ class ControllerLoop {
   double compute_sum_ns_ = 0;
   std::vector<double> compute_ns_, interval_ns_;
   std::vector<std::uint8_t> buffer_;
+  ehctl_lcm::lcmt_controller_status status_{};
 };
 
 /// An encoder word within ±2^40 counts (far beyond any piston's travel); beyond it, a

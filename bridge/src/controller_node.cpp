@@ -4,16 +4,17 @@
 
 namespace ehctl::bridge {
 
-ControllerNode::ControllerNode(LcmInterface& lcm, const sim::EhbScenarioOptions& options)
-    : ControllerLoop(lcm),
+ControllerNode::ControllerNode(LcmInterface& lcm, const sim::EhbScenarioOptions& options,
+                               const MessageAuth& auth)
+    : ControllerLoop(lcm, auth),
       options_(options),
       chain_(sim::make_ehb_controller<float>(options)),
       state_(chain_.initial_state()) {
-  answer_samples<ehctl_lcm::lcmt_ehctl_sensors, ehctl_lcm::lcmt_ehctl_actuator_command>(
-      kSensorsChannel, kCommandChannel, [this](const auto& m, auto& cmd) { compute(m, cmd); });
+  answer_samples<EhbSensorsMessage, EhbCommandMessage>(
+      kEhbSensorsChannel, kEhbCommandChannel, [this](const auto& m, auto& cmd) { compute(m, cmd); });
 }
 
-bool ControllerNode::sample_in_range(const ehctl_lcm::lcmt_ehctl_sensors& m) const {
+bool ControllerNode::sample_in_range(const EhbSensorsMessage& m) const {
   const double range = options_.sensors.pressure_range;
   const double angle_span = options_.sensors.pedal_angle_span;
   const auto finite_in = [](double x, double lo, double hi) {
@@ -29,31 +30,23 @@ bool ControllerNode::sample_in_range(const ehctl_lcm::lcmt_ehctl_sensors& m) con
   return plausible_encoder_counts(m.encoder_counts);
 }
 
-void ControllerNode::compute(const ehctl_lcm::lcmt_ehctl_sensors& m,
-                             ehctl_lcm::lcmt_ehctl_actuator_command& cmd) {
-  if (!sample_in_range(m)) {
-    // Safe command: no torque; the chain's state stays as it was (DESIGN §6).
-    cmd.motor_torque_nm = 0;
-    cmd.fault = true;
-  } else {
+void ControllerNode::compute(const EhbSensorsMessage& m,
+                             EhbCommandMessage& cmd) {
+  double torque = 0;  // the safe command: no torque
+  bool fault = true;
+  if (sample_in_range(m)) {  // else the chain's state stays as it was
     sim::EhbReference ref;
-    ref.pedal = m.request_source == 1;
-    ref.pressure_request_pa = m.pressure_request_pa;
     plant::EhbMeasurement<double> sample;
-    sample.pedal_angle = m.pedal_angle_rad;
-    sample.encoder_counts = m.encoder_counts;
-    sample.master_pressure = m.master_pressure_pa;
-    for (int i = 0; i < m.circuit_count; ++i) sample.wheel_pressure[i] = m.wheel_pressure_pa[i];
-    const float torque = chain_.step(state_, sim::ehb_controller_input<float>(ref, sample));
-    cmd.motor_torque_nm = double(torque);
-    cmd.fault = state_.fault;
-    if (!std::isfinite(cmd.motor_torque_nm)) {
-      cmd.motor_torque_nm = 0;
-      cmd.fault = true;
+    ehb_from_sensors_message(m, ref, sample);
+    torque = double(chain_.step(state_, sim::ehb_controller_input<float>(ref, sample)));
+    fault = state_.fault;
+    if (!std::isfinite(torque)) {
+      torque = 0;
+      fault = true;
     }
   }
-  cmd.pressure_desired_pa = double(state_.pressure_desired);
-  cmd.friction_estimate_nm = double(state_.friction_estimate);
+  ehb_fill_command(torque, double(state_.pressure_desired), double(state_.friction_estimate), fault,
+                   cmd);
 }
 
 }  // namespace ehctl::bridge

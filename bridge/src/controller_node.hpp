@@ -2,10 +2,8 @@
 /// @file
 /// The ECU side of the bridge: EhbPressureController<float> (as on paper A's DSP)
 /// behind LCM. One accepted sensor message → one command echoing its seq and utime.
-#include "ehctl_lcm/lcmt_ehctl_actuator_command.hpp"
-#include "ehctl_lcm/lcmt_ehctl_sensors.hpp"
 #include "controller_loop.hpp"
-#include "sim/ehb_scenario.hpp"
+#include "ehb_lcm.hpp"
 
 namespace ehctl::bridge {
 
@@ -15,13 +13,14 @@ class ControllerNode final : public ControllerLoop {
 
   /// Subscribes to the sensor channel of `lcm`. Throws cli::InputError for invalid
   /// parameters.
-  ControllerNode(LcmInterface& lcm, const sim::EhbScenarioOptions& options);
+  ControllerNode(LcmInterface& lcm, const sim::EhbScenarioOptions& options,
+                 const MessageAuth& auth = MessageAuth{});
 
   /// The sample bounds beyond which a message is out of range (safe command).
-  bool sample_in_range(const ehctl_lcm::lcmt_ehctl_sensors& m) const;
+  bool sample_in_range(const EhbSensorsMessage& m) const;
 
  private:
-  void compute(const ehctl_lcm::lcmt_ehctl_sensors& m, ehctl_lcm::lcmt_ehctl_actuator_command& cmd);
+  void compute(const EhbSensorsMessage& m, EhbCommandMessage& cmd);
 
   sim::EhbScenarioOptions options_;
   Chain chain_;

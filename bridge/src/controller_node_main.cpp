@@ -1,43 +1,37 @@
-// controller_node: EhbPressureController<float> (ehb-* scenarios) or
-// EhsForceController<float> (ehs-*) behind LCM (DESIGN §4). Runs until
-// SIGINT/SIGTERM, then writes its summary. See --help.
+// controller_node: the scenario's controller on float (its plant's descriptor,
+// plant_descriptor.hpp) behind LCM. Runs until SIGINT/SIGTERM, then writes its
+// summary. See --help.
 #include <CLI/CLI.hpp>
 
 #include <iostream>
 #include <memory>
 
-#include "controller_node.hpp"
-#include "ehs_controller_node.hpp"
 #include "csv.hpp"
 #include "errors.hpp"
 #include "node_main.hpp"
+#include "plant_descriptor.hpp"
 
 using namespace ehctl;
 using namespace ehctl::bridge;
 
 int main(int argc, char** argv) {
-  CLI::App app{"controller_node: the ECU's EHB pressure controller on float (answers each "
-               "EHCTL_SENSORS message with an EHCTL_COMMAND echoing its seq), or with an ehs-* "
-               "scenario the EHS force controller on float (EHCTL_EHS_SENSORS -> "
-               "EHCTL_EHS_COMMAND)"};
+  CLI::App app{"controller_node: the scenario's controller on float, answering each sensor "
+               "message with a command echoing its seq: EHB EHCTL_EHB_SENSORS -> "
+               "EHCTL_EHB_COMMAND, EHS EHCTL_EHS_SENSORS -> EHCTL_EHS_COMMAND"};
   CommonNodeOptions common;
   double duration = 0;
   add_common_options(app, common);
   app.add_option("--duration", duration, "stop after this many seconds (default: until SIGINT/SIGTERM)");
 
   return run_node(app, argc, argv, [&]() -> int {
-    const bool ehs = scenario_choice(common).ehs;
-    // Parameters checked (exit 2) before anything starts.
-    const auto ehb_options = ehs ? sim::EhbScenarioOptions{} : scenario_options(common);
-    const auto ehs_options = ehs ? ehs_scenario_options(common) : sim::EhsScenarioOptions{};
+    scenario_choice(common);  // the combination, as `ehctl sim` checks it (exit 2)
+    const PlantDescriptor& descriptor = plant_for_scenario(common.scenario);
+    const MessageAuth auth = node_auth(common);
     install_stop_handlers();
     const nlohmann::json rt = apply_rt(common, "controller");  // before LCM's threads exist
     Lcm lcm(common.lcm_url);
-    std::unique_ptr<ControllerLoop> controller;
-    if (ehs)
-      controller = std::make_unique<EhsControllerNode>(lcm, ehs_options);
-    else
-      controller = std::make_unique<ControllerNode>(lcm, ehb_options);
+    const std::unique_ptr<ControllerLoop> controller =
+        descriptor.make_controller(lcm, common, auth);
     ControllerLoop& node = *controller;
     const std::int64_t heartbeat_ns = 100000000;
     const std::int64_t end_ns =
@@ -61,8 +55,8 @@ int main(int argc, char** argv) {
         {"commands_sent", node.commands_sent()},
         {"faults", node.fault_count()},
         {"rejected_messages", r.total()},
-        {"rejected", {{"garbage", r.garbage}, {"duplicate", r.duplicate},
-                      {"out_of_order", r.stale + r.out_of_order}}},
+        {"rejected", rejected_json(r)},
+        {"authenticated", auth.enabled()},
         {"compute_us", percentiles_json(compute_us)},
         {"missed_samples", node.missed_samples()},
         {"sample_interval_us", percentiles_json(interval_us)},

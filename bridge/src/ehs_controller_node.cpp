@@ -4,17 +4,18 @@
 
 namespace ehctl::bridge {
 
-EhsControllerNode::EhsControllerNode(LcmInterface& lcm, const sim::EhsScenarioOptions& options)
-    : ControllerLoop(lcm),
+EhsControllerNode::EhsControllerNode(LcmInterface& lcm, const sim::EhsScenarioOptions& options,
+                                     const MessageAuth& auth)
+    : ControllerLoop(lcm, auth),
       options_(options),
       controller_(sim::make_ehs_controller<float>(options)),
       state_(controller_.initial_state()) {
-  answer_samples<ehctl_lcm::lcmt_ehctl_ehs_sensors, ehctl_lcm::lcmt_ehctl_ehs_command>(
+  answer_samples<EhsSensorsMessage, EhsCommandMessage>(
       kEhsSensorsChannel, kEhsCommandChannel,
       [this](const auto& m, auto& cmd) { compute(m, cmd); });
 }
 
-bool EhsControllerNode::sample_in_range(const ehctl_lcm::lcmt_ehctl_ehs_sensors& m) const {
+bool EhsControllerNode::sample_in_range(const EhsSensorsMessage& m) const {
   const double range = options_.sensors.pressure_range;
   const auto finite_in = [](double x, double lo, double hi) {
     return std::isfinite(x) && x >= lo && x <= hi;
@@ -30,32 +31,25 @@ bool EhsControllerNode::sample_in_range(const ehctl_lcm::lcmt_ehctl_ehs_sensors&
   return plausible_encoder_counts(m.encoder_counts);
 }
 
-void EhsControllerNode::compute(const ehctl_lcm::lcmt_ehctl_ehs_sensors& m,
-                                ehctl_lcm::lcmt_ehctl_ehs_command& cmd) {
-  if (!sample_in_range(m)) {
-    cmd.valve_command = 0;  // safe command: valve centre, the cylinder holds (DESIGN §6)
-    cmd.fault = true;
-  } else {
-    plant::EhsMeasurement<double> sample;
-    sample.p1 = m.p1_pa;
-    sample.p2 = m.p2_pa;
-    sample.supply_pressure = m.supply_pressure_pa;
-    sample.encoder_counts = m.encoder_counts;
-    sample.position = double(m.encoder_counts) * options_.sensors.encoder_resolution;
-    sample.load_cell = m.load_cell_n;
+void EhsControllerNode::compute(const EhsSensorsMessage& m,
+                                EhsCommandMessage& cmd) {
+  double valve = 0;  // the safe command: valve centre, the cylinder holds
+  bool fault = true;
+  if (sample_in_range(m)) {
+    const auto sample = ehs_from_sensors_message(m, options_.sensors.encoder_resolution);
     const float u = controller_.step(
         state_,
         sim::ehs_controller_input<float>(m.force_command_n, m.force_command_rate_n_s, sample),
         float(sim::kEhsTick));
-    cmd.valve_command = double(u);
-    cmd.fault = state_.fault;
-    if (!std::isfinite(cmd.valve_command) || state_.fault) {
-      cmd.valve_command = 0;
-      cmd.fault = true;
+    valve = double(u);
+    fault = state_.fault;
+    if (!std::isfinite(valve) || state_.fault) {
+      valve = 0;
+      fault = true;
     }
   }
-  cmd.pressure_force_n = double(state_.pressure_force);
-  cmd.friction_estimate_n = double(state_.friction_estimate);
+  ehs_fill_command(valve, double(state_.pressure_force), double(state_.friction_estimate), fault,
+                   cmd);
 }
 
 }  // namespace ehctl::bridge

@@ -5,10 +5,7 @@
 /// `ehctl sim ehs-* --scalar float` builds it. One accepted EHCTL_EHS_SENSORS message →
 /// one EHCTL_EHS_COMMAND echoing its seq and utime.
 #include "controller_loop.hpp"
-#include "ehctl_lcm/lcmt_ehctl_ehs_command.hpp"
-#include "ehctl_lcm/lcmt_ehctl_ehs_sensors.hpp"
-#include "ehs_plant_node.hpp"  // channel names
-#include "sim/ehs_scenario.hpp"
+#include "ehs_lcm.hpp"
 
 namespace ehctl::bridge {
 
@@ -18,14 +15,15 @@ class EhsControllerNode final : public ControllerLoop {
 
   /// Subscribes to EHCTL_EHS_SENSORS of `lcm`. Throws cli::InputError for invalid
   /// parameters.
-  EhsControllerNode(LcmInterface& lcm, const sim::EhsScenarioOptions& options);
+  EhsControllerNode(LcmInterface& lcm, const sim::EhsScenarioOptions& options,
+                    const MessageAuth& auth = MessageAuth{});
 
   /// Every value finite and within the transducers' ranges; otherwise the safe
   /// command (valve centre) and the fault flag, the controller's state untouched.
-  bool sample_in_range(const ehctl_lcm::lcmt_ehctl_ehs_sensors& m) const;
+  bool sample_in_range(const EhsSensorsMessage& m) const;
 
  private:
-  void compute(const ehctl_lcm::lcmt_ehctl_ehs_sensors& m, ehctl_lcm::lcmt_ehctl_ehs_command& cmd);
+  void compute(const EhsSensorsMessage& m, EhsCommandMessage& cmd);
 
   sim::EhsScenarioOptions options_;
   Controller controller_;

@@ -28,9 +28,9 @@ EhsPlantNode::EhsPlantNode(LcmInterface& lcm, const EhsPlantNodeOptions& options
       sensors_(checked(options.scenario).sensors, options.scenario.seed),
       scoring_(options.scenario),
       scenario_ticks_(sim::ehs_scenario_ticks(options.scenario)) {
-  using Command = ehctl_lcm::lcmt_ehctl_ehs_command;
+  using Command = EhsCommandMessage;
   subscribe_commands<Command>(
-      kEhsCommandChannel, [](const Command& c) { return std::isfinite(c.valve_command); },
+      kEhsCommandChannel, [](const Command& c) { return ehs_command_usable(c); },
       [this](const Command& c) { valve_ = c.valve_command; });
 }
 
@@ -44,17 +44,14 @@ void EhsPlantNode::publish_sample(std::int64_t k) {
   const auto m = sensors_.sample(state_, plant_.spring_force(state_));
   if (k <= scenario_ticks_) scoring_.add(t, command, m.load_cell);
 
-  ehctl_lcm::lcmt_ehctl_ehs_sensors msg{};
-  msg.utime = static_cast<std::int64_t>(std::llround(double(k) * sim::kEhsTick * 1e6));
-  msg.seq = k;
-  msg.force_command_n = command;
-  msg.force_command_rate_n_s = rate;
-  msg.p1_pa = m.p1;
-  msg.p2_pa = m.p2;
-  msg.supply_pressure_pa = m.supply_pressure;
-  msg.encoder_counts = m.encoder_counts;
-  msg.load_cell_n = m.load_cell;
+  auto msg = ehs_sensors_message(k, command, rate, m);
   send_sample(k, msg.utime, kEhsSensorsChannel, msg);
+}
+
+void EhsPlantNode::publish_status(std::int64_t k) {
+  status_.mode = fail_safe() ? kEhsModeFailSafe : kEhsModeActive;
+  status_.load_pressure_pa = state_.p1 - state_.p2;
+  send_status(k, kEhsPlantStatusChannel, status_);
 }
 
 // The fail-safe: valve to centre; a closed centre seals both chambers.

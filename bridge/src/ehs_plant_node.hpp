@@ -8,19 +8,10 @@
 /// valve to centre (closed centre: the cylinder holds its position).
 #include <cstdint>
 
-#include "ehctl_lcm/lcmt_ehctl_ehs_command.hpp"
-#include "ehctl_lcm/lcmt_ehctl_ehs_sensors.hpp"
+#include "ehs_lcm.hpp"
 #include "plant_loop.hpp"
-#include "sim/ehs_scenario.hpp"
 
 namespace ehctl::bridge {
-
-inline constexpr const char* kEhsSensorsChannel = "EHCTL_EHS_SENSORS";
-inline constexpr const char* kEhsCommandChannel = "EHCTL_EHS_COMMAND";
-/// The EHS plant's `mode` on EHCTL_PLANT_STATUS: the numbers of EhbMode's active and
-/// backup, so that one reader serves both plants.
-inline constexpr std::int8_t kEhsModeActive = 0;
-inline constexpr std::int8_t kEhsModeFailSafe = 3;  ///< valve centred by the watchdog
 
 struct EhsPlantNodeOptions : PlantLoopOptions {
   sim::EhsScenarioOptions scenario{};
@@ -38,21 +29,19 @@ class EhsPlantNode final : public PlantLoop {
   sim::EhsMetrics metrics() const { return scoring_.metrics(); }
 
   void publish_sample(std::int64_t k) override;
+  void publish_status(std::int64_t k) override;
 
  private:
   void watchdog_changed(bool tripped) override;
   void apply_tick(std::int64_t k, bool fresh) override;
-  /// The pressure reported is the true load pressure p1 − p2 [Pa].
-  StatusView status_view() const override {
-    return {fail_safe() ? kEhsModeFailSafe : kEhsModeActive, fail_safe() ? "fail-safe" : "active",
-            state_.p1 - state_.p2};
-  }
+  const char* mode_name() const override { return fail_safe() ? "fail-safe" : "active"; }
 
   EhsPlantNodeOptions options_;
   plant::EhsPlant<double> plant_;
   plant::EhsPlant<double>::State state_;
   plant::EhsSensors<double> sensors_;
   sim::EhsMetricsAccumulator scoring_;
+  EhsPlantStatusMessage status_{};
   std::int64_t scenario_ticks_ = 0;
   double valve_ = 0;    ///< newest valid valve command
   double applied_ = 0;  ///< what the plant got over the last tick

@@ -14,8 +14,9 @@ Lcm::Lcm(const std::string& url) : url_(url), lcm_(url) {
   if (!lcm_.good()) throw std::runtime_error("cannot open LCM URL '" + url + "'");
 }
 
-void Lcm::publish(const std::string& channel, const void* data, int size) {
-  lcm_.publish(channel, data, static_cast<unsigned int>(size));
+void Lcm::publish(const char* channel, const void* data, int size) {
+  // The C API: lcm::LCM::publish takes a const std::string&.
+  lcm_publish(lcm_.getUnderlyingLCM(), channel, data, static_cast<unsigned int>(size));
 }
 
 void Lcm::subscribe(const std::string& channel, Handler handler) {

@@ -2,7 +2,9 @@
 /// @file
 /// LCM at the edge (as Drake's DrakeLcmInterface): the nodes talk to this interface
 /// only. `Lcm` is the real implementation over lcm::LCM; with the URL "memq://" it is
-/// an in-process queue for unit tests (nothing leaves the process).
+/// an in-process queue for unit tests (nothing leaves the process). Channels are
+/// C strings so that publishing in a tick loop builds no std::string (the bridge's
+/// channel names are longer than the small-string buffer: each would be a malloc).
 #include <lcm/lcm-cpp.hpp>
 
 #include <cstdint>
@@ -17,7 +19,7 @@ class LcmInterface {
  public:
   using Handler = std::function<void(const void* data, int size)>;
   virtual ~LcmInterface() = default;
-  virtual void publish(const std::string& channel, const void* data, int size) = 0;
+  virtual void publish(const char* channel, const void* data, int size) = 0;
   /// Raw bytes of every message on `channel`; decoding (and rejecting) is the node's.
   virtual void subscribe(const std::string& channel, Handler handler) = 0;
   /// Dispatch at most one pending message, waiting until the absolute CLOCK_MONOTONIC
@@ -30,7 +32,7 @@ class LcmInterface {
 class Lcm final : public LcmInterface {
  public:
   explicit Lcm(const std::string& url);
-  void publish(const std::string& channel, const void* data, int size) override;
+  void publish(const char* channel, const void* data, int size) override;
   void subscribe(const std::string& channel, Handler handler) override;
   int handle_until(std::int64_t deadline_ns) override;
   const std::string& url() const { return url_; }
@@ -50,7 +52,7 @@ class Lcm final : public LcmInterface {
 /// Encode a generated LCM type into `buffer` (reused: no allocation once it is big
 /// enough) and publish it.
 template <typename Message>
-void publish_message(LcmInterface& lcm, const std::string& channel, const Message& message,
+void publish_message(LcmInterface& lcm, const char* channel, const Message& message,
                      std::vector<std::uint8_t>& buffer) {
   const int size = message.getEncodedSize();
   if (buffer.size() < static_cast<std::size_t>(size)) buffer.resize(static_cast<std::size_t>(size));
@@ -67,10 +69,8 @@ bool decode_message(const void* data, int size, Message& message) {
   return used == size;
 }
 
-/// Channel names (DESIGN §4).
-inline constexpr const char* kSensorsChannel = "EHCTL_SENSORS";
-inline constexpr const char* kCommandChannel = "EHCTL_COMMAND";
-inline constexpr const char* kPlantStatusChannel = "EHCTL_PLANT_STATUS";
+/// The controller's status (heartbeat), one channel for every plant; each plant's own
+/// channels are in its descriptor (plant_descriptor.hpp).
 inline constexpr const char* kControllerStatusChannel = "EHCTL_CONTROLLER_STATUS";
 /// Multicast on loopback only: ttl=0 keeps every packet on this host.
 inline constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";

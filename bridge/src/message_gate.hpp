@@ -8,17 +8,31 @@
 /// an older seq is stale, a second one for the same tick a duplicate, a seq the plant
 /// has not published yet out of order. The watchdog counts ticks without a valid
 /// command and trips to the fail-safe (EhbMode::kBackup) after `limit` of them.
+/// Before any of these, an authenticated run drops what fails the MAC or the
+/// freshness check (message_auth.hpp): a forged message never reaches a gate.
 #include <cstdint>
 
 namespace ehctl::bridge {
 
-enum class Verdict { kAccept, kGarbage, kStale, kDuplicate, kOutOfOrder, kInvalid };
+enum class Verdict {
+  kAccept,
+  kGarbage,          ///< undecodable
+  kUnauthenticated,  ///< the MAC does not match (forged, corrupted, another run's key)
+  kReplayed,         ///< authentic but not fresh: a copy of an earlier message
+  kStale,
+  kDuplicate,
+  kOutOfOrder,
+  kInvalid
+};
 
 struct RejectCounts {
-  std::int64_t garbage = 0, stale = 0, duplicate = 0, out_of_order = 0, invalid = 0;
+  std::int64_t garbage = 0, unauthenticated = 0, replayed = 0, stale = 0, duplicate = 0,
+               out_of_order = 0, invalid = 0;
   void count(Verdict v) {
     switch (v) {
       case Verdict::kGarbage: ++garbage; break;
+      case Verdict::kUnauthenticated: ++unauthenticated; break;
+      case Verdict::kReplayed: ++replayed; break;
       case Verdict::kStale: ++stale; break;
       case Verdict::kDuplicate: ++duplicate; break;
       case Verdict::kOutOfOrder: ++out_of_order; break;
@@ -26,7 +40,9 @@ struct RejectCounts {
       case Verdict::kAccept: break;
     }
   }
-  std::int64_t total() const { return garbage + stale + duplicate + out_of_order + invalid; }
+  std::int64_t total() const {
+    return garbage + unauthenticated + replayed + stale + duplicate + out_of_order + invalid;
+  }
 };
 
 /// Increasing sequence numbers (controller side). A seq at most kMaxStep above the last
@@ -61,6 +77,37 @@ class IncreasingSequence {
   std::int64_t last_ = -1, run_last_ = 0;
   int run_ = 0;
   bool any_ = false;
+};
+
+/// The freshness value of one channel as its receiver sees it: the sender's
+/// CLOCK_MONOTONIC at publish [ns] (one clock for every process on the host). Fresh is
+/// strictly above the last accepted value and within `kWindowNs` of the receiver's own
+/// clock: a copy of an earlier message is refused while the receiver runs (not above)
+/// and after it restarts (too old).
+class FreshnessCheck {
+ public:
+  static constexpr std::int64_t kWindowNs = 2000000000;  ///< lockstep's 1 s timeout, twice
+
+  bool fresh(std::int64_t freshness_ns, std::int64_t now_ns) const {
+    return freshness_ns > last_ && freshness_ns >= now_ns - kWindowNs &&
+           freshness_ns <= now_ns + kWindowNs;
+  }
+  void accept(std::int64_t freshness_ns) { last_ = freshness_ns; }
+
+ private:
+  std::int64_t last_ = INT64_MIN;
+};
+
+/// The sender's side: CLOCK_MONOTONIC, made strictly increasing.
+class FreshnessSource {
+ public:
+  std::int64_t next(std::int64_t now_ns) {
+    last_ = now_ns > last_ ? now_ns : last_ + 1;
+    return last_;
+  }
+
+ private:
+  std::int64_t last_ = INT64_MIN;
 };
 
 /// The one command the plant waits for: the echo of the tick in flight.

@@ -7,16 +7,19 @@
 #include <numeric>
 
 #include "errors.hpp"
+#include "plant_descriptor.hpp"
 
 namespace ehctl::bridge {
 
 void add_common_options(CLI::App& app, CommonNodeOptions& o) {
-  std::vector<std::string> scenarios = sim::ehb_scenarios();
-  for (const auto& s : sim::ehs_scenarios()) scenarios.push_back(s);
-  app.add_option("--scenario", o.scenario,
-                 "ehb-rect | ehb-step | ehb-pedal (default; paper A's EHB) | ehs-sine | "
-                 "ehs-square (paper B's EHS)")
-      ->check(CLI::IsMember(scenarios));
+  std::string help;
+  for (const PlantDescriptor* p : plant_descriptors()) {
+    help += help.empty() ? "" : "; ";
+    for (const auto& s : p->scenarios()) help += s + " ";
+    help += std::string("(") + p->description + ")";
+  }
+  app.add_option("--scenario", o.scenario, help + "; default ehb-pedal")
+      ->check(CLI::IsMember(all_scenarios()));
   app.add_option("--seed", o.seed, "seed of the sensor noise (default 1)");
   cli::add_param_options(app, o.params);
   app.add_option("--lcm-url", o.lcm_url,
@@ -31,6 +34,29 @@ void add_common_options(CLI::App& app, CommonNodeOptions& o) {
                  "as `ehctl sim`: EHB on (default) | off; EHS none | steady (default) | dynamic "
                  "(off = none)");
   app.add_option("--summary", o.summary, "write the node's summary JSON here")->type_name("OUT.json");
+  app.add_option("--key-file", o.key_file,
+                 "the run's 32-byte MAC key (mode 0600; `ehctl hil` makes one per run): every "
+                 "message is signed, and one failing its MAC or freshness is dropped")
+      ->type_name("FILE");
+  app.add_flag("--no-auth", o.no_auth, "sign and check nothing (an unauthenticated bus)");
+}
+
+MessageAuth node_auth(const CommonNodeOptions& o) {
+  if (o.no_auth) {
+    if (!o.key_file.empty()) throw cli::InputError("--key-file and --no-auth exclude each other");
+    return MessageAuth{};
+  }
+  if (o.key_file.empty())
+    throw cli::InputError("needs --key-file FILE (the run's MAC key; `ehctl hil` makes one) or "
+                          "--no-auth");
+  return MessageAuth(read_key_file(o.key_file));
+}
+
+nlohmann::json rejected_json(const RejectCounts& r) {
+  return {{"garbage", r.garbage},   {"unauthenticated", r.unauthenticated},
+          {"replayed", r.replayed}, {"stale", r.stale},
+          {"duplicate", r.duplicate}, {"out_of_order", r.out_of_order},
+          {"invalid", r.invalid}};
 }
 
 cli::ScenarioChoice scenario_choice(const CommonNodeOptions& o) {

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "message_auth.hpp"
+#include "message_gate.hpp"
 #include "parameters.hpp"
 #include "rt_util.hpp"
 #include "scenario_choice.hpp"
@@ -28,6 +30,8 @@ struct CommonNodeOptions {
   std::string summary;  ///< write the node's summary JSON here
   std::string controller;     ///< as `ehctl sim` (empty: the scenario's default)
   std::string friction_comp;  ///< as `ehctl sim` (empty: the scenario's default)
+  std::string key_file;       ///< the run's MAC key (message_auth.hpp)
+  bool no_auth = false;       ///< --no-auth: sign and check nothing
 };
 
 void add_common_options(CLI::App& app, CommonNodeOptions& options);
@@ -38,6 +42,10 @@ cli::ScenarioChoice scenario_choice(const CommonNodeOptions& options);
 sim::EhbScenarioOptions scenario_options(const CommonNodeOptions& options);
 /// The same for an EHS scenario (the `ehs` parameter set).
 sim::EhsScenarioOptions ehs_scenario_options(const CommonNodeOptions& options);
+/// The run's key from --key-file; disabled with --no-auth; InputError without either.
+MessageAuth node_auth(const CommonNodeOptions& options);
+/// The reject counts by category, for a node's summary.
+nlohmann::json rejected_json(const RejectCounts& r);
 /// `--rt` if asked (says on stderr what was refused), as JSON for the summary. Call it
 /// before creating the Lcm: its receive thread inherits SCHED_FIFO and the CPU mask.
 nlohmann::json apply_rt(const CommonNodeOptions& options, const char* node);

@@ -51,25 +51,14 @@ void PlantLoop::finish_tick(std::int64_t k) {
   if (k % kStatusEveryTicks == 0) publish_status(k);
 }
 
-void PlantLoop::publish_status(std::int64_t k) {
-  const StatusView view = status_view();
-  ehctl_lcm::lcmt_ehctl_plant_status s{};
-  s.utime = static_cast<std::int64_t>(std::llround(double(k) * kPlantTick * 1e6));
-  s.seq = k;
-  s.mode = view.mode;
-  s.watchdog_tripped = watchdog_.tripped();
-  s.ticks_since_command = watchdog_.ticks_since_command();
-  s.watchdog_trips = watchdog_.trips();
-  s.commands_applied = stats_.commands_applied;
-  s.rejected_garbage = stats_.rejected.garbage;
-  s.rejected_stale = stats_.rejected.stale;
-  s.rejected_duplicate = stats_.rejected.duplicate;
-  s.rejected_out_of_order = stats_.rejected.out_of_order;
-  s.rejected_invalid = stats_.rejected.invalid;
-  s.deadline_misses = stats_.deadline_misses;
-  s.master_pressure_pa = view.pressure_pa;
-  s.last_rtt_us = last_rtt_us_;
-  publish_message(lcm_, kPlantStatusChannel, s, buffer_);
+void PlantLoop::on_controller_status(const void* data, int size) {
+  ehctl_lcm::lcmt_controller_status status;
+  const Verdict v =
+      receive_signed(data, size, status, loop_options_.auth, heartbeat_freshness_, monotonic_ns());
+  if (v == Verdict::kAccept)
+    controller_seen_ = true;
+  else
+    stats_.rejected.count(v);
 }
 
 bool PlantLoop::wait_for_controller(std::string& error) {
@@ -130,13 +119,13 @@ bool PlantLoop::run(std::string& error) {
     if (o.progress && ((k + 1) % progress_every == 0 || k + 1 == stats_.ticks)) {
       std::fprintf(stderr, "[plant] tick %lld/%lld  mode %s  misses %lld  rejected %lld\n",
                    static_cast<long long>(k + 1), static_cast<long long>(stats_.ticks),
-                   status_view().mode_name, static_cast<long long>(stats_.deadline_misses),
+                   mode_name(), static_cast<long long>(stats_.deadline_misses),
                    static_cast<long long>(stats_.rejected.total()));
     }
   }
   publish_status(stats_.ticks);
   stats_.watchdog_trips = watchdog_.trips();
-  stats_.final_mode = status_view().mode_name;
+  stats_.final_mode = mode_name();
   return true;
 }
 

@@ -5,13 +5,15 @@
 /// (realtime), then apply it over [t_k, t_k+1). The watchdog, the command slot, the
 /// rejection counts, round-trip / jitter / deadline accounting and the status channel
 /// live here; a plant node adds only its model, its messages and its fail-safe.
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
 
-#include "ehctl_lcm/lcmt_ehctl_plant_status.hpp"
+#include "ehctl_lcm/lcmt_controller_status.hpp"
 #include "lcm_interface.hpp"
+#include "message_auth.hpp"
 #include "message_gate.hpp"
 #include "rt_util.hpp"
 
@@ -31,6 +33,7 @@ struct PlantLoopOptions {
   double wait_controller_s = 10;    ///< wait for a controller heartbeat first (0: don't)
   bool progress = false;            ///< progress lines on stderr
   double spin_us = 80;              ///< realtime: busy-wait the last spin_us before a deadline
+  MessageAuth auth{};               ///< the run's key (disabled: --no-auth)
 };
 
 struct PlantRunStats {
@@ -62,7 +65,8 @@ class PlantLoop {
   /// Count tick k's command (or its absence), run the watchdog, apply it over
   /// [t_k, t_k+1) (apply_tick).
   void finish_tick(std::int64_t k);
-  void publish_status(std::int64_t k);
+  /// Publish the plant's status (its own message type) for tick k.
+  virtual void publish_status(std::int64_t k) = 0;
   /// realtime: tick k's deadline [monotonic ns]; a command handled after it is stale.
   void set_deadline_ns(std::int64_t deadline_ns) { accept_until_ns_ = deadline_ns; }
 
@@ -71,16 +75,19 @@ class PlantLoop {
   PlantLoop(LcmInterface& lcm, const PlantLoopOptions& options, std::int64_t ticks);
 
   /// Read commands of type Command from `channel`: an undecodable one is garbage, one
-  /// whose values `usable(cmd)` refuses (non-finite) invalid, one that is not the echo
-  /// of the tick in flight stale, duplicate or out of order (all counted); the one
-  /// accepted goes to `take(cmd)` and its round trip is recorded.
+  /// failing the MAC unauthenticated, a copy of an earlier one replayed, one whose
+  /// values `usable(cmd)` refuses (non-finite, beyond the actuator's range) invalid, one
+  /// that is not the echo of the tick in flight stale, duplicate or out of order (all
+  /// counted); the one accepted goes to `take(cmd)` and its round trip is recorded.
   template <typename Command, typename Usable, typename Take>
   void subscribe_commands(const char* channel, Usable usable, Take take) {
     lcm_.subscribe(channel, [this, usable, take](const void* data, int size) {
       const std::int64_t received_ns = monotonic_ns();
       Command cmd;
-      if (!decode_message(data, size, cmd)) {
-        stats_.rejected.count(Verdict::kGarbage);
+      const Verdict v = receive_signed(data, size, cmd, loop_options_.auth, command_freshness_,
+                                       received_ns);
+      if (v != Verdict::kAccept) {
+        stats_.rejected.count(v);
         return;
       }
       if (admit_command(cmd.seq, cmd.utime, usable(cmd), received_ns)) take(cmd);
@@ -90,21 +97,36 @@ class PlantLoop {
   virtual void watchdog_changed(bool tripped) = 0;
   /// Score tick k and step the plant over [t_k, t_k+1) (`fresh`: tick k's command came).
   virtual void apply_tick(std::int64_t k, bool fresh) = 0;
-  /// What EHCTL_PLANT_STATUS says of this plant: `mode`, its name (progress, summary)
-  /// and `master_pressure_pa`.
-  struct StatusView {
-    std::int8_t mode;
-    const char* mode_name;
-    double pressure_pa;
-  };
-  virtual StatusView status_view() const = 0;
+  /// The plant's mode by name (progress lines, summary).
+  virtual const char* mode_name() const = 0;
 
   /// Publish sample message `msg` of tick k with `utime`: expect its echo, time it.
   template <typename Message>
-  void send_sample(std::int64_t k, std::int64_t utime, const char* channel, const Message& msg) {
+  void send_sample(std::int64_t k, std::int64_t utime, const char* channel, Message& msg) {
     slot_.expect(k, utime);
     publish_ns_ = monotonic_ns();  // before the send: the round trip includes it
-    publish_message(lcm_, channel, msg, buffer_);
+    publish_signed(lcm_, channel, msg, loop_options_.auth, freshness_, buffer_);
+  }
+  /// Fill the fields every plant's status shares (the plant sets `mode` and its
+  /// pressure) and publish it.
+  template <typename Status>
+  void send_status(std::int64_t k, const char* channel, Status& s) {
+    s.utime = static_cast<std::int64_t>(std::llround(double(k) * kPlantTick * 1e6));
+    s.seq = k;
+    s.watchdog_tripped = watchdog_.tripped();
+    s.ticks_since_command = watchdog_.ticks_since_command();
+    s.watchdog_trips = watchdog_.trips();
+    s.commands_applied = stats_.commands_applied;
+    s.rejected_garbage = stats_.rejected.garbage;
+    s.rejected_unauthenticated = stats_.rejected.unauthenticated;
+    s.rejected_replayed = stats_.rejected.replayed;
+    s.rejected_stale = stats_.rejected.stale;
+    s.rejected_duplicate = stats_.rejected.duplicate;
+    s.rejected_out_of_order = stats_.rejected.out_of_order;
+    s.rejected_invalid = stats_.rejected.invalid;
+    s.deadline_misses = stats_.deadline_misses;
+    s.last_rtt_us = last_rtt_us_;
+    publish_signed(lcm_, channel, s, loop_options_.auth, freshness_, buffer_);
   }
 
   LcmInterface& lcm_;
@@ -115,7 +137,8 @@ class PlantLoop {
   std::vector<std::uint8_t> buffer_;
 
  private:
-  void on_controller_status(const void*, int) { controller_seen_ = true; }
+  /// An authentic, fresh controller status (heartbeat) says a controller is up.
+  void on_controller_status(const void* data, int size);
   bool admit_command(std::int64_t seq, std::int64_t utime, bool usable, std::int64_t received_ns);
   bool wait_for_controller(std::string& error);
 
@@ -124,6 +147,8 @@ class PlantLoop {
   std::int64_t accept_until_ns_ = std::numeric_limits<std::int64_t>::max();
   bool controller_seen_ = false;
   double last_rtt_us_ = 0;
+  FreshnessSource freshness_;
+  FreshnessCheck command_freshness_, heartbeat_freshness_;
 };
 
 }  // namespace ehctl::bridge

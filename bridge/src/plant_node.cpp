@@ -19,12 +19,10 @@ PlantNode::PlantNode(LcmInterface& lcm, const PlantNodeOptions& options)
       state_(plant_.initial_state()),
       sensors_(options.scenario.sensors, options.scenario.seed),
       scoring_(options.scenario.scenario) {
-  using Command = ehctl_lcm::lcmt_ehctl_actuator_command;
+  using Command = EhbCommandMessage;
   subscribe_commands<Command>(
-      kCommandChannel,
-      [](const Command& c) {
-        return std::isfinite(c.motor_torque_nm) && std::isfinite(c.pressure_desired_pa);
-      },
+      kEhbCommandChannel,
+      [this](const Command& c) { return ehb_command_usable(c, plant_.params().torque_limit); },
       [this](const Command& c) {
         torque_ = c.motor_torque_nm;
         p_des_ = c.pressure_desired_pa;
@@ -43,17 +41,14 @@ void PlantNode::publish_sample(std::int64_t k) {
   p_true_at_sample_ = state_.master_pressure;
   const auto m = sensors_.sample(state_, reference_.pedal_stroke_m,
                                  options_.scenario.plant.circuit_count);
-  ehctl_lcm::lcmt_ehctl_sensors msg{};
-  msg.utime = static_cast<std::int64_t>(std::llround(double(k) * sim::kEhbTick * 1e6));
-  msg.seq = k;
-  msg.request_source = reference_.pedal ? 1 : 0;
-  msg.pressure_request_pa = reference_.pressure_request_pa;
-  msg.pedal_angle_rad = m.pedal_angle;
-  msg.encoder_counts = m.encoder_counts;
-  msg.master_pressure_pa = m.master_pressure;
-  msg.circuit_count = static_cast<std::int8_t>(options_.scenario.plant.circuit_count);
-  for (int i = 0; i < 4; ++i) msg.wheel_pressure_pa[i] = m.wheel_pressure[i];
-  send_sample(k, msg.utime, kSensorsChannel, msg);
+  auto msg = ehb_sensors_message(k, reference_, m, options_.scenario.plant.circuit_count);
+  send_sample(k, msg.utime, kEhbSensorsChannel, msg);
+}
+
+void PlantNode::publish_status(std::int64_t k) {
+  status_.mode = static_cast<std::int8_t>(state_.mode);
+  status_.master_pressure_pa = state_.master_pressure;
+  send_status(k, kEhbPlantStatusChannel, status_);
 }
 
 // The fail-safe: motor off, the driver brakes through the backup path.

@@ -6,10 +6,8 @@
 /// lockstep reproduces it to the last digit.
 #include <cstdint>
 
-#include "ehctl_lcm/lcmt_ehctl_actuator_command.hpp"
-#include "ehctl_lcm/lcmt_ehctl_sensors.hpp"
+#include "ehb_lcm.hpp"
 #include "plant_loop.hpp"
-#include "sim/ehb_scenario.hpp"
 
 namespace ehctl::bridge {
 
@@ -27,20 +25,19 @@ class PlantNode final : public PlantLoop {
   sim::EhbMetrics metrics() const { return scoring_.metrics(); }
 
   void publish_sample(std::int64_t k) override;
+  void publish_status(std::int64_t k) override;
 
  private:
   void watchdog_changed(bool tripped) override;
   void apply_tick(std::int64_t k, bool fresh) override;
-  StatusView status_view() const override {
-    return {static_cast<std::int8_t>(state_.mode), plant::to_string(state_.mode),
-            state_.master_pressure};
-  }
+  const char* mode_name() const override { return plant::to_string(state_.mode); }
 
   PlantNodeOptions options_;
   plant::EhbPlant<double> plant_;
   plant::EhbPlant<double>::State state_;
   plant::EhbSensors<double> sensors_;
   sim::EhbMetricsAccumulator scoring_;
+  EhbPlantStatusMessage status_{};
   std::int64_t scenario_ticks_ = 0;
   // The tick in flight: its reference, true pressure at t_k.
   sim::EhbReference reference_{};

@@ -1,25 +1,23 @@
-// plant_node: the EHB (ehb-* scenarios) or EHS (ehs-*) plant and its DAQ behind LCM
-// (DESIGN §4). See --help.
+// plant_node: the plant of the scenario (its descriptor, plant_descriptor.hpp) and its
+// DAQ behind LCM. See --help.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <iostream>
 #include <memory>
 
-#include "commands/sim_output.hpp"
 #include "csv.hpp"
 #include "errors.hpp"
 #include "node_main.hpp"
-#include "ehs_plant_node.hpp"
-#include "plant_node.hpp"
+#include "plant_descriptor.hpp"
 
 using namespace ehctl;
 using namespace ehctl::bridge;
 
 int main(int argc, char** argv) {
-  CLI::App app{"plant_node: EHB plant (double) + DAQ emulation, publishes EHCTL_SENSORS at 1 kHz, "
-               "applies EHCTL_COMMAND; with an ehs-* scenario the EHS plant on "
-               "EHCTL_EHS_SENSORS / EHCTL_EHS_COMMAND"};
+  CLI::App app{"plant_node: the scenario's plant (double) + DAQ emulation at 1 kHz on LCM: "
+               "EHB EHCTL_EHB_SENSORS -> EHCTL_EHB_COMMAND, EHS EHCTL_EHS_SENSORS -> "
+               "EHCTL_EHS_COMMAND"};
   CommonNodeOptions common;
   PlantLoopOptions loop;
   std::string mode = "lockstep";
@@ -53,36 +51,23 @@ int main(int argc, char** argv) {
   return run_node(app, argc, argv, [&]() -> int {
     if (!(loop.duration_s >= 0)) throw cli::InputError("--duration must be >= 0");
     loop.mode = mode == "realtime" ? TimingMode::kRealtime : TimingMode::kLockstep;
-    const bool ehs = scenario_choice(common).ehs;
-    PlantNodeOptions ehb_options;
-    EhsPlantNodeOptions ehs_options;
-    static_cast<PlantLoopOptions&>(ehb_options) = loop;
-    static_cast<PlantLoopOptions&>(ehs_options) = loop;
-    if (ehs)
-      ehs_options.scenario = ehs_scenario_options(common);
-    else
-      ehb_options.scenario = scenario_options(common);
+    scenario_choice(common);  // the combination, as `ehctl sim` checks it (exit 2)
+    const PlantDescriptor& descriptor = plant_for_scenario(common.scenario);
+    loop.auth = node_auth(common);
     install_stop_handlers();
     const nlohmann::json rt = apply_rt(common, "plant");  // before LCM's threads exist
     Lcm lcm(common.lcm_url);
-    std::unique_ptr<PlantLoop> plant;
-    nlohmann::json metrics;
-    if (ehs)
-      plant = std::make_unique<EhsPlantNode>(lcm, ehs_options);
-    else
-      plant = std::make_unique<PlantNode>(lcm, ehb_options);
+    const std::unique_ptr<PlantLoop> plant = descriptor.make_plant(lcm, common, loop);
     std::string error;
     if (!plant->run(error)) {
       std::cerr << "error: " << error << '\n';
       return cli::kExitRunFailure;
     }
-    if (ehs)
-      metrics = cli::ehs_metrics_json(static_cast<const EhsPlantNode&>(*plant).metrics());
-    else
-      metrics = cli::ehb_metrics_json(static_cast<const PlantNode&>(*plant).metrics());
+    const nlohmann::json metrics = descriptor.metrics_json(*plant);
     auto stats = plant->stats();
     const auto& r = stats.rejected;
     nlohmann::json summary = {
+        {"plant", descriptor.name},
         {"ticks", stats.ticks},
         {"deadline_misses", stats.deadline_misses},
         {"deadline_misses_late_start", stats.misses_late_start},
@@ -90,8 +75,8 @@ int main(int argc, char** argv) {
         {"jitter_us", percentiles_json(stats.jitter_us)},
         {"watchdog_trips", stats.watchdog_trips},
         {"rejected_messages", r.total()},
-        {"rejected", {{"garbage", r.garbage}, {"stale", r.stale}, {"duplicate", r.duplicate},
-                      {"out_of_order", r.out_of_order}, {"invalid", r.invalid}}},
+        {"rejected", rejected_json(r)},
+        {"authenticated", loop.auth.enabled()},
         {"commands_applied", stats.commands_applied},
         {"overruns", stats.overruns},
         {"final_mode", stats.final_mode},

@@ -15,8 +15,8 @@
 namespace ehctl::bridge {
 namespace {
 
-using ehctl_lcm::lcmt_ehctl_ehs_command;
-using ehctl_lcm::lcmt_ehctl_ehs_sensors;
+using ehctl_lcm::lcmt_ehs_command;
+using ehctl_lcm::lcmt_ehs_sensors;
 
 sim::EhsScenarioOptions sine(control::EhsControllerType type,
                              control::EhsFrictionCompensation compensation) {
@@ -64,7 +64,7 @@ TEST(EhsPlantNode, SilentControllerCentresTheValveAndTheNextCommandResumes) {
   EhsPlantNode plant(lcm, po);
   std::vector<std::uint8_t> buf;
   const auto answer = [&](std::int64_t k, double u) {
-    lcmt_ehctl_ehs_command c{};
+    lcmt_ehs_command c{};
     c.seq = k;
     c.utime = k * 1000;
     c.valve_command = u;
@@ -101,9 +101,9 @@ TEST(EhsControllerNode, NonFiniteSampleGivesValveCentreAndAFaultAndIsCounted) {
   const auto options =
       sine(control::EhsControllerType::kFuzzy, control::EhsFrictionCompensation::kDynamic);
   EhsControllerNode node(lcm, options);
-  std::vector<lcmt_ehctl_ehs_command> commands;
+  std::vector<lcmt_ehs_command> commands;
   lcm.subscribe(kEhsCommandChannel, [&](const void* d, int n) {
-    lcmt_ehctl_ehs_command c;
+    lcmt_ehs_command c;
     ASSERT_TRUE(decode_message(d, n, c));
     commands.push_back(c);
   });
@@ -112,14 +112,14 @@ TEST(EhsControllerNode, NonFiniteSampleGivesValveCentreAndAFaultAndIsCounted) {
   std::vector<std::uint8_t> buf;
   std::int64_t seq = 0;
   std::vector<bool> bad;
-  const auto send = [&](lcmt_ehctl_ehs_sensors m, bool is_bad) {
+  const auto send = [&](lcmt_ehs_sensors m, bool is_bad) {
     m.seq = seq;
     m.utime = seq * 1000;
     ++seq;
     publish_message(lcm, kEhsSensorsChannel, m, buf);
     bad.push_back(is_bad);
   };
-  lcmt_ehctl_ehs_sensors good{};
+  lcmt_ehs_sensors good{};
   good.force_command_n = 2000;
   good.p1_pa = 6e6;
   good.p2_pa = 3e6;
@@ -127,10 +127,10 @@ TEST(EhsControllerNode, NonFiniteSampleGivesValveCentreAndAFaultAndIsCounted) {
   good.encoder_counts = 120;
   good.load_cell_n = 1900;
   send(good, false);
-  for (double lcmt_ehctl_ehs_sensors::* field :
-       {&lcmt_ehctl_ehs_sensors::force_command_n, &lcmt_ehctl_ehs_sensors::force_command_rate_n_s,
-        &lcmt_ehctl_ehs_sensors::p1_pa, &lcmt_ehctl_ehs_sensors::p2_pa,
-        &lcmt_ehctl_ehs_sensors::supply_pressure_pa, &lcmt_ehctl_ehs_sensors::load_cell_n}) {
+  for (double lcmt_ehs_sensors::* field :
+       {&lcmt_ehs_sensors::force_command_n, &lcmt_ehs_sensors::force_command_rate_n_s,
+        &lcmt_ehs_sensors::p1_pa, &lcmt_ehs_sensors::p2_pa,
+        &lcmt_ehs_sensors::supply_pressure_pa, &lcmt_ehs_sensors::load_cell_n}) {
     for (const double value : {nan, inf, -inf}) {
       auto m = good;
       m.*field = value;

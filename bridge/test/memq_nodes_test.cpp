@@ -13,9 +13,9 @@
 namespace ehctl::bridge {
 namespace {
 
-using ehctl_lcm::lcmt_ehctl_actuator_command;
-using ehctl_lcm::lcmt_ehctl_plant_status;
-using ehctl_lcm::lcmt_ehctl_sensors;
+using ehctl_lcm::lcmt_ehb_command;
+using ehctl_lcm::lcmt_ehb_plant_status;
+using ehctl_lcm::lcmt_ehb_sensors;
 
 sim::EhbScenarioOptions rect() {
   sim::EhbScenarioOptions o;
@@ -36,8 +36,8 @@ void pump(LcmInterface& lcm) {
   }
 }
 
-lcmt_ehctl_sensors sample(std::int64_t seq, double pressure = 1e6) {
-  lcmt_ehctl_sensors m{};
+lcmt_ehb_sensors sample(std::int64_t seq, double pressure = 1e6) {
+  lcmt_ehb_sensors m{};
   m.utime = seq * 1000;
   m.seq = seq;
   m.request_source = 0;
@@ -49,10 +49,10 @@ lcmt_ehctl_sensors sample(std::int64_t seq, double pressure = 1e6) {
 }
 
 struct CommandSink {
-  std::vector<lcmt_ehctl_actuator_command> commands;
+  std::vector<lcmt_ehb_command> commands;
   explicit CommandSink(LcmInterface& lcm) {
-    lcm.subscribe(kCommandChannel, [this](const void* d, int n) {
-      lcmt_ehctl_actuator_command c;
+    lcm.subscribe(kEhbCommandChannel, [this](const void* d, int n) {
+      lcmt_ehb_command c;
       ASSERT_TRUE(decode_message(d, n, c));
       commands.push_back(c);
     });
@@ -63,30 +63,30 @@ TEST(ControllerNode, AnswersEachSampleEchoingSeqAndCountsRejects) {
   Lcm lcm("memq://");
   ControllerNode node(lcm, rect());
   CommandSink sink(lcm);
-  publish(lcm, kSensorsChannel, sample(10));
+  publish(lcm, kEhbSensorsChannel, sample(10));
   pump(lcm);
   ASSERT_EQ(sink.commands.size(), 1u);
   EXPECT_EQ(sink.commands[0].seq, 10);
   EXPECT_EQ(sink.commands[0].utime, 10000);
   EXPECT_FALSE(sink.commands[0].fault);
 
-  publish(lcm, kSensorsChannel, sample(10));  // duplicate
-  publish(lcm, kSensorsChannel, sample(4));   // out of order
+  publish(lcm, kEhbSensorsChannel, sample(10));  // duplicate
+  publish(lcm, kEhbSensorsChannel, sample(4));   // out of order
   const char garbage[] = "not an lcm message at all";
-  lcm.publish(kSensorsChannel, garbage, sizeof garbage);
+  lcm.publish(kEhbSensorsChannel, garbage, sizeof garbage);
   std::vector<std::uint8_t> buf;
   const auto good = sample(11);
   buf.resize(static_cast<std::size_t>(good.getEncodedSize()));
   good.encode(buf.data(), 0, static_cast<int>(buf.size()));
-  lcm.publish(kSensorsChannel, buf.data(), static_cast<int>(buf.size()) - 3);  // truncated
-  publish(lcm, kSensorsChannel, lcmt_ehctl_plant_status{});  // foreign fingerprint
+  lcm.publish(kEhbSensorsChannel, buf.data(), static_cast<int>(buf.size()) - 3);  // truncated
+  publish(lcm, kEhbSensorsChannel, lcmt_ehb_plant_status{});  // foreign fingerprint
   pump(lcm);
   EXPECT_EQ(sink.commands.size(), 1u);
   EXPECT_EQ(node.rejected().duplicate, 1);
   EXPECT_EQ(node.rejected().stale, 1);
   EXPECT_EQ(node.rejected().garbage, 3);
 
-  publish(lcm, kSensorsChannel, sample(11));
+  publish(lcm, kEhbSensorsChannel, sample(11));
   pump(lcm);
   ASSERT_EQ(sink.commands.size(), 2u);
   EXPECT_EQ(sink.commands[1].seq, 11);
@@ -98,7 +98,7 @@ TEST(ControllerNode, CountsSamplesThatNeverArrivedAndTheirArrivalIntervals) {
   Lcm lcm("memq://");
   ControllerNode node(lcm, rect());
   for (std::int64_t seq : {0, 1, 1, 4, 3, 5}) {
-    publish(lcm, kSensorsChannel, sample(seq));
+    publish(lcm, kEhbSensorsChannel, sample(seq));
     pump(lcm);
   }
   EXPECT_EQ(node.commands_sent(), 4);
@@ -114,13 +114,13 @@ TEST(ControllerNode, FollowsARestartedPlantAndRefusesAnInjectedJump) {
   Lcm lcm("memq://");
   ControllerNode node(lcm, rect());
   CommandSink sink(lcm);
-  for (std::int64_t seq = 0; seq < 50; ++seq) publish(lcm, kSensorsChannel, sample(seq));
-  publish(lcm, kSensorsChannel, sample(1000000000));  // injected
-  publish(lcm, kSensorsChannel, sample(50));
+  for (std::int64_t seq = 0; seq < 50; ++seq) publish(lcm, kEhbSensorsChannel, sample(seq));
+  publish(lcm, kEhbSensorsChannel, sample(1000000000));  // injected
+  publish(lcm, kEhbSensorsChannel, sample(50));
   pump(lcm);
   ASSERT_EQ(sink.commands.size(), 51u);
   EXPECT_EQ(sink.commands.back().seq, 50);
-  for (std::int64_t seq = 0; seq < 30; ++seq) publish(lcm, kSensorsChannel, sample(seq));
+  for (std::int64_t seq = 0; seq < 30; ++seq) publish(lcm, kEhbSensorsChannel, sample(seq));
   pump(lcm);
   const auto resync = std::size_t(IncreasingSequence::kResyncRun - 1);
   ASSERT_EQ(sink.commands.size(), 51u + 30u - resync);
@@ -135,10 +135,10 @@ TEST(ControllerNode, NonFiniteOrOutOfRangeSampleGivesTheSafeCommandAndAFault) {
   const double bad[] = {std::numeric_limits<double>::quiet_NaN(),
                         std::numeric_limits<double>::infinity(), -1e9, 1e12};
   std::int64_t seq = 0;
-  publish(lcm, kSensorsChannel, sample(seq++));
+  publish(lcm, kEhbSensorsChannel, sample(seq++));
   for (double p : bad) {
-    publish(lcm, kSensorsChannel, sample(seq++, p));
-    publish(lcm, kSensorsChannel, sample(seq++));
+    publish(lcm, kEhbSensorsChannel, sample(seq++, p));
+    publish(lcm, kEhbSensorsChannel, sample(seq++));
   }
   pump(lcm);
   ASSERT_EQ(sink.commands.size(), 9u);
@@ -160,27 +160,27 @@ TEST(PlantNode, RejectsStaleDuplicateFutureAndGarbageCommands) {
   po.scenario = rect();
   PlantNode plant(lcm, po);
   plant.publish_sample(0);
-  lcmt_ehctl_actuator_command c{};
+  lcmt_ehb_command c{};
   c.seq = 0;
   c.utime = 0;
   c.motor_torque_nm = 0.1;
-  publish(lcm, kCommandChannel, c);
-  publish(lcm, kCommandChannel, c);  // duplicate
+  publish(lcm, kEhbCommandChannel, c);
+  publish(lcm, kEhbCommandChannel, c);  // duplicate
   auto future = c;
   future.seq = 5;
-  publish(lcm, kCommandChannel, future);
+  publish(lcm, kEhbCommandChannel, future);
   auto nan = c;
   nan.motor_torque_nm = std::numeric_limits<double>::quiet_NaN();
   pump(lcm);
   EXPECT_TRUE(plant.slot().received());
   plant.finish_tick(0);
   plant.publish_sample(1);
-  publish(lcm, kCommandChannel, c);  // now stale
+  publish(lcm, kEhbCommandChannel, c);  // now stale
   nan.seq = 1;
   nan.utime = 1000;
-  publish(lcm, kCommandChannel, nan);  // non-finite: invalid, not applied
+  publish(lcm, kEhbCommandChannel, nan);  // non-finite: invalid, not applied
   const char junk[3] = {1, 2, 3};
-  lcm.publish(kCommandChannel, junk, 3);
+  lcm.publish(kEhbCommandChannel, junk, 3);
   pump(lcm);
   EXPECT_FALSE(plant.slot().received());
   const auto& r = plant.stats().rejected;
@@ -198,11 +198,11 @@ TEST(PlantNode, CommandHandledAfterItsDeadlineIsAMissNotApplied) {
   PlantNodeOptions po;
   po.scenario = rect();
   PlantNode plant(lcm, po);
-  lcmt_ehctl_actuator_command c{};
+  lcmt_ehb_command c{};
   c.motor_torque_nm = 0.1;
   plant.set_deadline_ns(monotonic_ns() + 1000000000);  // 1 s ahead: in time
   plant.publish_sample(0);
-  publish(lcm, kCommandChannel, c);
+  publish(lcm, kEhbCommandChannel, c);
   pump(lcm);
   EXPECT_TRUE(plant.slot().received());
   plant.finish_tick(0);
@@ -210,7 +210,7 @@ TEST(PlantNode, CommandHandledAfterItsDeadlineIsAMissNotApplied) {
   plant.publish_sample(1);
   c.seq = 1;
   c.utime = 1000;
-  publish(lcm, kCommandChannel, c);
+  publish(lcm, kEhbCommandChannel, c);
   pump(lcm);
   EXPECT_FALSE(plant.slot().received());
   plant.finish_tick(1);
@@ -233,10 +233,10 @@ TEST(PlantNode, WatchdogFallsBackToBackupAndRecovers) {
     EXPECT_EQ(plant.mode(), k < 4 ? plant::EhbMode::kActive : plant::EhbMode::kBackup) << k;
   }
   plant.publish_sample(k);
-  lcmt_ehctl_actuator_command c{};
+  lcmt_ehb_command c{};
   c.seq = k;
   c.utime = k * 1000;
-  publish(lcm, kCommandChannel, c);
+  publish(lcm, kEhbCommandChannel, c);
   pump(lcm);
   plant.finish_tick(k);
   EXPECT_EQ(plant.mode(), plant::EhbMode::kActive);

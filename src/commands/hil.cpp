@@ -2,13 +2,15 @@
 //   [--controller smc|pid|fuzzy] [--friction-comp on|off|none|steady|dynamic]
 //   [--summary OUT.json] [--log OUT.lcmlog] [--params F] [--set k=v]...
 //
-// Launcher of the HIL bridge (DESIGN §4, §8): a private network namespace so LCM's
-// multicast stays on its loopback, controller_node and plant_node inside it (and
-// lcm-logger with --log), progress from the plant, a clean stop (signals to the PIDs
-// started here only), the namespace removed on every path out.
+// Launcher of the HIL bridge: a private network namespace so LCM's multicast stays on
+// its loopback (hil_netns.*), controller_node and plant_node inside it (and lcm-logger
+// with --log) as children tied to ehctl's life (hil_process.*), a fresh MAC key for the
+// run handed over in a file only its owner can read, progress from the plant, and the
+// run's summary. What an earlier run killed with SIGKILL left behind is removed first.
 #include <CLI/CLI.hpp>
-#include <signal.h>
-#include <sys/wait.h>
+#include <fcntl.h>
+#include <sys/random.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -26,6 +28,8 @@
 #include <vector>
 
 #include "commands/commands.hpp"
+#include "commands/hil_netns.hpp"
+#include "commands/hil_process.hpp"
 #include "commands/sim_output.hpp"
 #include "csv.hpp"
 #include "errors.hpp"
@@ -38,8 +42,7 @@ namespace {
 namespace fs = std::filesystem;
 constexpr const char* kHilLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
 
-volatile sig_atomic_t g_interrupted = 0;
-void on_interrupt(int) { g_interrupted = 1; }
+using namespace hil;
 
 struct HilOptions {
   std::string scenario = "ehb-pedal";
@@ -52,136 +55,30 @@ struct HilOptions {
   int watchdog_ticks = 5;
   std::string controller;     // empty: the scenario's default, as `ehctl sim`
   std::string friction_comp;  // empty: the scenario's default, as `ehctl sim`
+  bool no_auth = false;       // --no-auth: an unauthenticated bus (benchmark baseline)
   ParamOptions params;
 };
 
-pid_t spawn(const std::vector<std::string>& argv, int stdout_fd = -1, int stderr_fd = -1) {
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  const pid_t pid = fork();
-  if (pid < 0) throw RunError(std::string("fork: ") + std::strerror(errno));
-  if (pid == 0) {
-    if (stdout_fd >= 0) dup2(stdout_fd, STDOUT_FILENO);
-    if (stderr_fd >= 0) dup2(stderr_fd, STDERR_FILENO);
-    execvp(args[0], args.data());
-    std::fprintf(stderr, "error: cannot run %s: %s\n", args[0], std::strerror(errno));
-    _exit(127);
-  }
-  return pid;
-}
+constexpr std::size_t kKeyBytes = 32;  // bridge/src/message_auth.hpp
 
-int wait_exit(pid_t pid) {
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return -1;
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-/// Run a short command; its exit status, and its stderr in `err`.
-int run_quiet(const std::vector<std::string>& argv, std::string& err) {
-  char path[] = "/tmp/ehctl-hil-XXXXXX";
-  const int fd = mkstemp(path);
-  const pid_t pid = spawn(argv, -1, fd);
-  const int rc = wait_exit(pid);
-  std::ifstream in(path);
-  err.assign(std::istreambuf_iterator<char>(in), {});
+/// A new random key in a new file only its owner may read (0600, O_EXCL).
+void write_new_key(const fs::path& path, const unsigned char* key) {
+  const int fd = open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (fd < 0) throw RunError("cannot create the key file " + path.string() + ": " + std::strerror(errno));
+  const bool ok = write(fd, key, kKeyBytes) == static_cast<ssize_t>(kKeyBytes);
   close(fd);
-  unlink(path);
-  while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
-  return rc;
+  if (!ok) throw RunError("cannot write the key file " + path.string());
 }
 
-/// `ip netns add`, loopback up with multicast and the multicast route; removed
-/// again in the destructor.
-class PrivateNetwork {
- public:
-  PrivateNetwork() : name_("ehctl-" + std::to_string(getpid())) {
-    std::string err;
-    if (run_quiet({"ip", "netns", "add", name_}, err) != 0) {
-      throw RunError("cannot create the network namespace " + name_ + " (ip netns add: " + err +
-                     "); `ehctl hil` needs root or CAP_SYS_ADMIN. Without it, run plant_node "
-                     "and controller_node yourself with --lcm-url");
-    }
-    created_ = true;
-    for (const std::vector<std::string>& step :
-         {std::vector<std::string>{"ip", "-n", name_, "link", "set", "lo", "up"},
-          {"ip", "-n", name_, "link", "set", "lo", "multicast", "on"},
-          {"ip", "-n", name_, "route", "add", "224.0.0.0/4", "dev", "lo"}}) {
-      if (run_quiet(step, err) != 0)
-        throw RunError("setting up " + name_ + " failed (" + step[3] + " " + step[4] + ": " + err + ")");
-    }
+void random_key(unsigned char* key) {
+  std::size_t got = 0;
+  while (got < kKeyBytes) {
+    const ssize_t n = getrandom(key + got, kKeyBytes - got, 0);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw RunError(std::string("getrandom: ") + std::strerror(errno));
+    got += static_cast<std::size_t>(n);
   }
-  ~PrivateNetwork() {
-    if (!created_) return;
-    std::string err;
-    if (run_quiet({"ip", "netns", "del", name_}, err) != 0)
-      std::cerr << "warning: could not remove network namespace " << name_ << ": " << err << '\n';
-  }
-  PrivateNetwork(const PrivateNetwork&) = delete;
-  PrivateNetwork& operator=(const PrivateNetwork&) = delete;
-  const std::string& name() const { return name_; }
-  std::vector<std::string> exec(std::vector<std::string> argv) const {
-    argv.insert(argv.begin(), {"ip", "netns", "exec", name_});
-    return argv;
-  }
-
- private:
-  std::string name_;
-  bool created_ = false;
-};
-
-/// The processes started here; each is stopped (SIGINT, then SIGKILL after a grace
-/// period) and reaped, by PID, on every way out.
-class Children {
- public:
-  ~Children() {
-    for (auto it = pids_.rbegin(); it != pids_.rend(); ++it) stop(*it);
-  }
-  pid_t start(const std::vector<std::string>& argv) {
-    const pid_t pid = spawn(argv);
-    pids_.push_back(pid);
-    return pid;
-  }
-  /// Returns the exit status; -1 if the child was not ours or already reaped.
-  int stop(pid_t pid, double grace_s = 3.0) {
-    auto it = std::find(pids_.begin(), pids_.end(), pid);
-    if (it == pids_.end()) return -1;
-    pids_.erase(it);
-    int status = 0;
-    if (waitpid(pid, &status, WNOHANG) == pid) return decode(status);
-    kill(pid, SIGINT);
-    const auto give_up = std::chrono::steady_clock::now() + std::chrono::duration<double>(grace_s);
-    while (std::chrono::steady_clock::now() < give_up) {
-      if (waitpid(pid, &status, WNOHANG) == pid) return decode(status);
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    kill(pid, SIGKILL);
-    waitpid(pid, &status, 0);
-    return decode(status);
-  }
-  /// Wait for `pid` to end by itself; false if interrupted (Ctrl-C) first.
-  bool wait(pid_t pid, int& exit_status) {
-    int status = 0;
-    for (;;) {
-      const pid_t r = waitpid(pid, &status, WNOHANG);
-      if (r == pid) {
-        pids_.erase(std::find(pids_.begin(), pids_.end(), pid));
-        exit_status = decode(status);
-        return true;
-      }
-      if (g_interrupted) return false;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-  }
-
- private:
-  static int decode(int status) {
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  }
-  std::vector<pid_t> pids_;
-};
+}
 
 fs::path find_node(const std::string& name) {
   std::vector<fs::path> dirs;
@@ -238,14 +135,16 @@ void run_hil(const HilOptions& o) {
   const fs::path plant_bin = find_node("plant_node");
   const fs::path controller_bin = find_node("controller_node");
 
-  struct sigaction sa {};
-  sa.sa_handler = on_interrupt;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  install_interrupt_handlers();
+  for (const auto& what : remove_stale_runs())
+    std::cerr << "[hil] removed " << what << " of an earlier run that was killed\n";
 
-  const fs::path work = fs::temp_directory_path() / ("ehctl-hil-" + std::to_string(getpid()));
-  fs::create_directories(work);
+  // The run's folder (owner only) and its janitor, before anything else exists: if
+  // ehctl is killed from here on, the janitor removes the namespace and the folder.
+  const fs::path work = work_folder_name(getpid());
+  const std::string netns_name = namespace_name(getpid());
+  if (mkdir(work.c_str(), 0700) != 0)
+    throw RunError("cannot create " + work.string() + ": " + std::strerror(errno));
   struct RemoveDir {
     fs::path p;
     ~RemoveDir() {
@@ -253,6 +152,22 @@ void run_hil(const HilOptions& o) {
       fs::remove_all(p, ec);
     }
   } remove_work{work};
+  Janitor janitor(netns_name, work);
+
+  // A fresh key per run, handed over in a file (never argv or the environment);
+  // with --log also kept beside the log, for replaying it (hil_log.py replay).
+  unsigned char key[kKeyBytes];
+  const fs::path key_file = work / "key";
+  if (!o.no_auth) {
+    random_key(key);
+    write_new_key(key_file, key);
+    if (!o.log.empty()) {
+      std::error_code ec;
+      fs::remove(o.log + ".key", ec);
+      write_new_key(o.log + ".key", key);
+    }
+    explicit_bzero(key, sizeof key);
+  }
 
   std::vector<std::string> common{"--scenario", o.scenario, "--seed", std::to_string(o.seed),
                                   "--lcm-url", kHilLcmUrl, "--controller", choice.controller,
@@ -260,12 +175,16 @@ void run_hil(const HilOptions& o) {
   if (!o.params.file.empty()) common.insert(common.end(), {"--params", o.params.file});
   for (const auto& s : o.params.sets) common.insert(common.end(), {"--set", s});
   if (o.rt) common.push_back("--rt");
+  if (o.no_auth)
+    common.push_back("--no-auth");
+  else
+    common.insert(common.end(), {"--key-file", key_file.string()});
 
-  PrivateNetwork net;
+  PrivateNetwork net(netns_name);
   const HostCpuTime cpu_before = host_cpu_time();
   nlohmann::json plant, controller;
   int plant_rc = 0;
-  bool interrupted = false;
+  bool was_interrupted = false;
   {
     Children children;
     pid_t logger = -1;
@@ -291,7 +210,7 @@ void run_hil(const HilOptions& o) {
       // Subscribed once it has created its file; the plant starts after the controller's
       // first heartbeat, so tick 0 is in the log.
       const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(5);
-      while (!fs::exists(o.log) && std::chrono::steady_clock::now() < give_up && !g_interrupted)
+      while (!fs::exists(o.log) && std::chrono::steady_clock::now() < give_up && !interrupted())
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
       if (!fs::exists(o.log)) throw RunError("lcm-logger did not create " + o.log);
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -313,12 +232,12 @@ void run_hil(const HilOptions& o) {
     if (o.duration > 0) p.insert(p.end(), {"--duration", std::to_string(o.duration)});
     const pid_t plant_pid = children.start(net.exec(p));
     if (!children.wait(plant_pid, plant_rc)) {
-      interrupted = true;
+      was_interrupted = true;
       plant_rc = children.stop(plant_pid);  // it writes a partial summary
     }
     const int controller_rc = children.stop(controller_pid);
     if (logger > 0) children.stop(logger);
-    if (plant_rc != 0 && !interrupted)
+    if (plant_rc != 0 && !was_interrupted)
       throw RunError("plant_node failed (exit " + std::to_string(plant_rc) + ")");
     if (controller_rc != 0)
       throw RunError("controller_node failed (exit " + std::to_string(controller_rc) + ")");
@@ -347,6 +266,7 @@ void run_hil(const HilOptions& o) {
       {"rejected_messages",
        plant["rejected_messages"].get<long long>() + controller["rejected_messages"].get<long long>()},
       {"rejected", {{"plant", plant["rejected"]}, {"controller", controller["rejected"]}}},
+      {"authenticated", !o.no_auth},
       {"compute_us", controller["compute_us"]},
       // the controller's view: sensor samples it never got, and their arrival interval
       {"controller_missed_samples", controller["missed_samples"]},
@@ -355,9 +275,12 @@ void run_hil(const HilOptions& o) {
       {"host", {{"cpu_s", cpu_total},
                 {"steal_s", steal},
                 {"steal_fraction", cpu_total > 0 ? steal / cpu_total : 0.0}}},
-      {"interrupted", interrupted},
+      {"interrupted", was_interrupted},
       {"metrics", plant["metrics"]}};
-  if (!o.log.empty()) summary["log"] = o.log;
+  if (!o.log.empty()) {
+    summary["log"] = o.log;
+    if (!o.no_auth) summary["log_key"] = o.log + ".key";
+  }
   if (!o.summary.empty()) write_text_file(o.summary, summary.dump(2) + "\n");
   print_metrics(std::cout, summary);
   auto num = [](const nlohmann::json& v) {
@@ -377,7 +300,8 @@ void run_hil(const HilOptions& o) {
             << summary["watchdog_trips"].dump() << "\nrejected_messages "
             << summary["rejected_messages"].dump() << "\nhost_steal_s " << num(summary["host"]["steal_s"])
             << " of " << num(summary["host"]["cpu_s"]) << " CPU-s\n";
-  if (interrupted) throw RunError("interrupted; the partial summary is above");
+  janitor.release();
+  if (was_interrupted) throw RunError("interrupted; the partial summary is above");
 }
 
 }  // namespace
@@ -400,6 +324,8 @@ void register_hil_command(CLI::App& app) {
                       "realtime (1 kHz absolute-deadline clock)")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   command->add_flag("--rt", o->rt, "ask both nodes for SCHED_FIFO + mlockall (says when refused)");
+  command->add_flag("--no-auth", o->no_auth,
+                    "no MAC key: messages unsigned and unchecked (the benchmark's baseline)");
   command->add_option("--seed", o->seed, "seed of the sensor noise (default 1)");
   command->add_option("--summary", o->summary, "write the summary JSON here")->type_name("OUT.json");
   command->add_option("--log", o->log, "record every LCM message with lcm-logger")
@@ -419,8 +345,10 @@ void register_hil_command(CLI::App& app) {
       "Needs root (or CAP_SYS_ADMIN) for the private network namespace ehctl-<pid>; LCM\n"
       "traffic (udpm://239.255.76.67:7667?ttl=0) never leaves its loopback. The nodes\n"
       "plant_node and controller_node also run on their own with --lcm-url. EHB channels\n"
-      "EHCTL_SENSORS / EHCTL_COMMAND, EHS EHCTL_EHS_SENSORS / EHCTL_EHS_COMMAND; both\n"
-      "EHCTL_PLANT_STATUS (mode 0 active, 3 fail-safe) and EHCTL_CONTROLLER_STATUS.\n"
+      "EHCTL_EHB_{SENSORS,COMMAND,PLANT_STATUS} (mode 3: backup), EHS\n"
+      "EHCTL_EHS_{SENSORS,COMMAND,PLANT_STATUS} (mode 1: valve centred), both\n"
+      "EHCTL_CONTROLLER_STATUS. Every message is signed with a key made for the run\n"
+      "(HMAC-SHA-256, 128 bits; --log OUT keeps it in OUT.key, mode 0600).\n"
       "Summary: {ticks, deadline_misses, rtt_us{p50,p99,p999,max}, watchdog_trips,\n"
       "rejected_messages, metrics{...as in sim}} plus jitter, compute time and rt status.");
   command->callback([o] { run_hil(*o); });

@@ -43,7 +43,7 @@ void run_sim(const SimOptions& o) {
                             {"scalar", o.scalar},
                             {"controller", choice.controller},
                             {"friction_comp", choice.friction_comp}};
-  if (choice.ehs) {
+  if (choice.plant == "ehs") {
     const sim::EhsRunResult result =
         sim::run_ehs_scenario(ehs_scenario_options(choice, o.params, o.seed, scalar_of(o)));
     summary["metrics"] = ehs_metrics_json(result.metrics);

@@ -1,11 +1,13 @@
 """Fixtures for the bridge's process tests: the built executables, and a private
 network namespace per test (created and removed here) so LCM multicast stays on its
-loopback (DESIGN §4). Needs root for `ip netns`."""
+loopback, with a MAC key of its own that the nodes it starts are given. Needs root
+for `ip netns`."""
 import json
 import os
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -17,6 +19,20 @@ BRIDGE = BUILD / "bridge"
 EHCTL = Path(os.environ.get("EHCTL_BIN", BUILD / "src" / "ehctl"))
 AGENT = Path(__file__).with_name("lcm_agent.py")
 URL = "udpm://239.255.76.67:7667?ttl=0"
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+import hil_auth  # noqa: E402
+
+# The channels and fail-safe mode of each plant on the bus.
+PLANT = {"ehb": {"sensors": "EHCTL_EHB_SENSORS", "command": "EHCTL_EHB_COMMAND",
+                 "status": "EHCTL_EHB_PLANT_STATUS", "fail_safe_mode": 3},
+         "ehs": {"sensors": "EHCTL_EHS_SENSORS", "command": "EHCTL_EHS_COMMAND",
+                 "status": "EHCTL_EHS_PLANT_STATUS", "fail_safe_mode": 1}}
+
+
+def make_key_file(directory):
+    path = Path(directory) / "hil.key"
+    hil_auth.write_key(path, os.urandom(hil_auth.KEY_BYTES))
+    return path
 
 
 def _ip(*args):
@@ -24,8 +40,9 @@ def _ip(*args):
 
 
 class Namespace:
-    def __init__(self, name):
+    def __init__(self, name, key_file):
         self.name = name
+        self.key_file = key_file  # the MAC key of the nodes started here
         self.procs = []
 
     def popen(self, *argv, **kw):
@@ -36,12 +53,14 @@ class Namespace:
         self.procs.append(p)
         return p
 
-    def node(self, name, *args):
-        return self.popen(BRIDGE / name, "--lcm-url", URL, *args)
+    def node(self, name, *args, url=URL):
+        return self.popen(BRIDGE / name, "--lcm-url", url, "--key-file", self.key_file, *args)
 
-    def agent(self, *args):
+    def agent(self, *args, signed=True):
+        """An LCM agent; `signed`: with the run's key (else a stranger without it)."""
         env = dict(os.environ, PYTHONPATH=str(BRIDGE / "python"))
-        return self.popen(sys.executable, AGENT, "--lcm-url", URL, *args, env=env)
+        key = ["--key-file", self.key_file] if signed else []
+        return self.popen(sys.executable, AGENT, "--lcm-url", URL, *key, *args, env=env)
 
     def stop(self, p, sig=signal.SIGINT, timeout=5):
         """Stop one process this test started (by PID) and return its output."""
@@ -62,13 +81,15 @@ def netns(request):
         _ip("netns", "add", name)
     except (subprocess.CalledProcessError, FileNotFoundError) as e:
         pytest.fail(f"cannot create network namespace {name} (needs root): {e}")
+    keys = tempfile.TemporaryDirectory(prefix="ehctl-key-")
     try:
         _ip("-n", name, "link", "set", "lo", "up")
         _ip("-n", name, "link", "set", "lo", "multicast", "on")
         _ip("-n", name, "route", "add", "224.0.0.0/4", "dev", "lo")
-        ns = Namespace(name)
+        ns = Namespace(name, make_key_file(keys.name))
         yield ns
     finally:
+        keys.cleanup()
         for p in getattr(locals().get("ns"), "procs", []):
             if p.poll() is None:
                 p.kill()
@@ -94,12 +115,13 @@ def read_json(path):
     return json.loads(Path(path).read_text(encoding="utf-8"))
 
 
-def kill_9_and_restart_controller(netns, tmp_path, scenario, sensors_channel, kill_after_s):
+def kill_9_and_restart_controller(netns, tmp_path, scenario, plant, kill_after_s):
     """A realtime run of `scenario` whose controller_node is killed with SIGKILL after
-    `kill_after_s` and restarted 0.6 s later: the plant reports the fail-safe (mode 3,
-    watchdog tripped after 5 silent ticks) within the watchdog time, keeps publishing
-    on `sensors_channel`, and is active (mode 0) again after the restart."""
-    watcher = netns.agent("watch", 3.5, "--sensors-channel", sensors_channel)
+    `kill_after_s` and restarted 0.6 s later: the plant reports the fail-safe (its
+    fail-safe mode, watchdog tripped after 5 silent ticks) within the watchdog time,
+    keeps publishing its sensor channel, and is active (mode 0) again after the restart."""
+    fail_safe_mode = PLANT[plant]["fail_safe_mode"]
+    watcher = netns.agent("watch", 3.5, "--plant", plant)
     wait_ready(watcher)
     controller = netns.node("controller_node", "--scenario", scenario)
     plant = netns.node("plant_node", "--scenario", scenario, "--mode", "realtime", "--rt",
@@ -119,7 +141,7 @@ def kill_9_and_restart_controller(netns, tmp_path, scenario, sensors_channel, ki
     status, sensors = seen["status"], seen["sensor_times"]
     before = [s for s in status if s["t"] < t_kill]
     assert before and before[-1]["mode"] == 0  # active while the controller ran
-    fail_safe = [s for s in status if s["t"] >= t_kill and s["mode"] == 3]
+    fail_safe = [s for s in status if s["t"] >= t_kill and s["mode"] == fail_safe_mode]
     assert fail_safe, "no fail-safe status after kill -9"
     first = fail_safe[0]
     assert first["tripped"] and first["since"] == 5

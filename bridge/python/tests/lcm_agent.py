@@ -1,30 +1,44 @@
 """A third-party LCM participant for the bridge tests, run inside the test's network
-namespace (`ip netns exec`). It uses only the PyPI `lcm` package and the Python types
-lcm-gen generated at build time (PYTHONPATH=<build>/bridge/python).
+namespace (`ip netns exec`). It uses only the PyPI `lcm` package, the Python types
+lcm-gen generated at build time (PYTHONPATH=<build>/bridge/python) and hil_auth.py.
+With --key-file it signs what it sends with the run's key (a participant the run
+trusts); without, its messages carry no valid MAC (a stranger on the bus).
 
   watch  SECONDS             record plant status and count sensor messages
-                             (--sensors-channel: EHCTL_SENSORS by default)
   inject SECONDS             garbage, truncated, foreign-fingerprint, stale and
                              future messages on the command and sensor channels
   nan    COUNT               play the plant: samples with NaN/inf/out-of-range values
   client SECONDS             play the controller: answer each sample with a command
+  hostile SECONDS --attack A the hostile-process suite's attacks (see hostile())
 
-Prints 'ready' once subscribed, then one JSON document at the end."""
+--plant ehb|ehs picks the channels (EHB by default). Prints 'ready' once subscribed,
+then one JSON document at the end."""
 import argparse
 import json
-import math
 import os
 import random
 import struct
 import sys
 import time
+from pathlib import Path
 
 import lcm
-from ehctl_lcm import (lcmt_ehctl_actuator_command, lcmt_ehctl_controller_status,
-                       lcmt_ehctl_plant_status, lcmt_ehctl_sensors)
+import ehctl_lcm as T
 
-SENSORS, COMMAND = "EHCTL_SENSORS", "EHCTL_COMMAND"
-PLANT_STATUS, CONTROLLER_STATUS = "EHCTL_PLANT_STATUS", "EHCTL_CONTROLLER_STATUS"
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+import hil_auth  # noqa: E402
+
+CONTROLLER_STATUS = "EHCTL_CONTROLLER_STATUS"
+PLANTS = {
+    "ehb": dict(sensors="EHCTL_EHB_SENSORS", command="EHCTL_EHB_COMMAND",
+                status="EHCTL_EHB_PLANT_STATUS", sensors_type=T.lcmt_ehb_sensors,
+                command_type=T.lcmt_ehb_command, status_type=T.lcmt_ehb_plant_status,
+                fail_safe_mode=3),
+    "ehs": dict(sensors="EHCTL_EHS_SENSORS", command="EHCTL_EHS_COMMAND",
+                status="EHCTL_EHS_PLANT_STATUS", sensors_type=T.lcmt_ehs_sensors,
+                command_type=T.lcmt_ehs_command, status_type=T.lcmt_ehs_plant_status,
+                fail_safe_mode=1),
+}
 
 
 def ready():
@@ -37,27 +51,34 @@ def pump(lc, seconds):
         lc.handle_timeout(max(1, int((end - time.monotonic()) * 1000)))
 
 
-def watch(lc, seconds, sensors_channel=SENSORS):
+def decode(cls, data):
+    try:
+        return cls.decode(data)
+    except (ValueError, struct.error):  # our own injected garbage comes back too
+        return None
+
+
+def watch(lc, seconds, plant, signer):
     status, sensors = [], []
     def on_status(_, data):
-        s = lcmt_ehctl_plant_status.decode(data)
+        s = plant["status_type"].decode(data)
         status.append({"t": time.monotonic(), "seq": s.seq, "mode": s.mode,
                        "tripped": bool(s.watchdog_tripped), "since": s.ticks_since_command})
-    lc.subscribe(PLANT_STATUS, on_status)
-    lc.subscribe(sensors_channel, lambda _, d: sensors.append(time.monotonic()))
+    lc.subscribe(plant["status"], on_status)
+    lc.subscribe(plant["sensors"], lambda _, d: sensors.append(time.monotonic()))
     ready()
     pump(lc, seconds)
     return {"status": status, "sensor_times": sensors}
 
 
-def inject(lc, seconds):
+def inject(lc, seconds, plant, signer):
     latest = {"seq": None}
+    S, C = plant["sensors"], plant["command"]
     def on_sensors(_, data):
-        try:  # our own injected garbage comes back too
-            latest["seq"] = lcmt_ehctl_sensors.decode(data).seq
-        except (ValueError, struct.error):
-            pass
-    lc.subscribe(SENSORS, on_sensors)
+        m = decode(plant["sensors_type"], data)
+        if m is not None:
+            latest["seq"] = m.seq
+    lc.subscribe(S, on_sensors)
     ready()
     rng = random.Random(5)
     sent = {"command": {"garbage": 0, "stale": 0, "out_of_order": 0},
@@ -70,37 +91,37 @@ def inject(lc, seconds):
             continue
         time.sleep(0.004)  # a few hundred bursts a second: hostile, not a flood that UDP drops
         # undecodable: random bytes, a truncated command, another type's fingerprint
-        lc.publish(COMMAND, bytes(rng.randrange(256) for _ in range(rng.randrange(1, 80))))
-        good = lcmt_ehctl_actuator_command()
-        good.seq, good.utime, good.motor_torque_nm = seq - 3, 0, 3.0
-        lc.publish(COMMAND, good.encode()[:-4])
-        lc.publish(COMMAND, lcmt_ehctl_controller_status().encode())
+        lc.publish(C, bytes(rng.randrange(256) for _ in range(rng.randrange(1, 80))))
+        good = plant["command_type"]()
+        good.seq, good.utime = seq - 3, 0
+        lc.publish(C, signer.encode(good)[:-4])
+        lc.publish(C, signer.encode(T.lcmt_controller_status()))
         sent["command"]["garbage"] += 3
-        lc.publish(COMMAND, good.encode())             # seq of a past tick
+        lc.publish(C, signer.encode(good))             # seq of a past tick
         sent["command"]["stale"] += 1
-        future = lcmt_ehctl_actuator_command()
-        future.seq, future.utime, future.motor_torque_nm = seq + 100000, 0, 3.0
-        lc.publish(COMMAND, future.encode())           # a tick not published yet
+        future = plant["command_type"]()
+        future.seq, future.utime = seq + 100000, 0
+        lc.publish(C, signer.encode(future))           # a tick not published yet
         sent["command"]["out_of_order"] += 1
         # the controller's side
-        lc.publish(SENSORS, b"\x00" * 7)
-        old = lcmt_ehctl_sensors()
-        old.seq, old.master_pressure_pa = seq - 5, float("nan")
-        lc.publish(SENSORS, old.encode()[:-1])
-        lc.publish(SENSORS, lcmt_ehctl_plant_status().encode())
+        lc.publish(S, b"\x00" * 7)
+        old = plant["sensors_type"]()
+        old.seq = seq - 5
+        lc.publish(S, signer.encode(old)[:-1])
+        lc.publish(S, signer.encode(plant["status_type"]()))
         sent["sensors"]["garbage"] += 3
-        lc.publish(SENSORS, old.encode())               # stale seq (and NaN: never used)
+        lc.publish(S, signer.encode(old))               # stale seq: never used
         sent["sensors"]["stale"] += 1
     return sent
 
 
-def nan(lc, count):
+def nan(lc, count, plant, signer):
     commands = {}
     def on_command(_, data):
-        c = lcmt_ehctl_actuator_command.decode(data)
+        c = T.lcmt_ehb_command.decode(data)
         commands[c.seq] = {"torque": c.motor_torque_nm, "fault": bool(c.fault),
                            "p_des": c.pressure_desired_pa}
-    lc.subscribe(COMMAND, on_command)
+    lc.subscribe(plant["command"], on_command)
     heard = []
     lc.subscribe(CONTROLLER_STATUS, lambda _, d: heard.append(1))
     ready()
@@ -110,7 +131,7 @@ def nan(lc, count):
     bad_values = [float("nan"), float("inf"), -float("inf"), 1e12, -5e6]
     bad = {}
     for seq in range(count):
-        m = lcmt_ehctl_sensors()
+        m = T.lcmt_ehb_sensors()
         m.seq, m.utime = seq, seq * 1000
         m.request_source, m.pressure_request_pa = 0, 5e6
         m.master_pressure_pa, m.circuit_count = 2e6 * min(1.0, seq / 50), 2
@@ -125,42 +146,117 @@ def nan(lc, count):
             else:
                 m.pressure_request_pa = value
             bad[seq] = repr(value)
-        lc.publish(SENSORS, m.encode())
+        lc.publish(plant["sensors"], signer.encode(m))
         lc.handle_timeout(20)
     pump(lc, 0.3)
     return {"commands": commands, "bad": bad}
 
 
-def client(lc, seconds):
+def client(lc, seconds, plant, signer):
     got = {"sensors": 0, "max_pressure": 0.0}
     def on_sensors(_, data):
-        s = lcmt_ehctl_sensors.decode(data)
+        s = T.lcmt_ehb_sensors.decode(data)
         got["sensors"] += 1
         got["max_pressure"] = max(got["max_pressure"], s.master_pressure_pa)
-        c = lcmt_ehctl_actuator_command()
+        c = T.lcmt_ehb_command()
         c.utime, c.seq = s.utime, s.seq
         # A crude pressure loop: load torque feed-forward plus a P term, clamped.
         error = s.pressure_request_pa - s.master_pressure_pa
         c.motor_torque_nm = max(-2.0, min(2.0, 1.4e-7 * s.pressure_request_pa + 4e-7 * error))
         c.pressure_desired_pa = s.pressure_request_pa
-        lc.publish(COMMAND, c.encode())
-    lc.subscribe(SENSORS, on_sensors)
+        lc.publish(plant["command"], signer.encode(c))
+    lc.subscribe(plant["sensors"], on_sensors)
     ready()
     pump(lc, seconds)
     return got
 
 
+def hostile(lc, seconds, plant, signer, attack):
+    """A stranger on the bus (no key: `signer` leaves the MAC zero or uses a wrong key):
+      commands    forged commands echoing each sample's seq and utime, full torque /
+                  valve open (what a real command would look like)
+      heartbeats  forged controller heartbeats, 200 a second
+      replay      verbatim copies of the real sensor and command messages (valid MACs)
+      jumps       forged samples 1..999 ticks ahead of the stream (in the seq window)
+      flood       all of the above and well-formed forged commands as fast as it can
+    Counts what it sent."""
+    S, C = plant["sensors"], plant["command"]
+    sent = {"commands": 0, "heartbeats": 0, "replayed": 0, "jumps": 0}
+    rng = random.Random(11)
+    queue = []
+    def forged_command(m):
+        c = plant["command_type"]()
+        c.seq, c.utime = m.seq, m.utime
+        if plant is PLANTS["ehb"]:
+            c.motor_torque_nm, c.pressure_desired_pa = 3.0, 1e7
+        else:
+            c.valve_command = 1.0
+        return c
+    def on_sensors(_, data):
+        m = decode(plant["sensors_type"], data)
+        if m is None or m.freshness_ns == 0:  # not the plant's (ours, or garbage)
+            return
+        if attack in ("commands", "flood"):
+            lc.publish(C, signer.encode(forged_command(m)))
+            sent["commands"] += 1
+        if attack in ("replay", "flood"):
+            queue.append((S, data))
+        if attack in ("jumps", "flood"):
+            j = plant["sensors_type"].decode(data)
+            j.seq += rng.randrange(1, 1000)
+            j.utime = j.seq * 1000
+            lc.publish(S, signer.encode(j))
+            sent["jumps"] += 1
+    def on_command(_, data):
+        if attack in ("replay", "flood"):
+            queue.append((C, data))
+    lc.subscribe(S, on_sensors)
+    lc.subscribe(C, on_command)
+    ready()
+    end = time.monotonic() + seconds
+    next_beat = 0.0
+    while time.monotonic() < end:
+        lc.handle_timeout(1)
+        now = time.monotonic()
+        if attack in ("heartbeats", "flood") and now >= next_beat:
+            lc.publish(CONTROLLER_STATUS, signer.encode(T.lcmt_controller_status()))
+            sent["heartbeats"] += 1
+            next_beat = now + 0.005
+        # a replay a few ms later: the original has been accepted by then
+        while len(queue) > 3:
+            channel, data = queue.pop(0)
+            lc.publish(channel, data)
+            sent["replayed"] += 1
+        if attack == "flood":
+            for _ in range(5):
+                c = plant["command_type"]()
+                c.seq, c.utime = rng.randrange(0, 20000), 0
+                lc.publish(C, signer.encode(c))
+                sent["commands"] += 1
+    return sent
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--lcm-url", required=True)
-    ap.add_argument("what", choices=["watch", "inject", "nan", "client"])
+    ap.add_argument("what", choices=["watch", "inject", "nan", "client", "hostile"])
     ap.add_argument("amount", type=float)
-    ap.add_argument("--sensors-channel", default=SENSORS,
-                    help="watch: the plant's sensor channel (EHCTL_EHS_SENSORS for the EHS)")
+    ap.add_argument("--plant", choices=sorted(PLANTS), default="ehb")
+    ap.add_argument("--key-file", help="sign with the run's key (default: unsigned)")
+    ap.add_argument("--wrong-key", action="store_true", help="sign with a random key")
+    ap.add_argument("--attack", choices=["commands", "heartbeats", "replay", "jumps", "flood"])
     a = ap.parse_args()
+    key = hil_auth.read_key(a.key_file) if a.key_file else None
+    if a.wrong_key:
+        key = os.urandom(hil_auth.KEY_BYTES)
+    signer = hil_auth.Signer(key)
+    plant = PLANTS[a.plant]
     lc = lcm.LCM(a.lcm_url)
-    result = {"watch": lambda l, s: watch(l, s, a.sensors_channel), "inject": inject, "nan": lambda l, n: nan(l, int(n)),
-              "client": client}[a.what](lc, a.amount)
+    if a.what == "hostile":
+        result = hostile(lc, a.amount, plant, signer, a.attack)
+    else:
+        fn = {"watch": watch, "inject": inject, "nan": nan, "client": client}[a.what]
+        result = fn(lc, int(a.amount) if a.what == "nan" else a.amount, plant, signer)
     print(json.dumps(result), flush=True)
 
 

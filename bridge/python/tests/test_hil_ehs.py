@@ -49,7 +49,7 @@ def test_ehs_hil_bad_combinations_exit_2_with_sims_message(ehctl):
 
 
 def test_ehs_kill_9_controller_centres_the_valve_and_restart_resumes(netns, tmp_path):
-    summary = kill_9_and_restart_controller(netns, tmp_path, "ehs-sine", "EHCTL_EHS_SENSORS",
+    summary = kill_9_and_restart_controller(netns, tmp_path, "ehs-sine", "ehs",
                                             kill_after_s=1.0)
     assert summary["scenario"] == "ehs-sine" and set(summary["metrics"]) == {
         "rmse_n", "error_at_max_force_n", "max_abs_error_n"}

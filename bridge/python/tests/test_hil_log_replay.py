@@ -99,8 +99,11 @@ def test_replayed_sensors_give_the_recorded_commands(netns, tmp_path, recorded, 
     logger = netns.popen("chrt", "-f", "50", "lcm-logger", "-f", "--flush-interval=10", f"--lcm-url={BIG_URL}",
                          replay_path)
     args = ["--controller", controller] if controller != "smc" else []
+    # the recorded run's key, kept beside its log by `ehctl hil --log`
+    key_file = Path(str(rec_path) + ".key")
+    assert key_file.stat().st_mode & 0o777 == 0o600
     controller_proc = netns.popen(BRIDGE / "controller_node", "--lcm-url", BIG_URL,
-                                  "--scenario", "ehb-rect", "--rt", *args)
+                                  "--key-file", key_file, "--scenario", "ehb-rect", "--rt", *args)
     # both are up once the logger has written the controller's heartbeat
     give_up = time.monotonic() + 10
     while time.monotonic() < give_up:
@@ -112,8 +115,8 @@ def test_replayed_sensors_give_the_recorded_commands(netns, tmp_path, recorded, 
         pytest.fail("no controller heartbeat in the replay log")
 
     # at half the recorded pace; what the lockstep run took, twice
-    player = netns.popen("lcm-logplayer", f"--lcm-url={URL}", "--speed=0.5",
-                         "--regexp=^EHCTL_SENSORS$", rec_path)
+    player = netns.popen(sys.executable, TOOL, "--types", BRIDGE / "python", "replay", rec_path,
+                         "--key-file", key_file, "--lcm-url", URL, "--speed", "0.5")
     out, err = player.communicate(timeout=60)
     assert player.returncode == 0, err
     time.sleep(0.3)
@@ -174,7 +177,7 @@ def summary_of(log_path, plant, sensors_channel, ticks, json_path):
 def test_plot_log_to_png(tmp_path, recorded):
     rec_path, _ = recorded("smc")
     assert_plots_to_png(rec_path, tmp_path / "hil.png")
-    summary_of(rec_path, "ehb", "EHCTL_SENSORS", EHB_RECT_TICKS, tmp_path / "s.json")
+    summary_of(rec_path, "ehb", "EHCTL_EHB_SENSORS", EHB_RECT_TICKS, tmp_path / "s.json")
 
 
 def ehs_square_command_n(utime):
@@ -187,7 +190,7 @@ def ehs_square_command_n(utime):
 def test_ehs_log_summary_and_plot(tmp_path):
     path, log = record(tmp_path, "ehs-square", EHS_TICKS, "--duration", "3")
     s = summary_of(path, "ehs", "EHCTL_EHS_SENSORS", EHS_TICKS, tmp_path / "s.json")
-    assert not {"EHCTL_SENSORS", "EHCTL_COMMAND"} & set(s["channels"])
+    assert not {"EHCTL_EHB_SENSORS", "EHCTL_EHB_COMMAND"} & set(s["channels"])
     assert s["undecodable"] == 0 and s["final_mode"] == 0 and s["watchdog_trips"] == 0
 
     # what can be checked without the plant model: the samples are ticks of 1 ms
@@ -224,11 +227,13 @@ def test_log_tool_rejects_a_missing_or_foreign_file(tmp_path):
 
 def test_log_tool_rejects_a_log_of_no_known_plant(tmp_path):
     """A valid LCM log with neither the EHB's nor the EHS's sensor or command channel
-    (here: plant status only) is bad input for summary and plot alike."""
+    (here: a controller status only) is bad input for summary and plot alike."""
     types = hil_log._import_types(BRIDGE / "python")
     path = tmp_path / "status-only.lcmlog"
     log = lcm.EventLog(str(path), "w")
-    log.write_event(0, "EHCTL_PLANT_STATUS", types.lcmt_ehctl_plant_status().encode())
+    status = types.lcmt_controller_status()
+    status.mac = bytes(16)
+    log.write_event(0, "EHCTL_CONTROLLER_STATUS", status.encode())
     log.close()
     for args in (("summary", path), ("plot", path, "--out", tmp_path / "x.png")):
         r = run_tool(*args)

@@ -69,7 +69,7 @@ def test_hil_bad_input_exits_2(ehctl):
 
 def test_kill_9_controller_gives_backup_within_watchdog_and_restart_gives_active(netns, tmp_path):
     # braking: the pedal is pressed from 0.2 s on
-    kill_9_and_restart_controller(netns, tmp_path, "ehb-pedal", "EHCTL_SENSORS", kill_after_s=1.2)
+    kill_9_and_restart_controller(netns, tmp_path, "ehb-pedal", "ehb", kill_after_s=1.2)
 
 
 def test_hostile_traffic_is_counted_and_ignored(netns, tmp_path):
@@ -90,7 +90,7 @@ def test_hostile_traffic_is_counted_and_ignored(netns, tmp_path):
     assert p["rejected"]["stale"] >= sent["command"]["stale"]
     assert p["rejected"]["out_of_order"] >= sent["command"]["out_of_order"]
     assert c["rejected"]["garbage"] == sent["sensors"]["garbage"]
-    assert c["rejected"]["out_of_order"] >= sent["sensors"]["stale"]
+    assert c["rejected"]["stale"] >= sent["sensors"]["stale"]
     assert c["faults"] == 0  # the NaN in the stale samples never reached the chain
     # Timing is not the point here (and is measured by the HIL summary, not by tests):
     # on a VM with hypervisor steal time a realtime run can miss many ticks in bursts,

@@ -1,0 +1,88 @@
+// The node loops allocate nothing per tick: 10,000 lockstep ticks of each plant with
+// its controller, both on an in-process fake bus (no LCM, no network), authenticated,
+// with the heap counted over the whole run.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "../../test/support/malloc_counter.hpp"
+#include "controller_node.hpp"
+#include "ehs_controller_node.hpp"
+#include "ehs_plant_node.hpp"
+#include "fake_bus.hpp"
+#include "plant_node.hpp"
+
+namespace ehctl::bridge {
+namespace {
+
+MessageAuth test_auth() {
+  MessageAuth::Key key{};
+  for (std::size_t i = 0; i < key.size(); ++i) key[i] = static_cast<std::uint8_t>(7 * i + 1);
+  return MessageAuth(key);
+}
+
+// Runs `plant` against `controller` for its ticks; returns the allocations counted.
+std::size_t allocations_of_run(PlantLoop& plant, ControllerLoop& controller) {
+  controller.publish_status();  // the heartbeat the plant waits for
+  std::string error;
+  std::size_t count = 0;
+  bool ok = false;
+  {
+    ehctl::test::AllocationCounter counter;
+    ok = plant.run(error);
+    count = counter.count();
+  }
+  EXPECT_TRUE(ok) << error;
+  return count;
+}
+
+// The counter sees an allocation of the kind this test is about: a std::string of a
+// channel name (longer than the small-string buffer), as each publish made before.
+TEST(AllocationFreeLoops, CounterSeesAChannelNameString) {
+  std::size_t count = 0;
+  {
+    ehctl::test::AllocationCounter counter;
+    const std::string channel(kEhsPlantStatusChannel);
+    count = counter.count();
+    EXPECT_FALSE(channel.empty());
+  }
+  EXPECT_GE(count, 1u);
+}
+
+TEST(AllocationFreeLoops, EhbPlantAndControllerLoops10000Ticks) {
+  test::FakeBus bus;
+  PlantNodeOptions o;
+  o.scenario.scenario = "ehb-rect";
+  o.scenario.scalar = sim::Scalar::kFloat;
+  o.duration_s = 10;
+  o.wait_controller_s = 1;
+  o.auth = test_auth();
+  ControllerNode controller(bus, o.scenario, o.auth);
+  PlantNode plant(bus, o);
+  EXPECT_EQ(allocations_of_run(plant, controller), 0u);
+  EXPECT_EQ(plant.stats().ticks, 10000);
+  EXPECT_EQ(plant.stats().commands_applied, 10000);
+  EXPECT_EQ(plant.stats().rejected.total(), 0);
+  EXPECT_EQ(controller.commands_sent(), 10000);
+  EXPECT_EQ(bus.dropped(), 0);
+}
+
+TEST(AllocationFreeLoops, EhsPlantAndControllerLoops10000Ticks) {
+  test::FakeBus bus;
+  EhsPlantNodeOptions o;
+  o.scenario.scenario = "ehs-square";
+  o.scenario.scalar = sim::Scalar::kFloat;
+  o.duration_s = 9.999;  // t = 0 … 9.999 s: 10,000 samples
+  o.wait_controller_s = 1;
+  o.auth = test_auth();
+  EhsControllerNode controller(bus, o.scenario, o.auth);
+  EhsPlantNode plant(bus, o);
+  EXPECT_EQ(allocations_of_run(plant, controller), 0u);
+  EXPECT_EQ(plant.stats().ticks, 10000);
+  EXPECT_EQ(plant.stats().commands_applied, 10000);
+  EXPECT_EQ(plant.stats().rejected.total(), 0);
+  EXPECT_EQ(bus.dropped(), 0);
+}
+
+}  // namespace
+}  // namespace ehctl::bridge
