@@ -179,11 +179,13 @@ def hostile(lc, seconds, plant, signer, attack):
       replay      verbatim copies of the real sensor and command messages (valid MACs)
       jumps       forged samples 1..999 ticks ahead of the stream (in the seq window)
       flood       all of the above and well-formed forged commands as fast as it can
-    Counts what it sent."""
+    Stops (and reports what it sent) once the plant has been silent for 0.3 s."""
     S, C = plant["sensors"], plant["command"]
     sent = {"commands": 0, "heartbeats": 0, "replayed": 0, "jumps": 0}
     rng = random.Random(11)
     queue = []
+    last_sample = [None]
+    seen = set()  # freshness values handled: the plant's samples, and what we sent
     def forged_command(m):
         c = plant["command_type"]()
         c.seq, c.utime = m.seq, m.utime
@@ -194,10 +196,15 @@ def hostile(lc, seconds, plant, signer, attack):
         return c
     def on_sensors(_, data):
         m = decode(plant["sensors_type"], data)
-        if m is None or m.freshness_ns == 0:  # not the plant's (ours, or garbage)
+        # each of the plant's samples once (our forgeries and copies come back too)
+        if m is None or m.freshness_ns == 0 or m.freshness_ns in seen:
             return
+        seen.add(m.freshness_ns)
+        last_sample[0] = time.monotonic()
         if attack in ("commands", "flood"):
-            lc.publish(C, signer.encode(forged_command(m)))
+            forged = forged_command(m)
+            lc.publish(C, signer.encode(forged))
+            seen.add(forged.freshness_ns)
             sent["commands"] += 1
         if attack in ("replay", "flood"):
             queue.append((S, data))
@@ -206,8 +213,13 @@ def hostile(lc, seconds, plant, signer, attack):
             j.seq += rng.randrange(1, 1000)
             j.utime = j.seq * 1000
             lc.publish(S, signer.encode(j))
+            seen.add(j.freshness_ns)
             sent["jumps"] += 1
     def on_command(_, data):
+        c = decode(plant["command_type"], data)
+        if c is None or c.freshness_ns in seen:
+            return
+        seen.add(c.freshness_ns)
         if attack in ("replay", "flood"):
             queue.append((C, data))
     lc.subscribe(S, on_sensors)
@@ -218,8 +230,11 @@ def hostile(lc, seconds, plant, signer, attack):
     while time.monotonic() < end:
         lc.handle_timeout(1)
         now = time.monotonic()
+        if last_sample[0] is not None and now - last_sample[0] > 0.3:
+            break  # the run is over
         if attack in ("heartbeats", "flood") and now >= next_beat:
-            lc.publish(CONTROLLER_STATUS, signer.encode(T.lcmt_controller_status()))
+            beat = T.lcmt_controller_status()
+            lc.publish(CONTROLLER_STATUS, signer.encode(beat))
             sent["heartbeats"] += 1
             next_beat = now + 0.005
         # a replay a few ms later: the original has been accepted by then
@@ -232,6 +247,7 @@ def hostile(lc, seconds, plant, signer, attack):
                 c = plant["command_type"]()
                 c.seq, c.utime = rng.randrange(0, 20000), 0
                 lc.publish(C, signer.encode(c))
+                seen.add(c.freshness_ns)
                 sent["commands"] += 1
     return sent
 

@@ -87,10 +87,15 @@ def test_hostile_traffic_is_counted_and_ignored(netns, tmp_path):
     p, c = read_json(tmp_path / "plant.json"), read_json(tmp_path / "controller.json")
     assert sent["command"]["garbage"] > 50
     assert p["rejected"]["garbage"] == sent["command"]["garbage"]
-    assert p["rejected"]["stale"] >= sent["command"]["stale"]
-    assert p["rejected"]["out_of_order"] >= sent["command"]["out_of_order"]
+    # The injector holds the run's key, so it is a second sender on each channel: a
+    # message of its that arrives after a newer one of the node's (or the reverse) is
+    # refused as replayed (its freshness is spent) before the seq gate sees it.
+    pr, cr = p["rejected"], c["rejected"]
+    assert pr["stale"] + pr["out_of_order"] + pr["replayed"] >= (
+        sent["command"]["stale"] + sent["command"]["out_of_order"])
+    assert pr["unauthenticated"] == 0 and cr["unauthenticated"] == 0
     assert c["rejected"]["garbage"] == sent["sensors"]["garbage"]
-    assert c["rejected"]["stale"] >= sent["sensors"]["stale"]
+    assert cr["stale"] + cr["replayed"] >= sent["sensors"]["stale"]
     assert c["faults"] == 0  # the NaN in the stale samples never reached the chain
     # Timing is not the point here (and is measured by the HIL summary, not by tests):
     # on a VM with hypervisor steal time a realtime run can miss many ticks in bursts,
