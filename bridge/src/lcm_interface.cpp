@@ -9,6 +9,9 @@
 #include "rt_util.hpp"
 
 namespace ehctl::bridge {
+namespace {
+constexpr int kQueueCapacity = 100000;
+}
 
 Lcm::Lcm(const std::string& url) : url_(url), lcm_(url) {
   if (!lcm_.good()) throw std::runtime_error("cannot open LCM URL '" + url + "'");
@@ -21,7 +24,12 @@ void Lcm::publish(const char* channel, const void* data, int size) {
 
 void Lcm::subscribe(const std::string& channel, Handler handler) {
   subscriptions_.push_back(std::make_unique<Subscription>(Subscription{std::move(handler)}));
-  lcm_.subscribe(channel, &Subscription::on_message, subscriptions_.back().get());
+  lcm::Subscription* sub =
+      lcm_.subscribe(channel, &Subscription::on_message, subscriptions_.back().get());
+  // LCM drops a message that finds its subscription's queue full (30 by default): a
+  // flood of forged messages on a channel would push the real one out. Each is
+  // rejected within microseconds, so a deep queue keeps up.
+  if (sub != nullptr) sub->setQueueCapacity(kQueueCapacity);
 }
 
 int Lcm::handle_until(std::int64_t deadline_ns) {

@@ -181,7 +181,9 @@ def hostile(lc, seconds, plant, signer, attack):
       flood       all of the above and well-formed forged commands as fast as it can
     Stops (and reports what it sent) once the plant has been silent for 0.3 s."""
     S, C = plant["sensors"], plant["command"]
-    sent = {"commands": 0, "heartbeats": 0, "replayed": 0, "jumps": 0}
+    # heartbeats_in_run: those sent within 5 ms of a sample (the plant is running and
+    # reads them all)
+    sent = {"commands": 0, "heartbeats": 0, "heartbeats_in_run": 0, "replayed": 0, "jumps": 0}
     rng = random.Random(11)
     queue = []
     last_sample = [None]
@@ -236,6 +238,8 @@ def hostile(lc, seconds, plant, signer, attack):
             beat = T.lcmt_controller_status()
             lc.publish(CONTROLLER_STATUS, signer.encode(beat))
             sent["heartbeats"] += 1
+            sent["heartbeats_in_run"] += (last_sample[0] is not None and
+                                          now - last_sample[0] < 0.005)
             next_beat = now + 0.005
         # a replay a few ms later: the original has been accepted by then
         while len(queue) > 3:

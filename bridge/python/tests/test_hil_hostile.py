@@ -26,10 +26,11 @@ def run(netns, tmp_path, plant, mode, attack=None, tag="run"):
     if attack:
         agent = netns.agent("hostile", 30, "--plant", plant, "--attack", attack, signed=False)
         wait_ready(agent)
-    controller = netns.node("controller_node", "--scenario", scenario[0],
+    # realtime as `ehctl hil --rt` runs it: SCHED_FIFO, plant on CPU 0, controller on 1
+    rt = ["--rt", "--cpu"] if mode == "realtime" else []
+    controller = netns.node("controller_node", "--scenario", scenario[0], *rt, *(["1"] if rt else []),
                             "--summary", tmp_path / f"{tag}-c.json")
-    rt = ["--rt"] if mode == "realtime" else []
-    p = netns.node("plant_node", "--scenario", *scenario, "--mode", mode, *rt,
+    p = netns.node("plant_node", "--scenario", *scenario, "--mode", mode, *rt, *(["0"] if rt else []),
                    "--summary", tmp_path / f"{tag}-p.json")
     out, err = p.communicate(timeout=120)
     assert p.returncode == 0, err
@@ -57,15 +58,17 @@ def check_counted(attack, p, c, sent):
     nothing else is rejected; at most what was sent (UDP may drop some of a flood, and
     what is still queued when the run ends is never read)."""
     pr, cr = p["rejected"], c["rejected"]
-    assert pr["authenticated"] if "authenticated" in pr else p["authenticated"]
+    assert p["authenticated"] and c["authenticated"]
     unexpected = {k: v for k, v in {**{"p_" + k: v for k, v in pr.items()},
                                     **{"c_" + k: v for k, v in cr.items()}}.items()
                   if v and k not in {"p_unauthenticated", "p_replayed", "c_unauthenticated",
                                      "c_replayed", "p_stale"}}
     assert not unexpected, unexpected
-    if attack in ("commands", "heartbeats"):
-        aimed = sent["commands"] + sent["heartbeats"]
-        assert 0.8 * aimed <= pr["unauthenticated"] <= aimed, (pr, sent)
+    if attack == "commands":
+        assert 0.8 * sent["commands"] <= pr["unauthenticated"] <= sent["commands"], (pr, sent)
+    if attack == "heartbeats":
+        assert 0.8 * sent["heartbeats_in_run"] <= pr["unauthenticated"] <= sent["heartbeats"], (
+            pr, sent)
     if attack == "jumps":
         assert 0.8 * sent["jumps"] <= cr["unauthenticated"] <= sent["jumps"], (cr, sent)
     if attack == "replay":
@@ -85,8 +88,9 @@ def test_lockstep_under_attack_equals_the_undisturbed_run(netns, tmp_path, undis
     expected = undisturbed_metrics(undisturbed, netns, tmp_path, plant)
     p, c, sent = run(netns, tmp_path, plant, "lockstep", attack)
     assert max(sent.values()) > 50, sent
+    assert p["ticks"] == p["commands_applied"] == TICKS[plant] and p["deadline_misses"] == 0, p
+    assert c["missed_samples"] == 0, c
     assert p["metrics"] == expected
-    assert p["ticks"] == p["commands_applied"] == TICKS[plant] and p["deadline_misses"] == 0
     assert p["watchdog_trips"] == 0
     check_counted(attack, p, c, sent)
     assert p["rejected"]["stale"] == 0  # a forged message never moved the slot
