@@ -23,10 +23,11 @@
 #include <vector>
 
 namespace {
-// Encoded sizes of lcmt_ehctl_sensors and lcmt_ehctl_actuator_command (fingerprint
-// included): 8 + 8+8+1+8+8+8+8+1+32 = 90 and 8 + 8+8+8+8+8+1+4 = 53.
-constexpr int kPingSize = 90;
-constexpr int kPongSize = 53;
+// Encoded sizes of lcmt_ehb_sensors and lcmt_ehb_command (fingerprint included, and
+// the freshness value and MAC, 8 + 16, that end every message):
+// 8 + 8+8+1+8+8+8+8+1+32 + 24 = 114 and 8 + 8+8+8+8+8+1+4 + 24 = 77.
+constexpr int kPingSize = 114;
+constexpr int kPongSize = 77;
 
 std::int64_t now_ns() {
   timespec ts{};

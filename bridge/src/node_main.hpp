@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// What both node executables share: the parameter options of `ehctl sim`, the
-/// realtime request, the summary file, and the exit-status contract of DESIGN §8.
+/// realtime request, the MAC key, the summary file, and the exit statuses of `ehctl`
+/// (0 ok, 2 bad usage or input, 1 failure while running).
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
