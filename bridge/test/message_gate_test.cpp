@@ -75,10 +75,13 @@ TEST(Watchdog, TripsAfterLimitMissedTicksAndRecovers) {
 
 TEST(RejectCounts, CountsEachVerdict) {
   RejectCounts c;
-  for (Verdict v : {Verdict::kGarbage, Verdict::kStale, Verdict::kDuplicate, Verdict::kOutOfOrder,
-                    Verdict::kInvalid, Verdict::kAccept})
+  for (Verdict v : {Verdict::kGarbage, Verdict::kUnauthenticated, Verdict::kReplayed,
+                    Verdict::kReplayed, Verdict::kStale, Verdict::kDuplicate,
+                    Verdict::kOutOfOrder, Verdict::kInvalid, Verdict::kAccept})
     c.count(v);
-  EXPECT_EQ(c.total(), 5);
+  EXPECT_EQ(c.total(), 8);
+  EXPECT_EQ(c.unauthenticated, 1);
+  EXPECT_EQ(c.replayed, 2);
 }
 
 }  // namespace
