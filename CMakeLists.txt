@@ -15,6 +15,10 @@ option(EHCTL_BUILD_BRIDGE "Build the LCM HIL bridge" ${EHCTL_TOP_LEVEL})
 option(EHCTL_BUILD_BENCH "Build the Google Benchmark programs" ${EHCTL_TOP_LEVEL})
 option(EHCTL_BUILD_EXAMPLES "Build the examples" ${EHCTL_TOP_LEVEL})
 
+option(EHCTL_BUILD_FUZZ "Build the libFuzzer harnesses of test/fuzz (needs clang)" OFF)
+set(EHCTL_SANITIZE "" CACHE STRING
+    "Sanitizers for everything ehctl builds, e.g. address,undefined (empty: none)")
+
 if(EHCTL_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -45,6 +49,21 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/ehctlConfigVersion.cmake
 install(FILES ${PROJECT_BINARY_DIR}/ehctlConfig.cmake ${PROJECT_BINARY_DIR}/ehctlConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_DATADIR}/ehctl/cmake)
 
+# Sanitizer builds (scripts/run-sanitizers.sh): every report is fatal, so a run with
+# no report is a clean run. The fuzz harnesses need the parsers compiled with
+# coverage instrumentation; the flags apply to the whole build so nothing is missed.
+if(EHCTL_SANITIZE)
+  add_compile_options(-fsanitize=${EHCTL_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${EHCTL_SANITIZE})
+endif()
+if(EHCTL_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "EHCTL_BUILD_FUZZ needs clang (libFuzzer), e.g. CXX=clang++-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # Warnings for everything ehctl itself compiles.
 set(EHCTL_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
@@ -71,4 +90,8 @@ endif()
 # After the tests block (enable_testing) and the tool (ehctl_cli_core).
 if(EHCTL_BUILD_BRIDGE)
   add_subdirectory(bridge)
+endif()
+# After the bridge: the LCM decoder harnesses link its generated types.
+if(EHCTL_BUILD_FUZZ)
+  add_subdirectory(test/fuzz)
 endif()
