@@ -14,6 +14,8 @@ endif()
 # fuzzy) and any C++ tests of the tool link the same code.
 add_library(ehctl_cli_core STATIC
   csv.cpp
+  input_limits.cpp
+  output_file.cpp
   number_format.cpp
   param_schema.cpp
   parameters.cpp

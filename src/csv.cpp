@@ -1,10 +1,13 @@
 #include "csv.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <numeric>
 #include <stdexcept>
 
 #include "errors.hpp"
+#include "input_limits.hpp"
 #include "number_format.hpp"
 
 namespace ehctl::cli {
@@ -44,45 +47,49 @@ void split_line(const std::string& line, std::vector<std::string>& cells,
   }
 }
 
+// Names non-empty and unique; duplicates found by sorting (n log n, the header may be
+// a megabyte of short names). The first duplicate in line order is reported.
+void check_header(const std::string& path, std::size_t line_number,
+                  const std::vector<std::string>& cells, const std::vector<std::size_t>& columns) {
+  auto where = [&](std::size_t i) {
+    return path + ":" + std::to_string(line_number) + ":" + std::to_string(columns[i]);
+  };
+  for (std::size_t i = 0; i < cells.size(); ++i)
+    if (cells[i].empty()) throw InputError(where(i) + ": empty column name in the header");
+  std::vector<std::size_t> order(cells.size());
+  std::iota(order.begin(), order.end(), std::size_t(0));
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return cells[a] < cells[b]; });
+  std::size_t first_duplicate = cells.size();
+  for (std::size_t k = 1; k < order.size(); ++k) {
+    if (cells[order[k]] == cells[order[k - 1]]) first_duplicate = std::min(first_duplicate, order[k]);
+  }
+  if (first_duplicate < cells.size()) {
+    throw InputError(where(first_duplicate) + ": duplicate column '" + cells[first_duplicate] +
+                     "' in the header");
+  }
+}
+
 }  // namespace
 
 CsvTable CsvTable::read(const std::string& path) {
   CsvTable table;
   table.path_ = display_name(path);
-  std::ifstream file;
-  std::istream* in = &std::cin;
-  if (path != "-") {
-    file.open(path);
-    if (!file) throw InputError(path + ": cannot open file for reading");
-    in = &file;
-  }
+  LineReader in(path, InputLimits::kMaxLineBytes, InputLimits::kMaxCsvBytes);
 
   std::string line;
-  std::size_t line_number = 0;
   bool have_header = false;
   std::vector<std::string> cells;
   std::vector<std::size_t> columns;
-  while (std::getline(*in, line)) {
-    ++line_number;
+  while (in.next(line)) {
+    const std::size_t line_number = in.line_number();
     if (line_number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 BOM
     if (is_blank(line)) continue;
     split_line(line, cells, columns);
     if (!have_header) {
       have_header = true;
       table.header_line_ = line_number;
-      for (std::size_t i = 0; i < cells.size(); ++i) {
-        if (cells[i].empty()) {
-          throw InputError(table.path_ + ":" + std::to_string(line_number) + ":" +
-                           std::to_string(columns[i]) + ": empty column name in the header");
-        }
-        for (std::size_t j = 0; j < i; ++j) {
-          if (cells[j] == cells[i]) {
-            throw InputError(table.path_ + ":" + std::to_string(line_number) + ":" +
-                             std::to_string(columns[i]) + ": duplicate column '" + cells[i] +
-                             "' in the header");
-          }
-        }
-      }
+      check_header(table.path_, line_number, cells, columns);
       table.header_ = cells;
       continue;
     }
@@ -91,9 +98,13 @@ CsvTable CsvTable::read(const std::string& path) {
                        std::to_string(table.header_.size()) + " cells (header: " +
                        join(table.header_, ",") + "), found " + std::to_string(cells.size()));
     }
+    if (table.rows_.size() == InputLimits::kMaxCsvRows) {
+      throw InputError(table.path_ + ":" + std::to_string(line_number) + ": more than " +
+                       std::to_string(InputLimits::kMaxCsvRows) +
+                       " data rows, the limit of a CSV table");
+    }
     table.rows_.push_back(Row{line_number, cells, columns});
   }
-  if (in->bad()) throw InputError(table.path_ + ": read error");
   if (!have_header) throw InputError(table.path_ + ": empty file (expected a header line)");
   if (table.rows_.empty()) {
     throw InputError(table.path_ + ":" + std::to_string(table.header_line_) +
@@ -165,51 +176,29 @@ std::vector<int> CsvTable::integers(const std::string& name) const {
 }
 
 CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& header)
-    : path_(path), columns_(header.size()) {
-  if (path == "-") {
-    out_ = &std::cout;
-  } else {
-    file_ = std::make_unique<std::ofstream>(path);
-    if (!*file_) throw RunError(path + ": cannot open file for writing");
-    out_ = file_.get();
-  }
-  *out_ << join(header, ",") << '\n';
+    : file_(path), columns_(header.size()) {
+  file_.write(join(header, ",") + "\n");
 }
 
 void CsvWriter::row(std::initializer_list<double> values) {
-  std::string line;
+  if (values.size() != columns_) throw std::logic_error("CsvWriter: row width differs from header");
+  line_.clear();
   bool first = true;
   for (double v : values) {
-    if (!first) line += ',';
+    if (!first) line_ += ',';
     first = false;
-    line += format_double(v);
+    line_ += format_double(v);
   }
-  line += '\n';
-  if (values.size() != columns_) throw std::logic_error("CsvWriter: row width differs from header");
-  *out_ << line;
+  line_ += '\n';
+  file_.write(line_);
 }
 
-void CsvWriter::close() {
-  out_->flush();
-  if (!*out_) throw RunError((path_ == "-" ? std::string("<stdout>") : path_) + ": write failed");
-  if (file_) {
-    file_->close();
-    if (!*file_) throw RunError(path_ + ": write failed");
-  }
-}
+void CsvWriter::close() { file_.commit(); }
 
 void write_text_file(const std::string& path, const std::string& text) {
-  if (path == "-") {
-    std::cout << text;
-    std::cout.flush();
-    if (!std::cout) throw RunError("<stdout>: write failed");
-    return;
-  }
-  std::ofstream file(path);
-  if (!file) throw RunError(path + ": cannot open file for writing");
-  file << text;
-  file.close();
-  if (!file) throw RunError(path + ": write failed");
+  OutputFile file(path);
+  file.write(text);
+  file.commit();
 }
 
 }  // namespace ehctl::cli

@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "output_file.hpp"
+
 namespace ehctl::cli {
 
 class CsvTable {
@@ -63,23 +65,24 @@ class CsvTable {
   std::vector<Row> rows_;
 };
 
-/// Rows of numbers written as CSV. Throws RunError when the file cannot be written.
+/// Rows of numbers written as CSV, through an OutputFile (temporary file renamed into
+/// place by close(); nothing is left behind if close() is never reached). Throws
+/// RunError when the file cannot be written.
 class CsvWriter {
  public:
   CsvWriter(const std::string& path, const std::vector<std::string>& header);
   void row(std::initializer_list<double> values);
-  /// Flush and check; throws RunError if anything failed to be written.
+  /// Write out and move into place; throws RunError if anything failed.
   void close();
 
  private:
-  std::string path_;
-  std::unique_ptr<std::ofstream> file_;
-  std::ostream* out_ = nullptr;
+  OutputFile file_;
   std::size_t columns_ = 0;
+  std::string line_;
 };
 
-/// Open `path` for writing text ("-" = standard output); throws RunError on failure.
-/// Used by the commands that write YAML.
+/// Write `text` to `path` ("-" = standard output) as an OutputFile; throws RunError
+/// on failure. Used by the commands that write YAML or JSON.
 void write_text_file(const std::string& path, const std::string& text);
 
 }  // namespace ehctl::cli

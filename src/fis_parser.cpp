@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "errors.hpp"
+#include "input_limits.hpp"
 #include "number_format.hpp"
 
 namespace ehctl::cli {
@@ -412,10 +413,8 @@ class Parser {
 FisSystem read_fis(const std::string& path) {
   const std::string shown = path == "-" ? "<stdin>" : path;
   Parser parser(shown);
-  if (path == "-") return parser.parse(std::cin);
-  std::ifstream file(path);
-  if (!file) throw InputError(path + ": cannot open file for reading");
-  return parser.parse(file);
+  std::istringstream text(read_bounded_text(path, InputLimits::kMaxSmallFileBytes, ".fis file"));
+  return parser.parse(text);
 }
 
 std::unique_ptr<FisEngine> make_engine(const FisSystem& system) {

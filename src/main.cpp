@@ -8,6 +8,7 @@
 #include "commands/commands.hpp"
 #include "ehctl/version.hpp"
 #include "errors.hpp"
+#include "input_limits.hpp"
 
 int main(int argc, char** argv) {
   using namespace ehctl::cli;
@@ -25,7 +26,8 @@ int main(int argc, char** argv) {
       "non-physical values (validate()) are errors (exit 2).\n"
       "Numbers written to CSV and YAML are the shortest decimal that reads back to the same\n"
       "double (at most 17 significant digits). '-' as a file name means stdin/stdout.\n"
-      "Run `ehctl COMMAND --help` for a command's options.");
+      "Run `ehctl COMMAND --help` for a command's options.\n" +
+      input_limits_text());
 
   register_params_command(app);
   register_friction_command(app);

@@ -2,6 +2,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "input_limits.hpp"
+
 namespace ehctl::cli {
 
 ParameterStore::ParameterStore(const std::string& set) {
@@ -30,7 +32,11 @@ void add_param_options(CLI::App& command, ParamOptions& options) {
 std::unique_ptr<ParameterStore> load_parameters(const ParamOptions& options,
                                                 const std::string& set) {
   auto store = std::make_unique<ParameterStore>(set);
-  if (!options.file.empty()) store->schema().load_yaml_file(options.file);
+  if (!options.file.empty()) {
+    store->schema().load_yaml_text(
+        read_bounded_text(options.file, InputLimits::kMaxSmallFileBytes, "parameter file"),
+        options.file);
+  }
   for (const auto& assignment : options.sets) store->schema().apply_set(assignment);
   store->schema().validate();
   return store;

@@ -109,6 +109,7 @@ std::string model_names() {
 }
 
 void run_friction(const FrictionOptions& options) {
+  check_outputs({{"--out", options.out}});
   const ModelEntry* entry = nullptr;
   for (const auto& candidate : models())
     if (options.model == candidate.name) entry = &candidate;

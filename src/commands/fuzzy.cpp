@@ -22,6 +22,7 @@ struct FuzzyOptions {
 };
 
 void run_fuzzy(const FuzzyOptions& options) {
+  check_outputs({{"--out", options.out}});
   const FisSystem system = read_fis(options.fis);
   const auto engine = make_engine(system);
   const CsvTable table = CsvTable::read(options.inputs);

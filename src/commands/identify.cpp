@@ -181,6 +181,7 @@ void run_lugre_dynamic(const IdentifyOptions& options, ParameterStore& store) {
 }
 
 void run_identify(const IdentifyOptions& options) {
+  check_outputs({{"--out", options.out}});
   static const std::vector<
       std::pair<std::string, void (*)(const IdentifyOptions&, ParameterStore&)>>
       methods = {{"four-line", &run_four_line},

@@ -19,6 +19,7 @@ struct ParamsOptions {
 };
 
 void run_params(const ParamsOptions& options) {
+  check_outputs({{"--out", options.out}});
   const ParameterSetInfo* set = nullptr;
   for (const auto& candidate : parameter_sets())
     if (candidate.name == options.name) set = &candidate;

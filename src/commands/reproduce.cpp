@@ -64,9 +64,7 @@ void run_reproduce(const ReproduceOptions& opt) {
   if (opt.which != "ehb" && opt.which != "ehs" && opt.which != "all")
     throw InputError("unknown experiment set '" + opt.which + "' (ehb, ehs, all)");
   const std::filesystem::path dir(opt.out);
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw RunError("cannot create " + dir.string() + ": " + ec.message());
+  check_output_folder(dir.string());
   std::ostringstream md;
   md << "# ehctl: the papers' results reproduced in simulation\n\n";
   if (opt.which != "ehs") reproduce_ehb(opt, dir, md);
