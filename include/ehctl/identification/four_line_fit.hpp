@@ -13,7 +13,8 @@
 /// (Hudson 1966, segmented regression) the optimal knot either lies on a measured
 /// speed, or strictly between two neighbouring ones, where it is the crossing of the
 /// two lines fitted separately to the samples on each side. Both kinds of candidate
-/// are tried for every gap, each by QR least squares, and the lowest SSE wins. The
+/// are scored for every gap in O(1) from prefix sums, the few best gaps are refitted by
+/// QR least squares, and the lowest SSE wins: O(N log N) in all (the sort). The
 /// knot is searched from the second to the second-to-last distinct speed, so that
 /// each line is pinned by at least two speeds. Samples with v = 0 are ignored.
 ///
@@ -25,6 +26,7 @@
 ///   const ehctl::friction::FourLined compensator(fit.params);
 /// @endcode
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -87,6 +89,90 @@ LeastSquaresSolution<T> fit_hinge_at(const DirectionSamples<T>& d, T knot) {
   return solve_least_squares(a, b);
 }
 
+/// Running sums of speed x and magnitude z over a run of samples (long double: the
+/// candidate scores below subtract them, and a direction may hold millions of rows).
+struct SampleSums {
+  long double n = 0, x = 0, xx = 0, z = 0, xz = 0, zz = 0;
+  void add(long double xi, long double zi) {
+    n += 1;
+    x += xi;
+    xx += xi * xi;
+    z += zi;
+    xz += xi * zi;
+    zz += zi * zi;
+  }
+  SampleSums minus(const SampleSums& o) const {
+    return {n - o.n, x - o.x, xx - o.xx, z - o.z, xz - o.xz, zz - o.zz};
+  }
+};
+
+/// SSE of the straight line through the samples summed in `m`; +inf if degenerate.
+inline long double line_sse(const SampleSums& m) {
+  const long double cxx = m.xx - m.x * m.x / m.n;
+  const long double cxz = m.xz - m.x * m.z / m.n;
+  const long double czz = m.zz - m.z * m.z / m.n;
+  if (!(cxx > 0)) return std::numeric_limits<long double>::infinity();
+  return czz - cxz * cxz / cxx;
+}
+
+/// Approximate SSE of every knot candidate in O(1) each, from prefix sums of the
+/// centred and scaled samples: gap j scores the better of its two kinds (knot on u_j,
+/// knot strictly inside (u_j, u_j+1)). Only used to rank the gaps; the winners are
+/// refitted exactly by QR, so the result is that of trying every gap by QR.
+template <typename T>
+std::vector<long double> score_gaps(const DirectionSamples<T>& d, const std::vector<std::size_t>& first) {
+  const std::size_t m = first.size() - 1;
+  const long double x0 = d.speed.front(), xs = (long double)d.speed.back() - x0;
+  long double z0 = 0, z_lo = d.magnitude[0], z_hi = d.magnitude[0];
+  for (const T y : d.magnitude) {
+    z0 += y;
+    z_lo = std::min<long double>(z_lo, y);
+    z_hi = std::max<long double>(z_hi, y);
+  }
+  z0 /= static_cast<long double>(d.size());
+  const long double zs = z_hi > z_lo ? z_hi - z_lo : 1;
+  auto x_of = [&](T s) { return ((long double)s - x0) / xs; };
+  // prefix[j]: sums over samples [0, first[j]).
+  std::vector<SampleSums> prefix(m + 1);
+  for (std::size_t j = 0; j < m; ++j) {
+    SampleSums acc = prefix[j];
+    for (std::size_t i = first[j]; i < first[j + 1]; ++i)
+      acc.add(x_of(d.speed[i]), ((long double)d.magnitude[i] - z0) / zs);
+    prefix[j + 1] = acc;
+  }
+  const SampleSums& all = prefix[m];
+  const long double inf = std::numeric_limits<long double>::infinity();
+  std::vector<long double> score(m, inf);
+  for (std::size_t j = 1; j + 1 < m; ++j) {
+    const SampleSums high = all.minus(prefix[j + 1]);  // speeds above u_j
+    // Knot on u_j: columns 1, x, h = (x - k)+, intercept eliminated by centring.
+    const long double k = x_of(d.speed[first[j]]);
+    const long double sh = high.x - k * high.n;
+    const long double shh = high.xx - 2 * k * high.x + k * k * high.n;
+    const long double sxh = high.xx - k * high.x;
+    const long double shz = high.xz - k * high.z;
+    const long double cxx = all.xx - all.x * all.x / all.n;
+    const long double cxh = sxh - all.x * sh / all.n;
+    const long double chh = shh - sh * sh / all.n;
+    const long double cxz = all.xz - all.x * all.z / all.n;
+    const long double chz = shz - sh * all.z / all.n;
+    const long double czz = all.zz - all.z * all.z / all.n;
+    const long double det = cxx * chh - cxh * cxh;
+    if (det > 1e-15L * cxx * chh) {
+      const long double b1 = (chh * cxz - cxh * chz) / det;
+      const long double b2 = (cxx * chz - cxh * cxz) / det;
+      score[j] = czz - b1 * cxz - b2 * chz;
+    }
+    // Knot inside (u_j, u_j+1): two separate lines.
+    if (j + 2 < m) score[j] = std::min(score[j], line_sse(prefix[j + 1]) + line_sse(high));
+  }
+  return score;
+}
+
+/// How many of the best-scored gaps are refitted exactly: more than one, so that
+/// near-ties the scores cannot resolve are settled by QR.
+inline constexpr std::size_t kHingeRefits = 4;
+
 template <typename T>
 HingeFit<T> fit_hinge(const DirectionSamples<T>& d) {
   // first[j]: index of the first sample at the j-th distinct speed; first[m] = size.
@@ -98,8 +184,21 @@ HingeFit<T> fit_hinge(const DirectionSamples<T>& d) {
   first.push_back(d.size());
   auto distinct = [&](std::size_t j) { return d.speed[first[j]]; };
 
+  // The kHingeRefits best gaps by score, then refitted in increasing j (as a scan of
+  // every gap would meet them, so that exact ties go the same way).
+  const std::vector<long double> score = score_gaps(d, first);
+  std::vector<std::size_t> gaps;
+  for (std::size_t j = 1; j + 1 < m; ++j) gaps.push_back(j);
+  const std::size_t keep = std::min(kHingeRefits, gaps.size());
+  std::partial_sort(gaps.begin(), gaps.begin() + static_cast<std::ptrdiff_t>(keep), gaps.end(),
+                    [&](std::size_t a, std::size_t b) {
+                      return score[a] < score[b] || (score[a] == score[b] && a < b);
+                    });
+  gaps.resize(keep);
+  std::sort(gaps.begin(), gaps.end());
+
   HingeFit<T> best;
-  for (std::size_t j = 1; j + 1 < m; ++j) {
+  for (const std::size_t j : gaps) {
     // Knot on the measured speed u_j.
     const auto at_sample = fit_hinge_at(d, distinct(j));
     if (at_sample.status && at_sample.sse < best.sse) {
