@@ -1,10 +1,21 @@
 #include "scenario_choice.hpp"
 
+#include <cmath>
 #include <type_traits>
 
 #include "errors.hpp"
+#include "number_format.hpp"
 
 namespace ehctl::cli {
+
+void check_run_duration(double duration_s, const char* option) {
+  static_assert(sim::kEhbTick == sim::kEhsTick, "one tick for both plants");
+  const std::string given = std::string(option) + " " + format_double(duration_s);
+  if (!std::isfinite(duration_s) || duration_s < 0)
+    throw InputError(given + ": must be a finite number of seconds >= 0 (0: the scenario's length)");
+  if (duration_s > 0 && duration_s < sim::kEhbTick)
+    throw InputError(given + ": shorter than one 1 ms tick (0 runs the scenario's length)");
+}
 
 ScenarioChoice resolve_scenario_choice(const std::string& scenario, const std::string& controller,
                                        const std::string& friction_comp) {

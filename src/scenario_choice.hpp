@@ -26,6 +26,11 @@ struct ScenarioChoice {
 ScenarioChoice resolve_scenario_choice(const std::string& scenario, const std::string& controller,
                                        const std::string& friction_comp);
 
+/// A run length given as `--duration` [s]: 0 is the scenario's own length; otherwise
+/// finite and at least one 1 ms tick (a shorter one would round to no tick at all).
+/// Throws InputError naming `option`.
+void check_run_duration(double duration_s, const char* option = "--duration");
+
 /// The EHB scenario's options: the `ehb` parameter set with --params/--set applied,
 /// then the choice, seed and scalar. Throws InputError.
 sim::EhbScenarioOptions ehb_scenario_options(const ScenarioChoice& choice,

@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 900.0));
 
   return run_node(app, argc, argv, [&]() -> int {
-    if (!(loop.duration_s >= 0)) throw cli::InputError("--duration must be >= 0");
+    cli::check_run_duration(loop.duration_s);
     loop.mode = mode == "realtime" ? TimingMode::kRealtime : TimingMode::kLockstep;
     const bool ehs = scenario_choice(common).ehs;
     PlantNodeOptions ehb_options;

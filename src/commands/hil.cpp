@@ -29,6 +29,7 @@
 #include "commands/sim_output.hpp"
 #include "csv.hpp"
 #include "errors.hpp"
+#include "number_format.hpp"
 #include "parameters.hpp"
 #include "scenario_choice.hpp"
 
@@ -229,12 +230,44 @@ nlohmann::json read_json(const fs::path& path, const char* what) {
   }
 }
 
+/// --log: lcm-logger records into a private folder beside the destination, moved into
+/// place when it has stopped; an interrupted or failed run leaves nothing behind.
+class LogInPlace {
+ public:
+  explicit LogInPlace(const std::string& path) : path_(path) {
+    if (path_.empty()) return;
+    const fs::path dest(path_);
+    const fs::path folder = dest.parent_path().empty() ? fs::path(".") : dest.parent_path();
+    std::string pattern = (folder / ("." + dest.filename().string() + ".tmp-XXXXXX")).string();
+    if (mkdtemp(pattern.data()) == nullptr)
+      throw RunError(path_ + ": cannot write the log there (" + std::strerror(errno) + ")");
+    folder_ = pattern;
+  }
+  ~LogInPlace() {
+    std::error_code ec;
+    if (!folder_.empty()) fs::remove_all(folder_, ec);
+  }
+  LogInPlace(const LogInPlace&) = delete;
+  LogInPlace& operator=(const LogInPlace&) = delete;
+  std::string recording() const { return (fs::path(folder_) / "log.lcmlog").string(); }
+  void commit() {
+    std::error_code ec;
+    fs::rename(recording(), path_, ec);
+    if (ec) throw RunError(path_ + ": cannot move the log into place (" + ec.message() + ")");
+  }
+
+ private:
+  std::string path_;
+  std::string folder_;
+};
+
 void run_hil(const HilOptions& o) {
-  if (!(o.duration >= 0)) throw InputError("--duration must be >= 0");
+  check_run_duration(o.duration);
   // The combination and --params/--set checked as `ehctl sim` checks them: exit 2
   // before anything starts.
   const ScenarioChoice choice = resolve_scenario_choice(o.scenario, o.controller, o.friction_comp);
   load_parameters(o.params, choice.parameter_set());
+  check_outputs({{"--summary", o.summary}, {"--log", o.log}});  // before the run, not after
   const fs::path plant_bin = find_node("plant_node");
   const fs::path controller_bin = find_node("controller_node");
 
@@ -261,6 +294,7 @@ void run_hil(const HilOptions& o) {
   for (const auto& s : o.params.sets) common.insert(common.end(), {"--set", s});
   if (o.rt) common.push_back("--rt");
 
+  LogInPlace log(o.log);
   PrivateNetwork net;
   const HostCpuTime cpu_before = host_cpu_time();
   nlohmann::json plant, controller;
@@ -275,12 +309,10 @@ void run_hil(const HilOptions& o) {
       // lcm-logger keeps LCM's default subscription queue (30 messages): starved for a
       // few ms on a loaded machine it drops samples. So it runs SCHED_FIFO 50 (below
       // the nodes' --rt 80) where permitted.
-      std::error_code ec;
-      fs::remove(o.log, ec);
       std::vector<std::string> log_cmd{"lcm-logger", "-f", "-q", "--flush-interval=50",
                                        std::string("--lcm-url=") + kHilLcmUrl +
                                            "&recv_buf_size=4194304",
-                                       o.log};
+                                       log.recording()};
       std::string chrt_err;
       if (run_quiet({"chrt", "-f", "50", "true"}, chrt_err) == 0)
         log_cmd.insert(log_cmd.begin(), {"chrt", "-f", "50"});
@@ -291,9 +323,10 @@ void run_hil(const HilOptions& o) {
       // Subscribed once it has created its file; the plant starts after the controller's
       // first heartbeat, so tick 0 is in the log.
       const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(5);
-      while (!fs::exists(o.log) && std::chrono::steady_clock::now() < give_up && !g_interrupted)
+      while (!fs::exists(log.recording()) && std::chrono::steady_clock::now() < give_up &&
+             !g_interrupted)
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
-      if (!fs::exists(o.log)) throw RunError("lcm-logger did not create " + o.log);
+      if (!fs::exists(log.recording())) throw RunError("lcm-logger did not create " + o.log);
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     std::vector<std::string> c{controller_bin.string()};
@@ -310,14 +343,17 @@ void run_hil(const HilOptions& o) {
     p.insert(p.end(), {"--mode", o.mode, "--summary", (work / "plant.json").string(), "--progress",
                        "--watchdog-ticks", std::to_string(o.watchdog_ticks)});
     if (pin) p.insert(p.end(), {"--cpu", "0"});
-    if (o.duration > 0) p.insert(p.end(), {"--duration", std::to_string(o.duration)});
+    if (o.duration > 0) p.insert(p.end(), {"--duration", format_double(o.duration)});
     const pid_t plant_pid = children.start(net.exec(p));
     if (!children.wait(plant_pid, plant_rc)) {
       interrupted = true;
       plant_rc = children.stop(plant_pid);  // it writes a partial summary
     }
     const int controller_rc = children.stop(controller_pid);
-    if (logger > 0) children.stop(logger);
+    if (logger > 0) {
+      children.stop(logger);
+      log.commit();
+    }
     if (plant_rc != 0 && !interrupted)
       throw RunError("plant_node failed (exit " + std::to_string(plant_rc) + ")");
     if (controller_rc != 0)

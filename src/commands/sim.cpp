@@ -38,6 +38,7 @@ sim::Scalar scalar_of(const SimOptions& o) {
 // --friction-comp none|steady|dynamic (off = none), --controller pid|fuzzy|smc.
 void run_sim(const SimOptions& o) {
   const ScenarioChoice choice = resolve_scenario_choice(o.scenario, o.controller, o.friction_comp);
+  check_outputs({{"--csv", o.csv}, {"--json", o.json}});
   nlohmann::json summary = {{"scenario", o.scenario},
                             {"seed", o.seed},
                             {"scalar", o.scalar},
@@ -46,13 +47,14 @@ void run_sim(const SimOptions& o) {
   if (choice.ehs) {
     const sim::EhsRunResult result =
         sim::run_ehs_scenario(ehs_scenario_options(choice, o.params, o.seed, scalar_of(o)));
-    summary["metrics"] = ehs_metrics_json(result.metrics);
+    // The trace first: when a metric is not finite (exit 1) it shows what happened.
     if (!o.csv.empty()) write_ehs_trace_csv(o.csv, result.trace);
+    summary["metrics"] = ehs_metrics_json(result.metrics);
   } else {
     const sim::EhbRunResult result =
         sim::run_ehb_scenario(ehb_scenario_options(choice, o.params, o.seed, scalar_of(o)));
-    summary["metrics"] = ehb_metrics_json(result.metrics);
     if (!o.csv.empty()) write_ehb_trace_csv(o.csv, result.trace);
+    summary["metrics"] = ehb_metrics_json(result.metrics);
   }
   if (!o.json.empty()) write_text_file(o.json, summary.dump(2) + "\n");
   print_metrics(std::cout, summary);

@@ -4,18 +4,32 @@
 #include <cstdio>
 
 #include "csv.hpp"
+#include "errors.hpp"
 
 namespace ehctl::cli {
+namespace {
+
+// A metric's JSON value: the number, or null where `undefined_ok` says the figure does
+// not exist for this run (target never reached, not applicable). Any other non-finite
+// value means the run itself failed (diverged), and is never shown as a missing figure.
+nlohmann::json metric(const char* key, double x, bool undefined_ok) {
+  if (std::isfinite(x)) return x;
+  if (std::isnan(x) && undefined_ok) return nullptr;
+  throw RunError(std::string("metric ") + key + " is " + (std::isnan(x) ? "NaN" : "infinite") +
+                 ": the run produced non-finite values (diverged?); check the parameters");
+}
+
+}  // namespace
 
 nlohmann::json ehb_metrics_json(const sim::EhbMetrics& m) {
-  auto value = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
-  return {{"rmse_mpa", value(m.rmse_mpa)},
-          {"rmse_total_mpa", value(m.rmse_total_mpa)},
-          {"max_abs_error_mpa", value(m.max_abs_error_mpa)},
-          {"time_to_target_s", value(m.time_to_target_s)},
-          {"rise_time_10_90_s", value(m.rise_time_10_90_s)},
-          {"overshoot_mpa", value(m.overshoot_mpa)},
-          {"steady_state_error_mpa", value(m.steady_state_error_mpa)}};
+  const bool na = !m.step_figures;
+  return {{"rmse_mpa", metric("rmse_mpa", m.rmse_mpa, !m.target_reached)},
+          {"rmse_total_mpa", metric("rmse_total_mpa", m.rmse_total_mpa, false)},
+          {"max_abs_error_mpa", metric("max_abs_error_mpa", m.max_abs_error_mpa, false)},
+          {"time_to_target_s", metric("time_to_target_s", m.time_to_target_s, na || !m.target_reached)},
+          {"rise_time_10_90_s", metric("rise_time_10_90_s", m.rise_time_10_90_s, na || !m.risen)},
+          {"overshoot_mpa", metric("overshoot_mpa", m.overshoot_mpa, na)},
+          {"steady_state_error_mpa", metric("steady_state_error_mpa", m.steady_state_error_mpa, na)}};
 }
 
 void write_ehb_trace_csv(const std::string& path, const sim::EhbTrace& tr) {
@@ -34,10 +48,10 @@ void write_ehb_trace_csv(const std::string& path, const sim::EhbTrace& tr) {
 }
 
 nlohmann::json ehs_metrics_json(const sim::EhsMetrics& m) {
-  auto value = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
-  return {{"rmse_n", value(m.rmse_n)},
-          {"error_at_max_force_n", value(m.error_at_max_force_n)},
-          {"max_abs_error_n", value(m.max_abs_error_n)}};
+  return {{"rmse_n", metric("rmse_n", m.rmse_n, false)},
+          {"error_at_max_force_n",
+           metric("error_at_max_force_n", m.error_at_max_force_n, !m.max_force_reached)},
+          {"max_abs_error_n", metric("max_abs_error_n", m.max_abs_error_n, false)}};
 }
 
 void write_ehs_trace_csv(const std::string& path, const sim::EhsTrace& tr) {

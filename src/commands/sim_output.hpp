@@ -1,6 +1,9 @@
 #pragma once
-// Shared output of `ehctl sim` and `ehctl hil`: metrics JSON (NaN as null), the
-// trace CSV and the human-readable metrics lines.
+// Shared output of `ehctl sim` and `ehctl hil`: metrics JSON, the trace CSV and the
+// human-readable metrics lines. A figure that does not exist for the run (a target
+// never reached, a step figure of ehb-pedal) is null in JSON and "n/a" in text; any
+// other non-finite metric is a failed run: the *_metrics_json functions throw
+// RunError naming it (exit 1).
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>

@@ -197,6 +197,7 @@ EhbMetrics EhbMetricsAccumulator::metrics() const {
   if (scenario_ == "ehb-pedal") {
     mx = {whole_run_.rmse() * 1e-6, whole_run_.rmse() * 1e-6, whole_run_.max_abs_error() * 1e-6,
           kNaN, kNaN, kNaN, kNaN};
+    mx.step_figures = false;
   } else {
     const auto s = steps_.summary();
     const bool stairs = scenario_ == "ehb-step";
@@ -207,6 +208,8 @@ EhbMetrics EhbMetricsAccumulator::metrics() const {
     mx.rise_time_10_90_s = s.rise_time_10_90;
     mx.overshoot_mpa = s.overshoot * 1e-6;
     mx.steady_state_error_mpa = s.steady_state_error * 1e-6;
+    mx.target_reached = s.all_reached;
+    mx.risen = !std::isnan(s.rise_time_10_90);
   }
   return mx;
 }

@@ -59,10 +59,15 @@ struct EhbTrace {
   std::vector<int> fault;
 };
 
-/// DESIGN §8 EHB metrics; NaN where a figure is undefined for the scenario.
+/// DESIGN §8 EHB metrics; NaN where a figure is undefined, and the flags say why: the
+/// step figures do not apply to ehb-pedal, and a step whose band (or 90 %) was never
+/// entered has no time to target (rise time). Any other NaN is a failed run.
 struct EhbMetrics {
   double rmse_mpa, rmse_total_mpa, max_abs_error_mpa, time_to_target_s, rise_time_10_90_s,
       overshoot_mpa, steady_state_error_mpa;
+  bool step_figures = true;    ///< false: time_to_target .. steady_state_error do not apply
+  bool target_reached = true;  ///< every step entered its band (else no time to target)
+  bool risen = true;           ///< every step reached 90 % (else no rise time)
 };
 
 struct EhbRunResult {

@@ -145,6 +145,7 @@ EhsMetrics EhsMetricsAccumulator::metrics() const {
   m.rmse_n = all_.rmse();
   m.max_abs_error_n = all_.max_abs_error();
   m.error_at_max_force_n = at_max_.mean_abs_error();
+  m.max_force_reached = at_max_.count() > 0;
   return m;
 }
 

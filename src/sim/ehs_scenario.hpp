@@ -39,8 +39,11 @@ struct EhsTrace {
   std::vector<int> fault;
 };
 
+/// NaN only where undefined: error_at_max_force_n when the run never came to a maximum
+/// of the command (a HIL run shorter than half a period; `max_force_reached` false).
 struct EhsMetrics {
   double rmse_n, error_at_max_force_n, max_abs_error_n;
+  bool max_force_reached = true;
 };
 
 struct EhsRunResult {
