@@ -45,6 +45,14 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/ehctlConfigVersion.cmake
 install(FILES ${PROJECT_BINARY_DIR}/ehctlConfig.cmake ${PROJECT_BINARY_DIR}/ehctlConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_DATADIR}/ehctl/cmake)
 
+# No floating-point contraction (a*b + c fused into one rounding) in anything ehctl
+# compiles: the Cortex-M4F image (cmake/toolchains/arm-none-eabi-cortex-m4f.cmake) is
+# built the same way, so its float controller equals the host's bit for bit, also on a
+# host compiled for a CPU with FMA.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  add_compile_options(-ffp-contract=off)
+endif()
+
 # Warnings for everything ehctl itself compiles.
 set(EHCTL_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 

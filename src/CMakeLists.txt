@@ -20,6 +20,7 @@ add_library(ehctl_cli_core STATIC
   scenario_choice.cpp
   friction_params_yaml.cpp
   commands/params.cpp
+  ecu_calibration.cpp
   commands/friction.cpp
   commands/identify.cpp
   fis_parser.cpp

@@ -6,6 +6,7 @@
 
 #include "commands/commands.hpp"
 #include "csv.hpp"
+#include "ecu_calibration.hpp"
 #include "errors.hpp"
 #include "parameters.hpp"
 
@@ -16,6 +17,7 @@ struct ParamsOptions {
   std::string name;
   ParamOptions params;
   std::string out = "-";
+  std::string emit_c;  // ECU calibration header (ecu_calibration.hpp)
 };
 
 void run_params(const ParamsOptions& options) {
@@ -30,6 +32,7 @@ void run_params(const ParamsOptions& options) {
     throw InputError("parameter set '" + options.name +
                      "' is not available yet (available: " + available_parameter_sets() + ")");
   }
+  if (!options.emit_c.empty()) return write_ecu_calibration(set->name, options.params, options.emit_c);
   const auto store = load_parameters(options.params, set->name);
   const std::string text = store->schema().to_yaml(
       set->section, set->header ? set->header() : std::vector<std::string>{});
@@ -49,6 +52,10 @@ void register_params_command(CLI::App& app) {
       ->type_name("NAME");
   add_param_options(*command, options->params);
   command->add_option("--out", options->out, "write the YAML here instead of standard output")
+      ->type_name("FILE");
+  command->add_option("--emit-c", options->emit_c,
+                      "ehb|ehs: write the ECU image's calibration (a C++ header of exact "
+                      "float constants, examples/ecu_m4f) instead of the YAML")
       ->type_name("FILE");
   command->footer(
       "The output is a valid --params file. With --params/--set it prints the effective "

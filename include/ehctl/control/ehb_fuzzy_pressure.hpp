@@ -95,6 +95,9 @@ class EhbFuzzyPressure {
     bool ok = false;          ///< false: a non-finite input (torque meaningless)
   };
 
+  /// Part of the chain (EhbPressureController's `Fuzzy`; see EhbNoFuzzyPressure).
+  static constexpr bool kAvailable = true;
+
   explicit EhbFuzzyPressure(const Params& params = Params{})
       : params_(params),
         status_(params.validate()),
@@ -126,6 +129,22 @@ class EhbFuzzyPressure {
   Status status_;
   Engine friction_module_;
   Engine pd_module_;
+};
+
+/// Stands in for EhbFuzzyPressure in a chain built without the fuzzy controller, e.g.
+/// an ECU image that runs the SMC only: no engines (≈ 8 KB of RAM) and none of their
+/// setup code is linked. The chain refuses `controller = kFuzzy` with it (status).
+template <typename T>
+class EhbNoFuzzyPressure {
+ public:
+  using Scalar = T;
+  using Params = typename EhbFuzzyPressure<T>::Params;
+  using Output = typename EhbFuzzyPressure<T>::Output;
+  static constexpr bool kAvailable = false;
+
+  explicit EhbNoFuzzyPressure(const Params& /*params*/ = Params{}) {}
+  Status status() const { return Status::ok(); }
+  Output evaluate(T /*error*/, T /*error_rate*/, T /*friction_torque*/) const { return {}; }
 };
 
 using EhbFuzzyPressured = EhbFuzzyPressure<double>;

@@ -59,11 +59,15 @@ namespace ehctl::control {
 enum class EhbControllerType : int { kSlidingMode = 0, kPid = 1, kFuzzy = 2 };
 enum class EhbRequestSource : int { kPressure = 0, kPedal = 1 };
 
-template <typename T, typename Compensator = friction::FourLine<T>>
+/// `Fuzzy`: EhbFuzzyPressure<T>, or EhbNoFuzzyPressure<T> for a chain without it.
+template <typename T, typename Compensator = friction::FourLine<T>,
+          typename Fuzzy = EhbFuzzyPressure<T>>
 class EhbPressureController {
  public:
   using Scalar = T;
   using Smc = SlidingModePressureController<T, Compensator>;
+  using PedalFilter = estimation::SteadyStatePedalStrokeFilter<T>;
+  using PedalGain = typename PedalFilter::Kalman::GainMatrix;
 
   struct Params {
     EhbControllerType controller = EhbControllerType::kSlidingMode;
@@ -195,22 +199,19 @@ class EhbPressureController {
   explicit EhbPressureController(const Params& params,
                                  const Compensator& compensator =
                                      Compensator(plant::default_ehb_compensator<T>()))
-      : params_(with_flags(params)),
-        smc_(params_.smc, compensator),
-        pedal_smc_(params_.pedal_smc, compensator),
-        pid_(params_.pid),
-        fuzzy_(params_.fuzzy),
-        map_(params_.map),
-        pedal_filter_(params_.pedal_filter),
-        compensator_(compensator) {
-    status_ = params_.validate();
-    if (status_) status_ = compensator_.status();
-    if (status_) status_ = smc_.status();
-    if (status_) status_ = pedal_smc_.status();
-    if (status_) status_ = fuzzy_.status();
-  }
+      : EhbPressureController(params, compensator, PedalFilter(params.pedal_filter)) {}
+
+  /// From a calibration computed elsewhere (`ehctl params ehb --emit-c`): the pedal
+  /// filter's steady gain is given, so construction runs no Riccati iteration and no
+  /// double arithmetic; with the same params, compensator and gain it is the same
+  /// controller as the one above.
+  EhbPressureController(const Params& params, const Compensator& compensator,
+                        const PedalGain& pedal_gain)
+      : EhbPressureController(params, compensator, PedalFilter(params.pedal_filter, pedal_gain)) {}
 
   const Params& params() const { return params_; }
+  const PedalFilter& pedal_filter() const { return pedal_filter_; }
+  const Compensator& compensator() const { return compensator_; }
   Status status() const { return status_; }
 
   /// Pad stroke [m] at the measured pedal-link angle [rad]: `r_p·θ_p` (arc).
@@ -323,6 +324,27 @@ class EhbPressureController {
   }
 
  private:
+  EhbPressureController(const Params& params, const Compensator& compensator,
+                        const PedalFilter& pedal_filter)
+      : params_(with_flags(params)),
+        smc_(params_.smc, compensator),
+        pedal_smc_(params_.pedal_smc, compensator),
+        pid_(params_.pid),
+        fuzzy_(params_.fuzzy),
+        map_(params_.map),
+        pedal_filter_(pedal_filter),
+        compensator_(compensator) {
+    status_ = params_.validate();
+    if (status_) status_ = compensator_.status();
+    if (status_) status_ = smc_.status();
+    if (status_) status_ = pedal_smc_.status();
+    if (status_) status_ = fuzzy_.status();
+    if (status_) status_ = pedal_filter_.status();
+    if (status_ && !Fuzzy::kAvailable && params_.controller == EhbControllerType::kFuzzy)
+      status_ = Status::error(StatusCode::kOutOfRange, "controller",
+                              "fuzzy is not built into this chain (EhbNoFuzzyPressure)");
+  }
+
   static Params with_flags(Params p) {
     p.smc.friction_compensation = p.friction_compensation;
     p.pedal_smc.friction_compensation = p.friction_compensation;
@@ -362,9 +384,9 @@ class EhbPressureController {
   Smc smc_;
   Smc pedal_smc_;
   Pid<T> pid_;
-  EhbFuzzyPressure<T> fuzzy_;
+  Fuzzy fuzzy_;
   PressureMap<T> map_;
-  estimation::SteadyStatePedalStrokeFilter<T> pedal_filter_;
+  PedalFilter pedal_filter_;
   Compensator compensator_;
   Status status_;
 };

@@ -142,6 +142,16 @@ class SteadyStatePedalStrokeFilter {
     if (status_) status_ = kalman_.status();
   }
 
+  /// With the steady gain computed elsewhere (e.g. on the host, for an ECU image):
+  /// no Riccati iteration, no double arithmetic here. The scalar checks of Params
+  /// cover the matrices (Q = σ_a²·B·Bᵀ, R = σ_y² with σ_a, σ_y > 0).
+  SteadyStatePedalStrokeFilter(const Params& params, const typename Kalman::GainMatrix& gain)
+      : params_(params),
+        kalman_(params.kalman_params(), gain, typename Kalman::MatricesValid{}) {
+    status_ = params.validate();
+    if (status_) status_ = kalman_.status();
+  }
+
   const Params& params() const { return params_; }
   Status status() const { return status_; }
   const Kalman& kalman() const { return kalman_; }

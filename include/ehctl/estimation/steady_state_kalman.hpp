@@ -167,6 +167,19 @@ class SteadyStateKalmanFilter {
     }
   }
 
+  /// Tag: the caller has established that the matrices are valid by construction
+  /// (e.g. Q = σ²·G·Gᵀ and R = σ_y² from positive scalars), so only the gain is
+  /// checked. The matrix checks need Eigen's eigenvalue solver, code (and, through its
+  /// blocked paths, references to malloc) an ECU image built from a calibration need
+  /// not carry.
+  struct MatricesValid {};
+
+  SteadyStateKalmanFilter(const Params& params, const GainMatrix& gain, MatricesValid)
+      : params_(params), K_(gain) {
+    if (!gain.allFinite())
+      status_ = Status::error(StatusCode::kNotFinite, "K", "every entry must be finite");
+  }
+
   const Params& params() const { return params_; }
   Status status() const { return status_; }
   const GainMatrix& gain() const { return K_; }

@@ -1,0 +1,67 @@
+// Image `ehs_fuzzy`: paper B's two-module fuzzy force controller with the steady LuGre
+// friction estimate and the command-rate feed-forward (EhsForceController on float).
+#include "board.hpp"
+#include "ecu_image.hpp"
+#include "ehs_calibration.hpp"
+
+namespace {
+
+using Controller = ehctl::control::EhsForceController<float>;
+using ehctl::pil::EhsSample;
+using ehctl::pil::Reply;
+
+const auto g_calibration = ecu_calibration::ehs_calibration<Controller>();
+const Controller g_controller(g_calibration.params);
+Controller::State g_state{};
+bool g_ok = false;
+
+}  // namespace
+
+/// The controller-facing function of this image (see ehb_smc.cpp).
+extern "C" __attribute__((noinline)) void ecu_controller_step(const EhsSample& s, Reply& r) {
+  Controller::Input in;
+  in.force_command = s.force_command;
+  in.force_command_rate = s.force_command_rate;
+  in.p1 = s.p1;
+  in.p2 = s.p2;
+  in.supply_pressure = s.supply_pressure;
+  in.position = s.position;
+  const std::uint32_t start = board::counter();
+  __asm volatile("" ::: "memory");
+  const float u = g_controller.step(g_state, in, g_calibration.sample_time);
+  __asm volatile("" ::: "memory");
+  r.step_counts = board::counts_between(start, board::counter());
+  r.command = u;
+  r.value = g_state.pressure_force;
+  r.estimate = g_state.friction_estimate;
+  r.fault = g_state.fault ? 1 : 0;
+}
+
+namespace ecu {
+
+const ImageInfo& image_info() {
+  static constexpr ImageInfo info{ehctl::pil::Image::kEhsFuzzy, ehctl::pil::FrameType::kEhsSample,
+                                  ehctl::pil::FrameType::kEhsReply,
+                                  ecu_calibration::kCalibrationId};
+  return info;
+}
+
+bool image_start() {
+  g_ok = static_cast<bool>(g_controller.status());
+  g_state = g_controller.initial_state();
+  return g_ok;
+}
+
+bool image_step(const std::uint8_t* payload, std::size_t size, Reply& r) {
+  EhsSample s;
+  if (!ehctl::pil::unpack(payload, size, s)) return false;
+  r.seq = s.seq;
+  if (!g_ok) {
+    r.fault = 1;
+    return true;
+  }
+  ecu_controller_step(s, r);
+  return true;
+}
+
+}  // namespace ecu
