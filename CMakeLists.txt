@@ -77,6 +77,14 @@ if(EHCTL_BUILD_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
+# No floating-point contraction (a*b + c fused into one rounding) in anything ehctl
+# compiles: the Cortex-M4F image (cmake/toolchains/arm-none-eabi-cortex-m4f.cmake) is
+# built the same way, so its float controller equals the host's bit for bit, also on a
+# host compiled for a CPU with FMA.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  add_compile_options(-ffp-contract=off)
+endif()
+
 # Warnings for everything ehctl itself compiles.
 set(EHCTL_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
