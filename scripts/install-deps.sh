@@ -31,6 +31,9 @@ python_packages=(
   "pytest:pytest"
   "pyyaml:yaml"
   "lcm:lcm"
+  "python-can==4.6.1:can"
+  # pinned: bridge/can/generated/ is compared with what this version generates
+  "cantools==45.1.0:cantools"
 )
 
 # ---- 1. Debian packages ------------------------------------------------------
@@ -72,8 +75,11 @@ install_python() {
   fi
   local missing=() entry
   for entry in "${python_packages[@]}"; do
+    local req="${entry%%:*}"
     if ! "$venv/bin/python" -c "import ${entry#*:}" >/dev/null 2>&1; then
-      missing+=("${entry%%:*}")
+      missing+=("$req")
+    elif [[ "$req" == *==* ]] && [ "$("$venv/bin/python" -c "import importlib.metadata as m; print(m.version('${req%%==*}'))" 2>/dev/null)" != "${req#*==}" ]; then
+      missing+=("$req")  # installed, but not the pinned version
     fi
   done
   if [ "${#missing[@]}" -eq 0 ]; then

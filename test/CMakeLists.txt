@@ -4,6 +4,7 @@ include(GoogleTest)
 # One binary for the library suites; folders mirror include/ehctl/. New *_test.cpp
 # files are picked up by the glob (re-run cmake after adding one).
 file(GLOB EHCTL_LIBRARY_TESTS CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/can/*_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/core/*_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/friction/*_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/identification/*_test.cpp

@@ -1,5 +1,6 @@
 #pragma once
 /// @file Umbrella header: the whole ehctl library.
+#include "ehctl/can/can.hpp"
 #include "ehctl/control/control.hpp"
 #include "ehctl/core/core.hpp"
 #include "ehctl/estimation/estimation.hpp"

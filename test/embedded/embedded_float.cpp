@@ -153,3 +153,13 @@ extern "C" float ehctl_embedded_ehs_task(const float* p1, const float* p2, const
 
 #include "ehctl/plant/ehb_control_model.hpp"
 template class ehctl::plant::EhbControlModel<float>;
+
+// The CAN receive path of the brake ECU (issue 14), for float.
+template class ehctl::can::BrakeRequestFallback<float>;
+extern "C" float ehctl_embedded_can_task(const unsigned char* frame, unsigned char dlc,
+                                         long long now_us) {
+  static ehctl::can::E2eReceiver receiver(ehctl::can::E2eConfig{0x0101, 8, 2, 50000});
+  static ehctl::can::BrakeRequestFallback<float> fallback;
+  if (ehctl::can::usable(receiver.check(frame, dlc, now_us))) fallback.request(frame[2] * 1e5f);
+  return fallback.update(now_us, receiver.timed_out(now_us));
+}
