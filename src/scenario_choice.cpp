@@ -27,7 +27,7 @@ ScenarioChoice resolve_scenario_choice(const std::string& scenario, const std::s
   if (c.controller.empty()) c.controller = "smc";
   if (!sim::is_ehb_scenario(c.scenario)) {
     throw InputError("unknown scenario '" + c.scenario +
-                     "' (available: ehb-rect, ehb-step, ehb-pedal, ehs-sine, ehs-square)");
+                     "' (available: ehb-rect, ehb-step, ehb-pedal, ehb-can-aeb, ehs-sine, ehs-square)");
   }
   if (c.friction_comp != "on" && c.friction_comp != "off") {
     throw InputError("--friction-comp " + c.friction_comp +

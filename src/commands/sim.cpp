@@ -68,6 +68,8 @@ void register_sim_command(CLI::App& app) {
                    "ehb-rect: 0 -> 10 MPa request at 0.1 s held 1 s (1.5 s run)\n"
                    "ehb-step: 1 MPa pre-fill, then 1 MPa steps 1->5->1 MPa every 0.5 s (5 s)\n"
                    "ehb-pedal: paper A Fig. 18 driver test, pedal ramps with reversals (4.5 s)\n"
+                   "ehb-can-aeb: emergency-braking requests 3 MPa at 0.2 s, 9 MPa at 0.5 s, "
+                   "released at 1.3 s (1.8 s); over CAN with `ehctl hil --can`\n"
                    "ehs-sine: paper B force command 300-3000 N sine, period 6 s (12 s)\n"
                    "ehs-square: paper B 300/3000 N square wave, period 6 s, starts low (12 s)")
       ->required()

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <string>
 
@@ -28,6 +29,19 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 const reference::RectangularPulse<double> kRect{0.1, 1.0, 10e6, 0.0};
 const reference::Staircase<double> kStairs{0.5, 1e6, 1e6, 4, 0.5};
 constexpr double kPrefillTime = 0.1;
+// ehb-can-aeb an emergency-braking cascade as an AEB function requests it (over CAN in
+//           the HIL with --can): 3 MPa warning brake at 0.2 s, 9 MPa full braking at
+//           0.5 s, released at 1.3 s; 1.8 s in all.
+struct AebStep {
+  double t, pressure_pa;
+};
+constexpr AebStep kAeb[] = {{0.2, 3e6}, {0.5, 9e6}, {1.3, 0.0}};
+constexpr double kAebDuration = 1.8;
+double aeb_request(double t) {
+  double p = 0.0;
+  for (const AebStep& s : kAeb) p = t >= s.t ? s.pressure_pa : p;
+  return p;
+}
 
 [[noreturn]] void bad(const std::string& what, const Status& s) {
   throw cli::InputError(what + "." + s.field() + ": " + s.rule());
@@ -163,6 +177,7 @@ EhbRunResult run(const EhbScenarioOptions& o) {
 double ehb_scenario_duration(const std::string& scenario) {
   if (scenario == "ehb-rect") return 1.5;
   if (scenario == "ehb-step") return 5.0;
+  if (scenario == "ehb-can-aeb") return kAebDuration;
   return 4.5;
 }
 
@@ -173,6 +188,7 @@ EhbReference ehb_reference(const std::string& scenario, double t) {
   ref.pedal_stroke_m = ref.pedal ? profile.value(t) : 0.0;
   if (scenario == "ehb-rect") ref.pressure_request_pa = kRect.value(t);
   if (scenario == "ehb-step") ref.pressure_request_pa = t < kPrefillTime ? 0.0 : kStairs.value(t);
+  if (scenario == "ehb-can-aeb") ref.pressure_request_pa = aeb_request(t);
   return ref;
 }
 
@@ -183,6 +199,13 @@ EhbMetricsAccumulator::EhbMetricsAccumulator(const std::string& scenario) : scen
     steps_.add_step({kRect.t_start + kRect.duration, kRect.amplitude, 0.0, duration});
   } else if (scenario == "ehb-step") {
     metrics::add_staircase_steps(steps_, kStairs, duration);
+  } else if (scenario == "ehb-can-aeb") {
+    double from = 0.0;
+    for (std::size_t i = 0; i < std::size(kAeb); ++i) {
+      const double end = i + 1 < std::size(kAeb) ? kAeb[i + 1].t : duration;
+      steps_.add_step({kAeb[i].t, from, kAeb[i].pressure_pa, end});
+      from = kAeb[i].pressure_pa;
+    }
   }
 }
 
@@ -268,7 +291,8 @@ template control::EhbPressureController<float> make_ehb_controller<float>(
 
 
 const std::vector<std::string>& ehb_scenarios() {
-  static const std::vector<std::string> names{"ehb-rect", "ehb-step", "ehb-pedal"};
+  static const std::vector<std::string> names{"ehb-rect", "ehb-step", "ehb-pedal",
+                                              "ehb-can-aeb"};
   return names;
 }
 
