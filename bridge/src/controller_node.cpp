@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "can_endpoint.hpp"
+
 namespace ehctl::bridge {
 
 ControllerNode::ControllerNode(LcmInterface& lcm, const sim::EhbScenarioOptions& options)
@@ -39,6 +41,7 @@ void ControllerNode::compute(const ehctl_lcm::lcmt_ehctl_sensors& m,
     sim::EhbReference ref;
     ref.pedal = m.request_source == 1;
     ref.pressure_request_pa = m.pressure_request_pa;
+    if (can_) can_->arbitrate(m, ref);
     plant::EhbMeasurement<double> sample;
     sample.pedal_angle = m.pedal_angle_rad;
     sample.encoder_counts = m.encoder_counts;
@@ -54,6 +57,7 @@ void ControllerNode::compute(const ehctl_lcm::lcmt_ehctl_sensors& m,
   }
   cmd.pressure_desired_pa = double(state_.pressure_desired);
   cmd.friction_estimate_nm = double(state_.friction_estimate);
+  if (can_) can_->report(m, cmd.fault);
 }
 
 }  // namespace ehctl::bridge

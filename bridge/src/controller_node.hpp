@@ -9,6 +9,8 @@
 
 namespace ehctl::bridge {
 
+class CanEndpoint;
+
 class ControllerNode final : public ControllerLoop {
  public:
   using Chain = control::EhbPressureController<float>;
@@ -20,12 +22,17 @@ class ControllerNode final : public ControllerLoop {
   /// The sample bounds beyond which a message is out of range (safe command).
   bool sample_in_range(const ehctl_lcm::lcmt_ehctl_sensors& m) const;
 
+  /// Take the external pressure request from the vehicle's CAN bus (`can`, which
+  /// outlives the node) instead of the scenario, and report status there.
+  void attach_can(CanEndpoint& can) { can_ = &can; }
+
  private:
   void compute(const ehctl_lcm::lcmt_ehctl_sensors& m, ehctl_lcm::lcmt_ehctl_actuator_command& cmd);
 
   sim::EhbScenarioOptions options_;
   Chain chain_;
   Chain::State state_;
+  CanEndpoint* can_ = nullptr;
 };
 
 }  // namespace ehctl::bridge

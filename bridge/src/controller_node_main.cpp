@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 
+#include "can_endpoint.hpp"
 #include "controller_node.hpp"
 #include "ehs_controller_node.hpp"
 #include "csv.hpp"
@@ -23,21 +24,32 @@ int main(int argc, char** argv) {
   CommonNodeOptions common;
   double duration = 0;
   add_common_options(app, common);
+  bool can = false;
+  app.add_flag("--can", can,
+               "EHB: take the pressure request from the vehicle's CAN frames on EHCTL_CAN_RX "
+               "(BrakeRequest, E2E checked) instead of the scenario, send EhbStatus on "
+               "EHCTL_CAN_TX (bridge/can/ehb.dbc)");
   app.add_option("--duration", duration, "stop after this many seconds (default: until SIGINT/SIGTERM)");
 
   return run_node(app, argc, argv, [&]() -> int {
     const bool ehs = scenario_choice(common).ehs;
+    if (can && ehs) throw cli::InputError("--can: the CAN interface is the EHB's (ehb-* scenarios)");
     // Parameters checked (exit 2) before anything starts.
     const auto ehb_options = ehs ? sim::EhbScenarioOptions{} : scenario_options(common);
     const auto ehs_options = ehs ? ehs_scenario_options(common) : sim::EhsScenarioOptions{};
     install_stop_handlers();
     const nlohmann::json rt = apply_rt(common, "controller");  // before LCM's threads exist
     Lcm lcm(common.lcm_url);
+    std::unique_ptr<CanEndpoint> can_endpoint;  // outlives the controller that uses it
     std::unique_ptr<ControllerLoop> controller;
     if (ehs)
       controller = std::make_unique<EhsControllerNode>(lcm, ehs_options);
     else
       controller = std::make_unique<ControllerNode>(lcm, ehb_options);
+    if (can && !ehs) {
+      can_endpoint = std::make_unique<CanEndpoint>(lcm, ehb_options.sensors.pedal_angle_span);
+      static_cast<ControllerNode&>(*controller).attach_can(*can_endpoint);
+    }
     ControllerLoop& node = *controller;
     const std::int64_t heartbeat_ns = 100000000;
     const std::int64_t end_ns =
@@ -57,7 +69,7 @@ int main(int argc, char** argv) {
     for (auto& x : compute_us) x *= 1e-3;
     auto interval_us = node.sample_intervals_ns();
     for (auto& x : interval_us) x *= 1e-3;
-    const nlohmann::json summary = {
+    nlohmann::json summary = {
         {"commands_sent", node.commands_sent()},
         {"faults", node.fault_count()},
         {"rejected_messages", r.total()},
@@ -67,6 +79,7 @@ int main(int argc, char** argv) {
         {"missed_samples", node.missed_samples()},
         {"sample_interval_us", percentiles_json(interval_us)},
         {"rt", rt}};
+    if (can_endpoint) summary["can"] = can_endpoint->counts().to_json();
     if (!common.summary.empty()) cli::write_text_file(common.summary, summary.dump(2) + "\n");
     return cli::kExitOk;
   });
