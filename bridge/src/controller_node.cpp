@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "can_endpoint.hpp"
+
 namespace ehctl::bridge {
 
 ControllerNode::ControllerNode(LcmInterface& lcm, const sim::EhbScenarioOptions& options,
@@ -38,6 +40,7 @@ void ControllerNode::compute(const EhbSensorsMessage& m,
     sim::EhbReference ref;
     plant::EhbMeasurement<double> sample;
     ehb_from_sensors_message(m, ref, sample);
+    if (can_) can_->arbitrate(m, ref);  // the vehicle's request replaces the scenario's
     torque = double(chain_.step(state_, sim::ehb_controller_input<float>(ref, sample)));
     fault = state_.fault;
     if (!std::isfinite(torque)) {
@@ -47,6 +50,7 @@ void ControllerNode::compute(const EhbSensorsMessage& m,
   }
   ehb_fill_command(torque, double(state_.pressure_desired), double(state_.friction_estimate), fault,
                    cmd);
+  if (can_) can_->report(m, cmd.fault);
 }
 
 }  // namespace ehctl::bridge

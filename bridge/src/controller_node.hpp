@@ -7,6 +7,8 @@
 
 namespace ehctl::bridge {
 
+class CanEndpoint;
+
 class ControllerNode final : public ControllerLoop {
  public:
   using Chain = control::EhbPressureController<float>;
@@ -19,12 +21,17 @@ class ControllerNode final : public ControllerLoop {
   /// The sample bounds beyond which a message is out of range (safe command).
   bool sample_in_range(const EhbSensorsMessage& m) const;
 
+  /// Take the external pressure request from the vehicle's CAN bus (`can`, which
+  /// outlives the node) instead of the scenario, and report status there.
+  void attach_can(CanEndpoint& can) { can_ = &can; }
+
  private:
   void compute(const EhbSensorsMessage& m, EhbCommandMessage& cmd);
 
   sim::EhbScenarioOptions options_;
   Chain chain_;
   Chain::State state_;
+  CanEndpoint* can_ = nullptr;
 };
 
 }  // namespace ehctl::bridge

@@ -6,6 +6,8 @@
 #include <iostream>
 #include <memory>
 
+#include "can_endpoint.hpp"
+#include "controller_node.hpp"
 #include "csv.hpp"
 #include "errors.hpp"
 #include "node_main.hpp"
@@ -21,17 +23,30 @@ int main(int argc, char** argv) {
   CommonNodeOptions common;
   double duration = 0;
   add_common_options(app, common);
+  bool can = false;
+  app.add_flag("--can", can,
+               "EHB: take the pressure request from the vehicle's CAN frames on EHCTL_CAN_RX "
+               "(BrakeRequest, E2E checked) instead of the scenario, send EhbStatus on "
+               "EHCTL_CAN_TX (bridge/can/ehb.dbc)");
   app.add_option("--duration", duration, "stop after this many seconds (default: until SIGINT/SIGTERM)");
 
   return run_node(app, argc, argv, [&]() -> int {
     scenario_choice(common);  // the combination, as `ehctl sim` checks it (exit 2)
     const PlantDescriptor& descriptor = plant_for_scenario(common.scenario);
+    const bool ehb = std::string(descriptor.name) == "ehb";
+    if (can && !ehb) throw cli::InputError("--can: the CAN interface is the EHB's (ehb-* scenarios)");
     const MessageAuth auth = node_auth(common);
     install_stop_handlers();
     const nlohmann::json rt = apply_rt(common, "controller");  // before LCM's threads exist
     Lcm lcm(common.lcm_url);
+    std::unique_ptr<CanEndpoint> can_endpoint;  // outlives the controller that uses it
     const std::unique_ptr<ControllerLoop> controller =
         descriptor.make_controller(lcm, common, auth);
+    if (can) {
+      can_endpoint =
+          std::make_unique<CanEndpoint>(lcm, scenario_options(common).sensors.pedal_angle_span);
+      static_cast<ControllerNode&>(*controller).attach_can(*can_endpoint);
+    }
     ControllerLoop& node = *controller;
     const std::int64_t heartbeat_ns = 100000000;
     const std::int64_t end_ns =
@@ -51,7 +66,7 @@ int main(int argc, char** argv) {
     for (auto& x : compute_us) x *= 1e-3;
     auto interval_us = node.sample_intervals_ns();
     for (auto& x : interval_us) x *= 1e-3;
-    const nlohmann::json summary = {
+    nlohmann::json summary = {
         {"commands_sent", node.commands_sent()},
         {"faults", node.fault_count()},
         {"rejected_messages", r.total()},
@@ -61,6 +76,7 @@ int main(int argc, char** argv) {
         {"missed_samples", node.missed_samples()},
         {"sample_interval_us", percentiles_json(interval_us)},
         {"rt", rt}};
+    if (can_endpoint) summary["can"] = can_endpoint->counts().to_json();
     if (!common.summary.empty()) cli::write_text_file(common.summary, summary.dump(2) + "\n");
     return cli::kExitOk;
   });
