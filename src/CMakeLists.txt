@@ -31,6 +31,7 @@ add_library(ehctl_cli_core STATIC
   commands/reproduce_ehs_identification.cpp
   commands/sim.cpp
   commands/hil.cpp
+  commands/campaign.cpp
   commands/sim_output.cpp
   ehb_params_yaml.cpp
   sim/ehb_scenario.cpp

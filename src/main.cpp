@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   register_sim_command(app);
   register_reproduce_command(app);
   register_hil_command(app);
+  register_campaign_command(app);
 
   try {
     app.parse(argc, argv);

@@ -17,5 +17,6 @@ void register_fuzzy_command(CLI::App& app);
 void register_sim_command(CLI::App& app);
 void register_reproduce_command(CLI::App& app);
 void register_hil_command(CLI::App& app);
+void register_campaign_command(CLI::App& app);
 
 }  // namespace ehctl::cli
