@@ -36,6 +36,7 @@ add_library(ehctl_cli_core STATIC
   commands/hil.cpp
   commands/hil_netns.cpp
   commands/hil_process.cpp
+  commands/campaign.cpp
   commands/sim_output.cpp
   ehb_params_yaml.cpp
   sim/ehb_scenario.cpp
