@@ -7,6 +7,13 @@ ControllerLoop::ControllerLoop(LcmInterface& lcm, const MessageAuth& auth)
   compute_ns_.reserve(1 << 20);
   interval_ns_.reserve(1 << 20);
   buffer_.resize(256);
+  command_buffer_.resize(256);
+}
+
+void ControllerLoop::resend_command(const char* command_channel) {
+  restamp(command_buffer_.data(), command_size_, auth_, freshness_);
+  lcm_.publish(command_channel, command_buffer_.data(), command_size_);
+  ++commands_resent_;
 }
 
 bool ControllerLoop::admit_sample(std::int64_t seq, std::int64_t utime,

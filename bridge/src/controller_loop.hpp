@@ -26,6 +26,8 @@ class ControllerLoop {
 
   const RejectCounts& rejected() const { return rejected_; }
   std::int64_t commands_sent() const { return commands_sent_; }
+  /// Commands sent again for a sample the plant repeated (lockstep, authenticated).
+  std::int64_t commands_resent() const { return commands_resent_; }
   std::int64_t fault_count() const { return fault_count_; }
   /// Compute time of every step so far [ns] (reserved up front).
   std::vector<double>& compute_times_ns() { return compute_ns_; }
@@ -55,6 +57,12 @@ class ControllerLoop {
         rejected_.count(v);
         return;
       }
+      // Authenticated and fresh, yet the seq just answered: the plant sent it again
+      // (its command was lost); answer with the same command, without stepping.
+      if (auth_.enabled() && m.seq == sequence_.last() && command_size_ > 0) {
+        resend_command(command_channel);
+        return;
+      }
       if (!admit_sample(m.seq, m.utime, received_ns)) return;
       Command cmd{};
       cmd.utime = m.utime;
@@ -62,7 +70,8 @@ class ControllerLoop {
       const std::int64_t t0 = monotonic_ns();
       fill(m, cmd);
       cmd.compute_time_ns = static_cast<std::int32_t>(monotonic_ns() - t0);
-      publish_signed(lcm_, command_channel, cmd, auth_, freshness_, buffer_);
+      publish_signed(lcm_, command_channel, cmd, auth_, freshness_, command_buffer_);
+      command_size_ = cmd.getEncodedSize();
       command_sent(cmd.fault, cmd.compute_time_ns);
     });
   }
@@ -73,6 +82,7 @@ class ControllerLoop {
   /// The sequence check of a decoded sample: accepts it (true) or counts the reject.
   bool admit_sample(std::int64_t seq, std::int64_t utime, std::int64_t received_ns);
   void command_sent(bool fault, std::int32_t compute_ns);
+  void resend_command(const char* command_channel);
 
   MessageAuth auth_;
   FreshnessSource freshness_;
@@ -86,6 +96,9 @@ class ControllerLoop {
   double compute_sum_ns_ = 0;
   std::vector<double> compute_ns_, interval_ns_;
   std::vector<std::uint8_t> buffer_;
+  std::vector<std::uint8_t> command_buffer_;  ///< the last command, for a resend
+  int command_size_ = 0;
+  std::int64_t commands_resent_ = 0;
   ehctl_lcm::lcmt_controller_status status_{};
 };
 

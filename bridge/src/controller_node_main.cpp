@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
     for (auto& x : interval_us) x *= 1e-3;
     const nlohmann::json summary = {
         {"commands_sent", node.commands_sent()},
+        {"commands_resent", node.commands_resent()},
         {"faults", node.fault_count()},
         {"rejected_messages", r.total()},
         {"rejected", rejected_json(r)},

@@ -66,6 +66,18 @@ void publish_signed(LcmInterface& lcm, const char* channel, Message& message,
   lcm.publish(channel, buffer.data(), size);
 }
 
+/// An encoded message `data` sent again: the next freshness value written into its
+/// `freshness_ns` field (the 8 big-endian bytes before the MAC, in every type) and signed
+/// again; the content is unchanged.
+inline void restamp(std::uint8_t* data, int size, const MessageAuth& auth,
+                    FreshnessSource& freshness) {
+  if (size < MessageAuth::kMacBytes + 8) return;
+  const auto value = static_cast<std::uint64_t>(freshness.next(monotonic_ns()));
+  std::uint8_t* field = data + size - MessageAuth::kMacBytes - 8;
+  for (int i = 0; i < 8; ++i) field[i] = static_cast<std::uint8_t>(value >> (56 - 8 * i));
+  if (auth.enabled()) auth.sign(data, size);
+}
+
 /// Decode one received message and, when `auth` is enabled, check its MAC and then its
 /// freshness (accepting the freshness value of an authentic, fresh message).
 template <typename Message>

@@ -15,6 +15,7 @@ PlantLoop::PlantLoop(LcmInterface& lcm, const PlantLoopOptions& options, std::in
   stats_.rtt_us.reserve(static_cast<std::size_t>(ticks));
   stats_.jitter_us.reserve(static_cast<std::size_t>(ticks));
   buffer_.resize(256);
+  sample_buffer_.resize(256);
   lcm_.subscribe(kControllerStatusChannel,
                  [this](const void* d, int n) { on_controller_status(d, n); });
 }
@@ -59,6 +60,13 @@ void PlantLoop::on_controller_status(const void* data, int size) {
     controller_seen_ = true;
   else
     stats_.rejected.count(v);
+}
+
+void PlantLoop::resend_sample() {
+  if (sample_channel_ == nullptr) return;
+  restamp(sample_buffer_.data(), sample_size_, loop_options_.auth, freshness_);
+  lcm_.publish(sample_channel_, sample_buffer_.data(), sample_size_);
+  ++stats_.samples_resent;
 }
 
 bool PlantLoop::wait_for_controller(std::string& error) {
@@ -111,9 +119,16 @@ bool PlantLoop::run(std::string& error) {
       sleep_until_spinning(deadline, spin_ns);
       stats_.jitter_us.push_back(double(monotonic_ns() - deadline) * 1e-3);
     } else {
+      // A lost datagram (sample or command) costs a resend, not the tick.
       const std::int64_t give_up = monotonic_ns() + lockstep_timeout_ns;
-      while (!slot_.received() && monotonic_ns() < give_up && !stop_requested())
-        lcm_.handle_until(give_up);
+      std::int64_t resend_at = monotonic_ns() + kLockstepResendNs;
+      while (!slot_.received() && monotonic_ns() < give_up && !stop_requested()) {
+        lcm_.handle_until(std::min(give_up, resend_at));
+        if (!slot_.received() && monotonic_ns() >= resend_at && monotonic_ns() < give_up) {
+          resend_sample();
+          resend_at = monotonic_ns() + kLockstepResendNs;
+        }
+      }
       finish_tick(k);
     }
     if (o.progress && ((k + 1) % progress_every == 0 || k + 1 == stats_.ticks)) {

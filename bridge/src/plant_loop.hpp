@@ -23,6 +23,9 @@ enum class TimingMode { kLockstep, kRealtime };
 
 /// The model tick of every plant served (sim::kEhbTick, sim::kEhsTick) [s].
 inline constexpr double kPlantTick = 1e-3;
+/// lockstep: a sample whose command has not come within this long is sent again (the
+/// controller answers a repeated sample with its command again, without stepping) [ns].
+inline constexpr std::int64_t kLockstepResendNs = 100000000;
 
 struct PlantLoopOptions {
   TimingMode mode = TimingMode::kLockstep;
@@ -38,6 +41,9 @@ struct PlantLoopOptions {
 
 struct PlantRunStats {
   std::int64_t ticks = 0, deadline_misses = 0, commands_applied = 0, overruns = 0;
+  /// lockstep: samples sent again because their command had not come within
+  /// kLockstepResendNs (a datagram lost on a loaded host or under a flood)
+  std::int64_t samples_resent = 0;
   /// realtime: misses in ticks the plant itself began more than half a period late
   /// (it was not running: a host stall), as opposed to a command that came late.
   std::int64_t misses_late_start = 0;
@@ -105,7 +111,9 @@ class PlantLoop {
   void send_sample(std::int64_t k, std::int64_t utime, const char* channel, Message& msg) {
     slot_.expect(k, utime);
     publish_ns_ = monotonic_ns();  // before the send: the round trip includes it
-    publish_signed(lcm_, channel, msg, loop_options_.auth, freshness_, buffer_);
+    publish_signed(lcm_, channel, msg, loop_options_.auth, freshness_, sample_buffer_);
+    sample_channel_ = channel;
+    sample_size_ = msg.getEncodedSize();
   }
   /// Fill the fields every plant's status shares (the plant sets `mode` and its
   /// pressure) and publish it.
@@ -149,6 +157,11 @@ class PlantLoop {
   double last_rtt_us_ = 0;
   FreshnessSource freshness_;
   FreshnessCheck command_freshness_, heartbeat_freshness_;
+  /// The sample in flight, encoded, for a lockstep resend.
+  std::vector<std::uint8_t> sample_buffer_;
+  const char* sample_channel_ = nullptr;
+  int sample_size_ = 0;
+  void resend_sample();
 };
 
 }  // namespace ehctl::bridge

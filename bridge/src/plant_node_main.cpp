@@ -78,6 +78,7 @@ int main(int argc, char** argv) {
         {"rejected", rejected_json(r)},
         {"authenticated", loop.auth.enabled()},
         {"commands_applied", stats.commands_applied},
+        {"samples_resent", stats.samples_resent},
         {"overruns", stats.overruns},
         {"final_mode", stats.final_mode},
         {"interrupted", stats.interrupted},

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <tuple>
 
 #include "../../test/support/malloc_counter.hpp"
 #include "controller_node.hpp"
@@ -82,6 +83,41 @@ TEST(AllocationFreeLoops, EhsPlantAndControllerLoops10000Ticks) {
   EXPECT_EQ(plant.stats().commands_applied, 10000);
   EXPECT_EQ(plant.stats().rejected.total(), 0);
   EXPECT_EQ(bus.dropped(), 0);
+}
+
+// Lockstep over a lossy bus: a lost command and a lost sample each cost one resend of
+// the sample (after kLockstepResendNs), not the tick; the metrics are those of the
+// loss-free run.
+TEST(LockstepResend, ALostCommandOrSampleIsSentAgainAndTheResultIsUnchanged) {
+  const auto run = [](const char* lose_channel, int nth) {
+    test::FakeBus bus;
+    PlantNodeOptions o;
+    o.scenario.scenario = "ehb-rect";
+    o.scenario.scalar = sim::Scalar::kFloat;
+    o.wait_controller_s = 1;
+    o.auth = test_auth();
+    if (lose_channel != nullptr) bus.lose(lose_channel, nth);
+    ControllerNode controller(bus, o.scenario, o.auth);
+    PlantNode plant(bus, o);
+    controller.publish_status();
+    std::string error;
+    EXPECT_TRUE(plant.run(error)) << error;
+    EXPECT_EQ(plant.stats().deadline_misses, 0);
+    EXPECT_EQ(bus.lost(), lose_channel != nullptr ? 1 : 0);
+    return std::make_tuple(plant.metrics().rmse_total_mpa, plant.stats().samples_resent,
+                           controller.commands_resent());
+  };
+  const auto [rmse, resent, answered_again] = run(nullptr, 0);
+  EXPECT_EQ(resent, 0);
+  EXPECT_EQ(answered_again, 0);
+  const auto lost_command = run(kEhbCommandChannel, 300);
+  EXPECT_EQ(std::get<0>(lost_command), rmse);
+  EXPECT_EQ(std::get<1>(lost_command), 1);
+  EXPECT_EQ(std::get<2>(lost_command), 1);  // the controller answered the repeat
+  const auto lost_sample = run(kEhbSensorsChannel, 300);
+  EXPECT_EQ(std::get<0>(lost_sample), rmse);
+  EXPECT_EQ(std::get<1>(lost_sample), 1);
+  EXPECT_EQ(std::get<2>(lost_sample), 0);  // the controller saw it first time then
 }
 
 }  // namespace

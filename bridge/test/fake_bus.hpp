@@ -17,6 +17,11 @@ class FakeBus final : public LcmInterface {
   static constexpr int kSlots = 64, kBytes = 512, kSubscriptions = 16;
 
   void publish(const char* channel, const void* data, int size) override {
+    if (drop_channel_ != nullptr && std::strcmp(channel, drop_channel_) == 0 &&
+        ++seen_on_drop_channel_ == drop_nth_) {
+      ++lost_;  // a datagram lost on the way
+      return;
+    }
     if (count_ == kSlots || size > kBytes) {
       ++dropped_;
       return;
@@ -43,6 +48,12 @@ class FakeBus final : public LcmInterface {
     return 1;
   }
   int dropped() const { return dropped_; }
+  /// Lose the n-th message (from 1) published on `channel`.
+  void lose(const char* channel, int n) {
+    drop_channel_ = channel;
+    drop_nth_ = n;
+  }
+  int lost() const { return lost_; }
 
  private:
   struct Slot {
@@ -57,6 +68,8 @@ class FakeBus final : public LcmInterface {
   std::array<Slot, kSlots> slots_{};
   std::array<Subscription, kSubscriptions> subscriptions_{};
   int head_ = 0, count_ = 0, n_subscriptions_ = 0, dropped_ = 0;
+  const char* drop_channel_ = nullptr;
+  int drop_nth_ = 0, seen_on_drop_channel_ = 0, lost_ = 0;
 };
 
 }  // namespace ehctl::bridge::test

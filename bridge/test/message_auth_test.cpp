@@ -95,6 +95,42 @@ TEST(MessageAuth, ControllerDropsForgedAndReplayedSamplesWithoutMovingTheGate) {
   EXPECT_EQ(node.missed_samples(), 0);
 }
 
+// A lockstep plant whose command was lost sends the sample again (re-stamped): the
+// controller answers with the same command, without stepping its controller again.
+TEST(MessageAuth, ARepeatedSampleGetsTheSameCommandAgainWithoutAStep) {
+  Lcm lcm("memq://");
+  const MessageAuth auth(counting_key());
+  ControllerNode node(lcm, rect(), auth);
+  std::vector<EhbCommandMessage> commands;
+  lcm.subscribe(kEhbCommandChannel, [&](const void* d, int n) {
+    EhbCommandMessage c;
+    ASSERT_TRUE(decode_message(d, n, c));
+    ASSERT_TRUE(auth.verify(static_cast<const std::uint8_t*>(d), n));
+    commands.push_back(c);
+  });
+  FreshnessSource fresh;
+  std::vector<std::uint8_t> buf;
+  auto m = sample(7);
+  m.master_pressure_pa = 3e5;
+  publish_signed(lcm, kEhbSensorsChannel, m, auth, fresh, buf);
+  pump(lcm);
+  const int size = m.getEncodedSize();
+  restamp(buf.data(), size, auth, fresh);
+  EhbSensorsMessage again;
+  ASSERT_TRUE(decode_message(buf.data(), size, again));
+  EXPECT_GT(again.freshness_ns, m.freshness_ns);
+  EXPECT_EQ(again.master_pressure_pa, m.master_pressure_pa);
+  lcm.publish(kEhbSensorsChannel, buf.data(), size);
+  pump(lcm);
+  ASSERT_EQ(commands.size(), 2u);
+  EXPECT_EQ(commands[1].seq, 7);
+  EXPECT_EQ(commands[1].motor_torque_nm, commands[0].motor_torque_nm);
+  EXPECT_GT(commands[1].freshness_ns, commands[0].freshness_ns);
+  EXPECT_EQ(node.commands_sent(), 1);
+  EXPECT_EQ(node.commands_resent(), 1);
+  EXPECT_EQ(node.rejected().total(), 0);
+}
+
 // A message older than the freshness window is replayed even for a receiver that has
 // accepted nothing yet (a restarted node).
 TEST(MessageAuth, FreshnessRefusesOldAndFutureValues) {

@@ -63,6 +63,10 @@ def check_counted(attack, p, c, sent):
                                     **{"c_" + k: v for k, v in cr.items()}}.items()
                   if v and k not in {"p_unauthenticated", "p_replayed", "c_unauthenticated",
                                      "c_replayed", "p_stale"}}
+    # a lockstep sample sent again (a datagram lost under the flood) may bring the
+    # command twice: the second is a duplicate
+    if unexpected.get("p_duplicate", 0) <= p.get("samples_resent", 0):
+        unexpected.pop("p_duplicate", None)
     assert not unexpected, unexpected
     if attack == "commands":
         assert 0.8 * sent["commands"] <= pr["unauthenticated"] <= sent["commands"], (pr, sent)
