@@ -275,16 +275,19 @@ class HilLog:
 
 
 def replay(log, key_file, url, speed=1.0):
-    """Publish the log's sensor samples on `url` again, in order, spaced as they were
-    recorded (divided by `speed`), each re-stamped and signed with the key in
-    `key_file`. Returns the number sent."""
+    """Publish the log's sensor samples on `url` again, in order, each seq once, spaced
+    as they were recorded (divided by `speed`), each re-stamped and signed with the key
+    in `key_file`. Returns the number sent."""
     import time
     sys.path.insert(0, str(Path(__file__).resolve().parent))
     import hil_auth
     signer = hil_auth.Signer(hil_auth.read_key(key_file))
     lc = lcm.LCM(url)
-    start_wall, start_log, sent = time.monotonic(), None, 0
+    start_wall, start_log, sent, seen = time.monotonic(), None, 0, set()
     for ts, m in log.sensors:
+        if m.seq in seen:  # a sample the plant sent twice (its command was late)
+            continue
+        seen.add(m.seq)
         start_log = ts if start_log is None else start_log
         wait = start_wall + (ts - start_log) * 1e-6 / speed - time.monotonic()
         if wait > 0:

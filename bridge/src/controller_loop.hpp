@@ -28,6 +28,8 @@ class ControllerLoop {
   std::int64_t commands_sent() const { return commands_sent_; }
   /// Commands sent again for a sample the plant repeated (lockstep, authenticated).
   std::int64_t commands_resent() const { return commands_resent_; }
+  /// Late copies of an already answered sample (authenticated), ignored.
+  std::int64_t late_copies() const { return late_copies_; }
   std::int64_t fault_count() const { return fault_count_; }
   /// Compute time of every step so far [ns] (reserved up front).
   std::vector<double>& compute_times_ns() { return compute_ns_; }
@@ -61,6 +63,12 @@ class ControllerLoop {
       // (its command was lost); answer with the same command, without stepping.
       if (auth_.enabled() && m.seq == sequence_.last() && command_size_ > 0) {
         resend_command(command_channel);
+        return;
+      }
+      // A late copy of the sample before the last (sent twice, answered, and then the
+      // copy came): expected, not a rejection.
+      if (auth_.enabled() && m.seq == sequence_.last() - 1) {
+        ++late_copies_;
         return;
       }
       if (!admit_sample(m.seq, m.utime, received_ns)) return;
@@ -98,7 +106,7 @@ class ControllerLoop {
   std::vector<std::uint8_t> buffer_;
   std::vector<std::uint8_t> command_buffer_;  ///< the last command, for a resend
   int command_size_ = 0;
-  std::int64_t commands_resent_ = 0;
+  std::int64_t commands_resent_ = 0, late_copies_ = 0;
   ehctl_lcm::lcmt_controller_status status_{};
 };
 

@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
     const nlohmann::json summary = {
         {"commands_sent", node.commands_sent()},
         {"commands_resent", node.commands_resent()},
+        {"late_copies", node.late_copies()},
         {"faults", node.fault_count()},
         {"rejected_messages", r.total()},
         {"rejected", rejected_json(r)},

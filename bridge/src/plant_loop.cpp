@@ -27,6 +27,12 @@ bool PlantLoop::admit_command(std::int64_t seq, std::int64_t utime, bool usable,
   // got to it): too late for [t_k, t_k+1), a miss like one that never came.
   if (v == Verdict::kAccept && received_ns > accept_until_ns_) v = Verdict::kStale;
   if (v == Verdict::kAccept && !usable) v = Verdict::kInvalid;
+  // The controller's answer to a sample sent twice may come twice: the later copy is
+  // expected, not a rejection.
+  if ((v == Verdict::kDuplicate || v == Verdict::kStale) && seq == resent_seq_) {
+    ++stats_.extra_copies;
+    return false;
+  }
   if (v != Verdict::kAccept) {
     stats_.rejected.count(v);
     return false;
@@ -67,6 +73,7 @@ void PlantLoop::resend_sample() {
   restamp(sample_buffer_.data(), sample_size_, loop_options_.auth, freshness_);
   lcm_.publish(sample_channel_, sample_buffer_.data(), sample_size_);
   ++stats_.samples_resent;
+  resent_seq_ = slot_.seq();
 }
 
 bool PlantLoop::wait_for_controller(std::string& error) {

@@ -44,6 +44,8 @@ struct PlantRunStats {
   /// lockstep: samples sent again because their command had not come within
   /// kLockstepResendNs (a datagram lost on a loaded host or under a flood)
   std::int64_t samples_resent = 0;
+  /// lockstep: second answers to a sample sent twice (not rejections)
+  std::int64_t extra_copies = 0;
   /// realtime: misses in ticks the plant itself began more than half a period late
   /// (it was not running: a host stall), as opposed to a command that came late.
   std::int64_t misses_late_start = 0;
@@ -161,6 +163,7 @@ class PlantLoop {
   std::vector<std::uint8_t> sample_buffer_;
   const char* sample_channel_ = nullptr;
   int sample_size_ = 0;
+  std::int64_t resent_seq_ = -1;  ///< the latest tick whose sample was sent again
   void resend_sample();
 };
 

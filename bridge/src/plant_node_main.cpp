@@ -79,6 +79,7 @@ int main(int argc, char** argv) {
         {"authenticated", loop.auth.enabled()},
         {"commands_applied", stats.commands_applied},
         {"samples_resent", stats.samples_resent},
+        {"extra_copies", stats.extra_copies},
         {"overruns", stats.overruns},
         {"final_mode", stats.final_mode},
         {"interrupted", stats.interrupted},

@@ -104,6 +104,7 @@ TEST(LockstepResend, ALostCommandOrSampleIsSentAgainAndTheResultIsUnchanged) {
     EXPECT_TRUE(plant.run(error)) << error;
     EXPECT_EQ(plant.stats().deadline_misses, 0);
     EXPECT_EQ(bus.lost(), lose_channel != nullptr ? 1 : 0);
+    EXPECT_EQ(plant.stats().rejected.total(), 0);
     return std::make_tuple(plant.metrics().rmse_total_mpa, plant.stats().samples_resent,
                            controller.commands_resent());
   };

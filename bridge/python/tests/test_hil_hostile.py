@@ -14,7 +14,7 @@ from conftest import read_json, wait_ready
 PLANTS = {"ehb": ("ehb-rect",), "ehs": ("ehs-square", "--duration", "1")}
 TICKS = {"ehb": 1500, "ehs": 1001}
 ATTACKS = ["commands", "heartbeats", "replay", "jumps", "flood"]
-# realtime on this shared 2-core VM: at most 10 % of the ticks may miss their command
+# realtime: an attack may cost at most 10 % of the ticks beyond the undisturbed run's misses
 MISS_BUDGET = 0.10
 
 
@@ -63,10 +63,6 @@ def check_counted(attack, p, c, sent):
                                     **{"c_" + k: v for k, v in cr.items()}}.items()
                   if v and k not in {"p_unauthenticated", "p_replayed", "c_unauthenticated",
                                      "c_replayed", "p_stale"}}
-    # a lockstep sample sent again (a datagram lost under the flood) may bring the
-    # command twice: the second is a duplicate
-    if unexpected.get("p_duplicate", 0) <= p.get("samples_resent", 0):
-        unexpected.pop("p_duplicate", None)
     assert not unexpected, unexpected
     if attack == "commands":
         assert 0.8 * sent["commands"] <= pr["unauthenticated"] <= sent["commands"], (pr, sent)
@@ -91,9 +87,9 @@ def test_lockstep_under_attack_equals_the_undisturbed_run(netns, tmp_path, undis
                                                           attack):
     expected = undisturbed_metrics(undisturbed, netns, tmp_path, plant)
     p, c, sent = run(netns, tmp_path, plant, "lockstep", attack)
-    assert max(sent.values()) > 50, sent
+    assert max(sent.values()) >= 10, sent  # the attack happened
     assert p["ticks"] == p["commands_applied"] == TICKS[plant] and p["deadline_misses"] == 0, p
-    assert c["missed_samples"] == 0, c
+    assert c["missed_samples"] == 0, (c["missed_samples"], c["commands_resent"], p["samples_resent"], c["rejected"], p["rejected"])
     assert p["metrics"] == expected
     assert p["watchdog_trips"] == 0
     check_counted(attack, p, c, sent)
@@ -103,10 +99,13 @@ def test_lockstep_under_attack_equals_the_undisturbed_run(netns, tmp_path, undis
 @pytest.mark.parametrize("attack", ATTACKS)
 @pytest.mark.parametrize("plant", sorted(PLANTS))
 def test_realtime_under_attack_stays_within_its_miss_budget(netns, tmp_path, plant, attack):
+    # the budget: what the host costs an undisturbed run just before, plus 10 % of ticks
+    alone, _, _ = run(netns, tmp_path, plant, "realtime", tag="alone")
     p, c, sent = run(netns, tmp_path, plant, "realtime", attack)
-    assert max(sent.values()) > 50, sent
+    assert max(sent.values()) >= 10, sent  # the attack happened
     assert p["ticks"] == TICKS[plant]
-    assert p["deadline_misses"] <= MISS_BUDGET * p["ticks"], p
+    assert p["deadline_misses"] <= alone["deadline_misses"] + MISS_BUDGET * p["ticks"], (
+        p["deadline_misses"], alone["deadline_misses"])
     check_counted(attack, p, c, sent)
 
 

@@ -3,6 +3,7 @@ network namespace: lockstep equals `ehctl sim`, the watchdog on kill -9 and rest
 hostile traffic counted and survived, NaN never reaching the motor, and a third-party
 Python client (PyPI `lcm` + the generated types) driving plant_node."""
 import json
+import os
 import re
 import signal
 import subprocess
@@ -32,9 +33,11 @@ def test_lockstep_hil_equals_sim_to_every_printed_digit(ehctl, tmp_path, scenari
     assert h["deadline_misses"] == 0 and h["watchdog_trips"] == 0 and h["rejected_messages"] == 0
     assert h["ticks"] == {"ehb-rect": 1500, "ehb-step": 5000, "ehb-pedal": 4500}[scenario]
     assert set(h["rtt_us"]) == {"p50", "p99", "p999", "max"}
-    # ehctl hil removed its namespace
+    # ehctl hil removed its namespace: none ehctl-<pid> is left whose pid has ended
+    # (another `ehctl hil` may be running on the same host)
     ns = subprocess.run(["ip", "netns", "list"], capture_output=True, text=True).stdout
-    assert not re.search(r"\behctl-\d+\b", ns), ns
+    leaked = [n for n in re.findall(r"\behctl-(\d+)\b", ns) if not os.path.exists(f"/proc/{n}")]
+    assert not leaked, ns
 
 
 @pytest.mark.parametrize("flags", [("--controller", "pid"), ("--friction-comp", "off"),
