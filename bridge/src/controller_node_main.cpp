@@ -68,6 +68,8 @@ int main(int argc, char** argv) {
     for (auto& x : interval_us) x *= 1e-3;
     nlohmann::json summary = {
         {"commands_sent", node.commands_sent()},
+        {"commands_resent", node.commands_resent()},
+        {"late_copies", node.late_copies()},
         {"faults", node.fault_count()},
         {"rejected_messages", r.total()},
         {"rejected", rejected_json(r)},
