@@ -11,6 +11,24 @@
 #include "number_format.hpp"
 
 namespace ehctl::cli {
+
+std::optional<control::fuzzy::TermShape> shape_of(const std::string& matlab_type) {
+  using control::fuzzy::TermShape;
+  for (int s = 0; s <= static_cast<int>(TermShape::kPi); ++s) {
+    const auto shape = static_cast<TermShape>(s);
+    if (matlab_type == control::fuzzy::matlab_name(shape)) return shape;
+  }
+  return std::nullopt;
+}
+
+std::string supported_shapes() {
+  std::string list;
+  for (int s = 0; s <= static_cast<int>(control::fuzzy::TermShape::kPi); ++s)
+    list += (list.empty() ? "" : ", ") +
+            std::string(control::fuzzy::matlab_name(static_cast<control::fuzzy::TermShape>(s)));
+  return list;
+}
+
 namespace {
 
 struct Entry {
@@ -42,22 +60,28 @@ class Parser {
     check_keys(sys, {"Name", "Type", "Version", "NumInputs", "NumOutputs", "NumRules", "AndMethod",
                      "OrMethod", "ImpMethod", "AggMethod", "DefuzzMethod"});
     system.name = optional_string(sys, "Name", "");
-    expect_method(sys, "Type", {"mamdani"}, "only Mamdani systems are supported");
+    system.type = expect_method(sys, "Type", {"mamdani", "sugeno"},
+                                "MATLAB's standard systems are Mamdani and Sugeno");
+    sugeno_ = system.type == "sugeno";
     system.and_method = expect_method(sys, "AndMethod", {"min", "prod"}, "");
     system.or_method = expect_method(sys, "OrMethod", {"max", "probor"}, "");
     system.imp_method = expect_method(sys, "ImpMethod", {"min", "prod"}, "");
-    expect_method(sys, "AggMethod", {"max"},
-                  "only max keeps the aggregate piecewise linear for the exact centroid");
-    expect_method(sys, "DefuzzMethod", {"centroid"}, "");
-    const int num_inputs = count(sys, "NumInputs", 1);
-    const int num_outputs = count(sys, "NumOutputs", 1);
-    const int num_rules = count(sys, "NumRules", 0);
+    system.agg_method = expect_method(sys, "AggMethod", {"max", "sum", "probor"}, "");
+    system.defuzz_method =
+        sugeno_ ? expect_method(sys, "DefuzzMethod", {"wtaver", "wtsum"}, "for a Sugeno system")
+                : expect_method(sys, "DefuzzMethod", {"centroid", "bisector", "mom", "som", "lom"},
+                                "for a Mamdani system");
+    const int num_inputs = count(sys, "NumInputs", 1, kMaxVariables);
+    const int num_outputs = count(sys, "NumOutputs", 1, kMaxVariables);
+    const int num_rules = count(sys, "NumRules", 0, kMaxRuleLines);
+    num_inputs_ = num_inputs;
 
     for (int i = 1; i <= num_inputs; ++i)
-      system.inputs.push_back(variable("Input" + std::to_string(i), sys.entries.at("NumInputs")));
+      system.inputs.push_back(
+          variable("Input" + std::to_string(i), sys.entries.at("NumInputs"), false));
     for (int j = 1; j <= num_outputs; ++j)
       system.outputs.push_back(
-          variable("Output" + std::to_string(j), sys.entries.at("NumOutputs")));
+          variable("Output" + std::to_string(j), sys.entries.at("NumOutputs"), true));
     for (const auto& [name, s] : sections_) {
       if (name == "System" || name == "Rules") continue;
       // InputN/OutputN beyond the declared counts.
@@ -86,12 +110,48 @@ class Parser {
  private:
   static std::string trim_copy(std::string_view s) { return std::string(trim(s)); }
 
+  // Caps that keep the work and memory bounded on any input (a .fis file is a few
+  // kilobytes; MATLAB's own examples are under 100 kB).
+  static constexpr std::size_t kMaxFileBytes = 16u << 20;
+  static constexpr std::size_t kMaxLineBytes = 64u << 10;
+  static constexpr int kMaxVariables = 1000;
+  static constexpr int kMaxMembershipFunctions = 1000;
+  static constexpr int kMaxRuleLines = 100000;
+  static constexpr std::size_t kMaxNumbers = 1000;
+
+  // Read at most kMaxFileBytes, in blocks (a file without newlines is not read whole).
+  std::vector<std::string> read_lines(std::istream& in) const {
+    std::vector<std::string> lines(1);
+    std::size_t total = 0;
+    char block[4096];
+    while (in) {
+      in.read(block, sizeof block);
+      const std::size_t n = static_cast<std::size_t>(in.gcount());
+      total += n;
+      if (total > kMaxFileBytes)
+        fail(lines.size(), "file is larger than " + std::to_string(kMaxFileBytes >> 20) +
+                               " MB (the limit for a .fis file)");
+      for (std::size_t i = 0; i < n; ++i) {
+        if (block[i] == '\n') {
+          lines.emplace_back();
+        } else {
+          if (lines.back().size() >= kMaxLineBytes)
+            fail(lines.size(), "line longer than " + std::to_string(kMaxLineBytes) + " bytes");
+          if (block[i] == '\0') fail(lines.size(), "NUL byte: not a text file");
+          lines.back() += block[i];
+        }
+      }
+    }
+    if (lines.back().empty()) lines.pop_back();
+    return lines;
+  }
+
   void read_sections(std::istream& in) {
-    std::string line;
     std::size_t number = 0;
     Section* current = nullptr;
-    while (std::getline(in, line)) {
+    for (std::string line : read_lines(in)) {
       ++number;
+      if (!line.empty() && line.back() == '\r') line.pop_back();
       if (number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
       const std::string text = trim_copy(line);
       if (text.empty() || text[0] == '%' || text[0] == '#') continue;
@@ -198,10 +258,11 @@ class Parser {
     return static_cast<int>(x);
   }
 
-  int count(const Section& s, const std::string& key, int minimum) const {
+  int count(const Section& s, const std::string& key, int minimum, int maximum) const {
     const Entry& e = required(s, key);
     const int n = integer(e, key);
     if (n < minimum) fail(e.line, key + " must be >= " + std::to_string(minimum));
+    if (n > maximum) fail(e.line, key + " must be <= " + std::to_string(maximum));
     return n;
   }
 
@@ -222,11 +283,13 @@ class Parser {
       if (!parse_double(word, x)) fail(line, what + ": '" + word + "' is not a number");
       if (!std::isfinite(x)) fail(line, what + ": '" + word + "' is not finite");
       out.push_back(x);
+      if (out.size() > kMaxNumbers)
+        fail(line, what + ": more than " + std::to_string(kMaxNumbers) + " numbers");
     }
     return out;
   }
 
-  FisVariable variable(const std::string& name, const Entry& count_entry) {
+  FisVariable variable(const std::string& name, const Entry& count_entry, bool is_output) {
     const auto it = sections_.find(name);
     if (it == sections_.end()) {
       fail(count_entry.line, "missing section [" + name + "] (declared by " +
@@ -244,14 +307,17 @@ class Parser {
     const auto r = vector_of_numbers(range.value, range.line, "Range");
     if (r.size() != 2)
       fail(range.line, "Range: expected [min max], got " + std::to_string(r.size()) + " numbers");
-    if (!(r[0] < r[1])) {
+    const bool sugeno_output = is_output && sugeno_;
+    if (!(r[0] < r[1]) && !(sugeno_output && r[0] == r[1])) {
       fail(range.line, "Range=[" + format_double(r[0]) + " " + format_double(r[1]) +
-                           "] is reversed or empty (need min < max)");
+                           "] is reversed or empty (need min < max" +
+                           (sugeno_output ? ", or min = max for a Sugeno output)" : ")"));
     }
     v.minimum = r[0];
     v.maximum = r[1];
     const Entry& num_entry = required(s, "NumMFs");
-    const int num_mfs = count(s, "NumMFs", 1);
+    // MATLAB allows an input with no membership functions (no rule can use it).
+    const int num_mfs = count(s, "NumMFs", is_output ? 1 : 0, kMaxMembershipFunctions);
     for (const auto& [key, entry] : s.entries) {
       if (key == "Name" || key == "Range" || key == "NumMFs") continue;
       if (key.rfind("MF", 0) != 0 || !is_index(key.substr(2))) {
@@ -259,7 +325,11 @@ class Parser {
                              "] (valid: Name, Range, NumMFs, MF1..MF" + std::to_string(num_mfs) +
                              ")");
       }
-      const int k = std::stoi(key.substr(2));
+      if (key.size() > 8) {
+        fail(entry.line, key + ": membership function index too large (NumMFs=" +
+                             std::to_string(num_mfs) + ")");
+      }
+      const int k = std::stoi(key.substr(2));  // at most 6 digits: no overflow
       if (k > num_mfs) {
         fail(entry.line, key + " but NumMFs=" + std::to_string(num_mfs) + " (line " +
                              std::to_string(num_entry.line) + ")");
@@ -271,13 +341,13 @@ class Parser {
         fail(num_entry.line, "NumMFs=" + std::to_string(num_mfs) + " but [" + name + "] has no MF" +
                                  std::to_string(k) + "=");
       }
-      v.terms.push_back(membership(mf->second, "MF" + std::to_string(k)));
+      v.terms.push_back(membership(mf->second, "MF" + std::to_string(k), is_output && sugeno_));
     }
     return v;
   }
 
   // 'NB':'trimf',[a b c]
-  FisMembership membership(const Entry& e, const std::string& key) const {
+  FisMembership membership(const Entry& e, const std::string& key, bool sugeno_output) const {
     FisMembership m;
     m.line = e.line;
     const std::string& v = e.value;
@@ -293,26 +363,55 @@ class Parser {
     }
     m.name = v.substr(q1 + 1, q2 - q1 - 1);
     m.type = v.substr(q3 + 1, q4 - q3 - 1);
+    const std::string what = key + " '" + m.name + "': ";
+    const bool known = sugeno_output ? (m.type == "constant" || m.type == "linear")
+                                     : shape_of(m.type).has_value();
+    if (!known) {
+      fail(e.line, what + (sugeno_output ? "'" + m.type +
+                                               "' is not a Sugeno output function (supported: "
+                                               "constant, linear)"
+                                         : "unknown membership function type '" + m.type +
+                                               "' (supported: " + supported_shapes() + ")"));
+    }
     m.params = vector_of_numbers(v.substr(comma + 1), e.line, key + " parameters");
     std::size_t expected = 0;
-    if (m.type == "trimf") {
-      expected = 3;
-    } else if (m.type == "trapmf") {
-      expected = 4;
+    if (sugeno_output) {
+      if (m.type == "constant") {
+        expected = 1;
+      } else if (m.type == "linear") {
+        expected = static_cast<std::size_t>(num_inputs_) + 1;
+      } else {
+        fail(e.line, what + "'" + m.type +
+                         "' is not a Sugeno output function (supported: constant, linear)");
+      }
     } else {
-      fail(e.line, key + " '" + m.name + "': unknown membership function type '" + m.type +
-                       "' (supported: trimf, trapmf)");
+      const auto shape = shape_of(m.type);
+      if (!shape) {
+        fail(e.line, what + "unknown membership function type '" + m.type +
+                         "' (supported: " + supported_shapes() + ")");
+      }
+      expected = control::fuzzy::parameter_count(*shape);
     }
+    // MATLAB pads every parameter row of a system to the longest one with zeros.
+    while (m.params.size() > expected && m.params.back() == 0) m.params.pop_back();
     if (m.params.size() != expected) {
-      fail(e.line, key + " '" + m.name + "': " + m.type + " takes " + std::to_string(expected) +
-                       " parameters, got " + std::to_string(m.params.size()));
+      fail(e.line, what + m.type + " takes " + std::to_string(expected) + " parameters" +
+                       (sugeno_output && m.type == "linear" ? " (one per input, then the constant)" : "") +
+                       ", got " + std::to_string(m.params.size()) + " (beyond them only zero padding)");
     }
-    for (std::size_t i = 1; i < m.params.size(); ++i) {
-      if (m.params[i] < m.params[i - 1])
-        fail(e.line, key + " '" + m.name + "': parameters must be non-decreasing");
+    if (sugeno_output) return m;
+    if (m.type == "trimf" || m.type == "trapmf") {
+      for (std::size_t i = 1; i < m.params.size(); ++i) {
+        if (m.params[i] < m.params[i - 1])
+          fail(e.line, what + "parameters must be non-decreasing");
+      }
+      if (!(m.params.front() < m.params.back()))
+        fail(e.line, what + "zero-width membership function");
     }
-    if (!(m.params.front() < m.params.back()))
-      fail(e.line, key + " '" + m.name + "': zero-width membership function");
+    const control::fuzzy::Termd term =
+        control::fuzzy::Termd::from_parameters(*shape_of(m.type), m.params.data());
+    const Status status = term.validate();
+    if (!status) fail(e.line, what + status.rule());
     return m;
   }
 
@@ -405,6 +504,8 @@ class Parser {
 
   std::string path_;
   std::map<std::string, Section> sections_;
+  bool sugeno_ = false;
+  int num_inputs_ = 0;
 };
 
 }  // namespace
@@ -418,22 +519,20 @@ FisSystem read_fis(const std::string& path) {
   return parser.parse(file);
 }
 
-std::unique_ptr<FisEngine> make_engine(const FisSystem& system) {
+FisEngine::Params make_params(const FisSystem& system) {
   using namespace control::fuzzy;
   auto where = [&](std::size_t line) { return system.path + ":" + std::to_string(line) + ": "; };
-  auto params = std::make_unique<FisEngine::Params>();
-  auto variable = [&](const FisVariable& v) {
+  FisEngine::Params params;
+  const bool sugeno = system.type == "sugeno";
+  auto variable = [&](const FisVariable& v, bool sugeno_output) {
     if (v.terms.size() > FisEngine::kMaxTerms) {
       throw InputError(where(v.line) + "'" + v.name + "' has " + std::to_string(v.terms.size()) +
                        " membership functions; at most " + std::to_string(FisEngine::kMaxTerms) +
                        " are supported");
     }
     FisEngine::VariableType out{v.minimum, v.maximum};
-    for (const auto& m : v.terms) {
-      const auto& p = m.params;
-      out.add_term(m.type == "trimf" ? Termd::triangle(p[0], p[1], p[2])
-                                     : Termd::trapezoid(p[0], p[1], p[2], p[3]));
-    }
+    if (sugeno_output) return out;
+    for (const auto& m : v.terms) out.add_term(Termd::from_parameters(*shape_of(m.type), m.params.data()));
     return out;
   };
   if (system.inputs.size() > FisEngine::kMaxInputs ||
@@ -446,8 +545,20 @@ std::unique_ptr<FisEngine> make_engine(const FisSystem& system) {
     throw InputError(where(system.rules[FisEngine::kMaxRules].line) + "at most " +
                      std::to_string(FisEngine::kMaxRules) + " rules are supported");
   }
-  for (const auto& v : system.inputs) params->add_input(variable(v));
-  for (const auto& v : system.outputs) params->add_output(variable(v));
+  params.type = sugeno ? SystemType::kSugeno : SystemType::kMamdani;
+  for (const auto& v : system.inputs) params.add_input(variable(v, false));
+  for (std::size_t j = 0; j < system.outputs.size(); ++j) {
+    const FisVariable& v = system.outputs[j];
+    params.add_output(variable(v, sugeno));
+    if (!sugeno) continue;
+    for (const auto& m : v.terms) {
+      FisEngine::SugenoTermType t;
+      t.linear = m.type == "linear";
+      t.offset = m.params.back();
+      for (std::size_t i = 0; t.linear && i + 1 < m.params.size(); ++i) t.slope[i] = m.params[i];
+      params.add_sugeno_term(j, t);
+    }
+  }
   for (const auto& r : system.rules) {
     FisEngine::RuleType rule = FisEngine::RuleType::make(
         {}, {}, r.weight, r.connective == 2 ? Connective::kOr : Connective::kAnd);
@@ -461,17 +572,119 @@ std::unique_ptr<FisEngine> make_engine(const FisSystem& system) {
       const int k = r.consequents[j];
       rule.consequent[j] = static_cast<std::int8_t>(k == 0 ? FisEngine::RuleType::kNone : k - 1);
     }
-    params->add_rule(rule);
+    params.add_rule(rule);
   }
-  params->conjunction = system.and_method == "prod" ? TNorm::kProduct : TNorm::kMinimum;
-  params->disjunction = system.or_method == "probor" ? SNorm::kProbabilisticSum : SNorm::kMaximum;
-  params->implication = system.imp_method == "prod" ? Implication::kProduct : Implication::kMinimum;
+  params.conjunction = system.and_method == "prod" ? TNorm::kProduct : TNorm::kMinimum;
+  params.disjunction = system.or_method == "probor" ? SNorm::kProbabilisticSum : SNorm::kMaximum;
+  params.implication = system.imp_method == "prod" ? Implication::kProduct : Implication::kMinimum;
+  params.aggregation = system.agg_method == "sum"      ? Aggregation::kSum
+                       : system.agg_method == "probor" ? Aggregation::kProbabilisticSum
+                                                       : Aggregation::kMaximum;
+  const std::string& d = system.defuzz_method;
+  params.defuzzification = d == "bisector" ? Defuzzification::kBisector
+                           : d == "mom"    ? Defuzzification::kMeanOfMaximum
+                           : d == "som"    ? Defuzzification::kSmallestOfMaximum
+                           : d == "lom"    ? Defuzzification::kLargestOfMaximum
+                           : d == "wtaver" ? Defuzzification::kWeightedAverage
+                           : d == "wtsum"  ? Defuzzification::kWeightedSum
+                                           : Defuzzification::kCentroid;
+  return params;
+}
+
+std::unique_ptr<FisEngine> make_engine(const FisSystem& system) {
+  auto params = std::make_unique<FisEngine::Params>(make_params(system));
   auto engine = std::make_unique<FisEngine>(*params);
   if (!engine->status()) {
     throw InputError(system.path + ": invalid fuzzy system: " + engine->status().field() + " " +
                      engine->status().rule());
   }
   return engine;
+}
+
+namespace {
+std::string quote_name(const std::string& s) { return "'" + s + "'"; }
+std::string numbers(const double* v, std::size_t n) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < n; ++i) out += (i ? " " : "") + format_double(v[i]);
+  return out + "]";
+}
+}  // namespace
+
+std::string write_fis(const FisEngine::Params& p, const FisNames& names) {
+  using namespace control::fuzzy;
+  auto name_of = [](const std::vector<std::string>& list, std::size_t i, const std::string& stem) {
+    return i < list.size() ? list[i] : stem + std::to_string(i + 1);
+  };
+  auto term_name = [&](const std::vector<std::vector<std::string>>& list, std::size_t i,
+                       std::size_t k) {
+    return i < list.size() && k < list[i].size() ? list[i][k] : "mf" + std::to_string(k + 1);
+  };
+  const bool sugeno = p.type == SystemType::kSugeno;
+  const char* defuzz[] = {"centroid", "bisector", "mom", "som", "lom", "wtaver", "wtsum"};
+  const char* agg[] = {"max", "sum", "probor"};
+  std::string out = "[System]\n";
+  out += "Name=" + quote_name(names.system) + "\n";
+  out += std::string("Type=") + (sugeno ? "'sugeno'" : "'mamdani'") + "\n";
+  out += "Version=2.0\n";
+  out += "NumInputs=" + std::to_string(p.input_count) + "\n";
+  out += "NumOutputs=" + std::to_string(p.output_count) + "\n";
+  out += "NumRules=" + std::to_string(p.rule_count) + "\n";
+  out += std::string("AndMethod=") + (p.conjunction == TNorm::kProduct ? "'prod'" : "'min'") + "\n";
+  out += std::string("OrMethod=") +
+         (p.disjunction == SNorm::kProbabilisticSum ? "'probor'" : "'max'") + "\n";
+  out += std::string("ImpMethod=") + (p.implication == Implication::kProduct ? "'prod'" : "'min'") +
+         "\n";
+  out += std::string("AggMethod='") + agg[static_cast<int>(p.aggregation)] + "'\n";
+  out += std::string("DefuzzMethod='") + defuzz[static_cast<int>(p.defuzzification)] + "'\n";
+  auto variable = [&](const FisEngine::VariableType& v, const std::string& header,
+                      const std::string& name, bool sugeno_output, std::size_t j,
+                      const std::vector<std::vector<std::string>>& terms) {
+    out += "\n[" + header + "]\nName=" + quote_name(name) + "\n";
+    const double range[2] = {v.minimum, v.maximum};
+    out += "Range=" + numbers(range, 2) + "\n";
+    out += "NumMFs=" + std::to_string(v.term_count) + "\n";
+    for (std::size_t k = 0; k < v.term_count; ++k) {
+      out += "MF" + std::to_string(k + 1) + "=" + quote_name(term_name(terms, j, k)) + ":";
+      if (sugeno_output) {
+        const auto& t = p.sugeno_terms[j][k];
+        if (t.linear) {
+          std::vector<double> c(t.slope.begin(), t.slope.begin() + p.input_count);
+          c.push_back(t.offset);
+          out += "'linear'," + numbers(c.data(), c.size()) + "\n";
+        } else {
+          out += "'constant'," + numbers(&t.offset, 1) + "\n";
+        }
+        continue;
+      }
+      const Termd& t = v.terms[k];
+      double par[4];
+      const std::size_t n = parameter_count(t.shape());
+      for (std::size_t i = 0; i < n; ++i) par[i] = t.parameter(i);
+      out += quote_name(matlab_name(t.shape())) + "," + numbers(par, n) + "\n";
+    }
+  };
+  for (std::size_t i = 0; i < p.input_count; ++i)
+    variable(p.inputs[i], "Input" + std::to_string(i + 1), name_of(names.inputs, i, "input"), false,
+             i, names.input_terms);
+  for (std::size_t j = 0; j < p.output_count; ++j)
+    variable(p.outputs[j], "Output" + std::to_string(j + 1), name_of(names.outputs, j, "output"),
+             sugeno, j, names.output_terms);
+  out += "\n[Rules]\n";
+  for (std::size_t r = 0; r < p.rule_count; ++r) {
+    const auto& rule = p.rules[r];
+    std::string line;
+    for (std::size_t i = 0; i < p.input_count; ++i) {
+      const int k = rule.antecedent[i];
+      const int v = k < 0 ? 0 : (rule.negated[i] ? -(k + 1) : k + 1);
+      line += (i ? " " : "") + std::to_string(v);
+    }
+    line += ",";
+    for (std::size_t j = 0; j < p.output_count; ++j) line += " " + std::to_string(rule.consequent[j] + 1);
+    line += " (" + format_double(rule.weight) + ") : " +
+            (rule.connective == Connective::kOr ? "2" : "1");
+    out += line + "\n";
+  }
+  return out;
 }
 
 }  // namespace ehctl::cli

@@ -1,4 +1,5 @@
 // ehctl fuzzy --fis FILE.fis --inputs IN.csv --out OUT.csv
+// ehctl fuzzy (--fis FILE.fis | --builtin NAME) --export-fis OUT.fis
 #include <CLI/CLI.hpp>
 
 #include <iostream>
@@ -7,6 +8,7 @@
 #include <vector>
 
 #include "commands/commands.hpp"
+#include "ehctl/control/fuzzy_friction_controller.hpp"
 #include "csv.hpp"
 #include "errors.hpp"
 #include "fis_parser.hpp"
@@ -19,9 +21,88 @@ struct FuzzyOptions {
   std::string fis;
   std::string inputs;
   std::string out;
+  std::string export_fis;
+  std::string builtin;
 };
 
+// The friction controller's two 7×7 modules, as the controllers build them (double).
+FisEngine::Params builtin_params(const std::string& name, FisNames& names) {
+  using Controller = control::FuzzyFrictionControllerd;
+  const bool friction = name == "friction-module";
+  const auto small = Controller::module_params(
+      friction ? control::kFuzzyFrictionRules : control::kFuzzyPdRules, control::fuzzy::TNorm::kMinimum);
+  FisEngine::Params p;
+  for (std::size_t i = 0; i < small.input_count; ++i) {
+    FisEngine::VariableType v{small.inputs[i].minimum, small.inputs[i].maximum};
+    for (std::size_t k = 0; k < small.inputs[i].term_count; ++k) v.add_term(small.inputs[i].terms[k]);
+    p.add_input(v);
+  }
+  for (std::size_t j = 0; j < small.output_count; ++j) {
+    FisEngine::VariableType v{small.outputs[j].minimum, small.outputs[j].maximum};
+    for (std::size_t k = 0; k < small.outputs[j].term_count; ++k) v.add_term(small.outputs[j].terms[k]);
+    p.add_output(v);
+  }
+  for (std::size_t r = 0; r < small.rule_count; ++r) {
+    const auto& rule = small.rules[r];
+    auto out = FisEngine::RuleType::make({}, {}, rule.weight, rule.connective);
+    for (std::size_t i = 0; i < small.input_count; ++i) {
+      out.antecedent[i] = rule.antecedent[i];
+      out.negated[i] = rule.negated[i];
+    }
+    for (std::size_t j = 0; j < small.output_count; ++j) out.consequent[j] = rule.consequent[j];
+    p.add_rule(out);
+  }
+  p.conjunction = small.conjunction;
+  p.disjunction = small.disjunction;
+  p.implication = small.implication;
+  const std::vector<std::string> seven = {"NB", "NM", "NS", "ZE", "PS", "PM", "PB"};
+  names.system = name;
+  names.inputs = friction ? std::vector<std::string>{"error", "friction_estimate"}
+                          : std::vector<std::string>{"modified_error", "error_rate"};
+  names.outputs = {friction ? "modified_error" : "command"};
+  names.input_terms = {seven, seven};
+  names.output_terms = {seven};
+  return p;
+}
+
+FisNames names_of(const FisSystem& system) {
+  FisNames names;
+  names.system = system.name.empty() ? "system" : system.name;
+  for (const auto& v : system.inputs) {
+    names.inputs.push_back(v.name);
+    names.input_terms.emplace_back();
+    for (const auto& m : v.terms) names.input_terms.back().push_back(m.name);
+  }
+  for (const auto& v : system.outputs) {
+    names.outputs.push_back(v.name);
+    names.output_terms.emplace_back();
+    for (const auto& m : v.terms) names.output_terms.back().push_back(m.name);
+  }
+  return names;
+}
+
+void run_export(const FuzzyOptions& options) {
+  if (options.fis.empty() == options.builtin.empty())
+    throw InputError("--export-fis needs exactly one of --fis FILE or --builtin NAME");
+  if (!options.inputs.empty() || !options.out.empty())
+    throw InputError("--export-fis does not evaluate: drop --inputs and --out");
+  FisNames names;
+  FisEngine::Params params;
+  if (!options.builtin.empty()) {
+    params = builtin_params(options.builtin, names);
+  } else {
+    const FisSystem system = read_fis(options.fis);
+    params = make_params(system);
+    names = names_of(system);
+  }
+  write_text_file(options.export_fis, write_fis(params, names));
+}
+
 void run_fuzzy(const FuzzyOptions& options) {
+  if (!options.export_fis.empty()) return run_export(options);
+  if (options.fis.empty() || options.inputs.empty() || options.out.empty())
+    throw InputError("fuzzy needs --fis, --inputs and --out (or --export-fis)");
+  if (!options.builtin.empty()) throw InputError("--builtin is only for --export-fis");
   const FisSystem system = read_fis(options.fis);
   const auto engine = make_engine(system);
   const CsvTable table = CsvTable::read(options.inputs);
@@ -76,28 +157,38 @@ void register_fuzzy_command(CLI::App& app) {
   auto options = std::make_shared<FuzzyOptions>();
   CLI::App* command =
       app.add_subcommand("fuzzy", "Evaluate a Mamdani fuzzy system from a MATLAB .fis file");
-  command->add_option("--fis", options->fis, "MATLAB .fis file (Mamdani); '-' = standard input")
-      ->required()
+  command->add_option("--fis", options->fis, "MATLAB .fis file; '-' = standard input")
       ->type_name("FILE.fis");
   command
       ->add_option("--inputs", options->inputs,
                    "input CSV with one column per input, named as in the .fis file; "
                    "'-' = standard input")
-      ->required()
       ->type_name("IN.csv");
   command->add_option("--out", options->out, "output CSV; '-' = standard output")
-      ->required()
       ->type_name("OUT.csv");
+  command
+      ->add_option("--export-fis", options->export_fis,
+                   "write the system (from --fis, or --builtin) as a MATLAB .fis file; "
+                   "'-' = standard output")
+      ->type_name("OUT.fis");
+  command
+      ->add_option("--builtin", options->builtin,
+                   "with --export-fis: a system built in C++, the fuzzy friction controller's "
+                   "'friction-module' or 'pd-module'")
+      ->check(CLI::IsMember({"friction-module", "pd-module"}))
+      ->type_name("NAME");
   command->footer(
-      "Supported .fis: Type='mamdani'; AndMethod 'min'|'prod'; OrMethod 'max'|'probor';\n"
-      "ImpMethod 'min'|'prod'; AggMethod 'max'; DefuzzMethod 'centroid'; MFs 'trimf' [a b c]\n"
-      "and 'trapmf' [a b c d]; rules 'i1 i2 ..., o1 ... (weight) : 1|2' (0 = don't care,\n"
-      "a negative antecedent = NOT, 1 = AND, 2 = OR). Anything else is an error naming the\n"
-      "file and line (exit 2).\n"
-      "Evaluation: inputs are clamped to their ranges; the centroid is computed exactly\n"
-      "over the output range (no sampling, so it differs from MATLAB's 101-point evalfis by\n"
-      "up to ~1e-3 of the range). When no rule fires an output is the middle of its range\n"
-      "(as MATLAB) and a warning counts the rows.\n"
+      "Supported .fis: Type 'mamdani'|'sugeno'; AndMethod 'min'|'prod'; OrMethod\n"
+      "'max'|'probor'; ImpMethod 'min'|'prod'; AggMethod 'max'|'sum'|'probor'; DefuzzMethod\n"
+      "'centroid'|'bisector'|'mom'|'som'|'lom' (Mamdani), 'wtaver'|'wtsum' (Sugeno); MFs\n"
+      "trimf trapmf gaussmf gauss2mf gbellmf sigmf dsigmf psigmf smf zmf pimf linsmf linzmf\n"
+      "(zero-padded rows accepted), Sugeno outputs 'constant' [z] and 'linear' [p1..pn r];\n"
+      "rules 'i1 i2 ..., o1 ... (weight) : 1|2' (0 = don't care, a negative antecedent =\n"
+      "NOT, 1 = AND, 2 = OR). Anything else is an error naming the file and line (exit 2).\n"
+      "Evaluation: inputs are clamped to their ranges; piecewise-linear max-aggregated\n"
+      "centroids are exact, every other Mamdani output is integrated with a proven error\n"
+      "bound of 1e-9 of its range (no 101-point sampling as MATLAB's evalfis). When no rule\n"
+      "fires an output is the middle of its range (as MATLAB) and a warning counts the rows.\n"
       "Output: the columns of IN.csv as read, then one column per output, in double\n"
       "precision, numbers as the shortest decimal that reads back to the same double.");
   command->callback([options] { run_fuzzy(*options); });

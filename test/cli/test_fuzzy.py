@@ -154,8 +154,34 @@ MALFORMED = [
     ("missing [Output1]", GOOD[:GOOD.index("[Output1]")] + GOOD[GOOD.index("[Rules]"):],
      ["bad.fis:6:", "missing section [Output1]", "NumOutputs=1"]),
     ("missing [Rules]", GOOD[:GOOD.index("[Rules]")], ["bad.fis:7:", "missing section [Rules]"]),
-    ("unknown MF type", mutate("'trapmf',[0 0 2 8]", "'gaussmf',[1 0]"),
-     ["bad.fis:18:", "unknown membership function type 'gaussmf'", "trimf, trapmf"]),
+    ("unknown MF type", mutate("'trapmf',[0 0 2 8]", "'rampmf',[1 0]"),
+     ["bad.fis:18:", "unknown membership function type 'rampmf'", "trimf, trapmf, linsmf"]),
+    ("MF index overflowing an int", mutate("MF2='high'", "MF99999999999='high'"),
+     ["bad.fis:19:", "MF99999999999: membership function index too large"]),
+    ("gaussmf sigma 0", mutate("'trapmf',[0 0 2 8]", "'gaussmf',[0 5]"),
+     ["bad.fis:18:", "gaussmf sigma must be > 0"]),
+    ("gbellmf parameter count", mutate("'trapmf',[0 0 2 8]", "'gbellmf',[1 2]"),
+     ["bad.fis:18:", "gbellmf takes 3 parameters, got 2"]),
+    ("gbellmf non-zero padding", mutate("'trapmf',[0 0 2 8]", "'gbellmf',[1 2 3 4]"),
+     ["bad.fis:18:", "gbellmf takes 3 parameters, got 4", "zero padding"]),
+    ("gbellmf b <= 0", mutate("'trapmf',[0 0 2 8]", "'gbellmf',[1 -2 3]"),
+     ["bad.fis:18:", "gbellmf b must be > 0"]),
+    ("sigmf not a number", mutate("'trapmf',[0 0 2 8]", "'sigmf',[1 x]"),
+     ["bad.fis:18:", "'x' is not a number"]),
+    ("linsmf reversed", mutate("'trapmf',[0 0 2 8]", "'linsmf',[5 1]"),
+     ["bad.fis:18:", "linsmf/linzmf need a <= b"]),
+    ("Sugeno output with a Mamdani MF", mutate("Type='mamdani'", "Type='sugeno'").replace(
+        "DefuzzMethod='centroid'", "DefuzzMethod='wtaver'"),
+     ["bad.fis:25:", "'trimf' is not a Sugeno output function"]),
+    ("Sugeno linear arity", mutate("Type='mamdani'", "Type='sugeno'").replace(
+        "DefuzzMethod='centroid'", "DefuzzMethod='wtaver'").replace(
+        "'small':'trimf',[0 0 1]", "'small':'linear',[1 2 3]"),
+     ["bad.fis:25:", "linear takes 2 parameters (one per input, then the constant), got 3"]),
+    ("Sugeno with a Mamdani method", mutate("Type='mamdani'", "Type='sugeno'"),
+     ["bad.fis:12:", "DefuzzMethod='centroid' is not supported", "'wtaver', 'wtsum'"]),
+    ("hybrid", mutate("Type='mamdani'", "Type='hybrid'"),
+     ["bad.fis:3:", "Type='hybrid' is not supported", "Mamdani and Sugeno"]),
+    ("NumRules huge", mutate("NumRules=2", "NumRules=99999999"), ["bad.fis:7:", "NumRules must be <="]),
     ("MF parameter count", mutate("'trimf',[0 0 1]", "'trimf',[0 0 0.5 1]"),
      ["bad.fis:25:", "trimf takes 3 parameters, got 4"]),
     ("MF parameters out of order", mutate("'trimf',[0 0 1]", "'trimf',[0 1 0.5]"),
@@ -182,11 +208,10 @@ MALFORMED = [
      ["bad.fis:19:", "MF2 but NumMFs=1"]),
     ("unsupported AndMethod", mutate("AndMethod='min'", "AndMethod='mean'"),
      ["bad.fis:8:", "AndMethod='mean' is not supported", "'min', 'prod'"]),
-    ("unsupported AggMethod", mutate("AggMethod='max'", "AggMethod='sum'"),
-     ["bad.fis:11:", "AggMethod='sum' is not supported"]),
-    ("unsupported DefuzzMethod", mutate("DefuzzMethod='centroid'", "DefuzzMethod='bisector'"),
-     ["bad.fis:12:", "DefuzzMethod='bisector' is not supported"]),
-    ("sugeno", mutate("Type='mamdani'", "Type='sugeno'"), ["bad.fis:3:", "only Mamdani"]),
+    ("unsupported AggMethod", mutate("AggMethod='max'", "AggMethod='einstein_sum'"),
+     ["bad.fis:11:", "AggMethod='einstein_sum' is not supported", "'max', 'sum', 'probor'"]),
+    ("unsupported DefuzzMethod", mutate("DefuzzMethod='centroid'", "DefuzzMethod='wtaver'"),
+     ["bad.fis:12:", "DefuzzMethod='wtaver' is not supported", "for a Mamdani system"]),
     ("unknown key", mutate("Version=2.0", "Versoin=2.0"), ["bad.fis:4:", "unknown key 'Versoin'"]),
     ("duplicate key", mutate("NumMFs=2\n", "NumMFs=2\nNumMFs=2\n"), ["bad.fis:18:", "duplicate key"]),
     ("unknown section", mutate("[Rules]", "[Rulez]"), ["bad.fis:28:", "unknown section [Rulez]"]),
@@ -222,3 +247,74 @@ def test_bad_inputs_csv(ehctl, tmp_path):
     assert r.returncode == 2 and "column 'y' has the name of an output" in r.stderr
     r = ehctl("fuzzy", "--fis", "nope.fis", "--inputs", "in.csv", "--out", "out.csv")
     assert r.returncode == 2 and "nope.fis: cannot open" in r.stderr
+
+
+def test_huge_or_binary_input_is_refused_quickly(ehctl, tmp_path):
+    (tmp_path / "big.fis").write_bytes(b"[System]\n" + b"x" * (70 << 10) + b"\n")
+    write_csv(tmp_path / "in.csv", ["x"], [[1.0]])
+    r = ehctl("fuzzy", "--fis", "big.fis", "--inputs", "in.csv", "--out", "out.csv")
+    assert r.returncode == 2 and "big.fis:2: line longer than" in r.stderr, r.stderr
+    r = ehctl("fuzzy", "--fis", "/dev/zero", "--inputs", "in.csv", "--out", "out.csv")
+    assert r.returncode == 2 and "NUL byte" in r.stderr, r.stderr
+
+
+def test_zero_padded_rows_as_matlab_writes_them(ehctl, tmp_path):
+    padded = GOOD.replace("'trimf',[0 0 1]", "'trimf',[0 0 1 0]").replace(
+        "'trimf',[0 1 1]", "'trimf',[0 1 1 0]")
+    (tmp_path / "padded.fis").write_text(padded)
+    write_csv(tmp_path / "in.csv", ["x"], [[3.5]])
+    r = ehctl("fuzzy", "--fis", "padded.fis", "--inputs", "in.csv", "--out", "out.csv")
+    assert r.returncode == 0, r.stderr
+    _, out = read_csv(tmp_path / "out.csv")
+    assert out[0, 1] == pytest.approx(37 / 96, abs=1e-14)
+
+
+ROUND_TRIP = sorted((REPO / "test" / "data" / "fis" / "fuzzylite").rglob("*.fis")) + \
+    sorted(EXAMPLES.glob("*.fis"))
+
+
+def test_export_import_export_is_the_identity(ehctl, tmp_path):
+    """Every accepted file: export, re-import, export again gives the same text, and the
+    re-imported system evaluates to the same numbers bit for bit."""
+    accepted = 0
+    for path in ROUND_TRIP:
+        r = ehctl("fuzzy", "--fis", path, "--export-fis", "a.fis")
+        if r.returncode == 2:
+            continue
+        assert r.returncode == 0, r.stderr
+        accepted += 1
+        r = ehctl("fuzzy", "--fis", "a.fis", "--export-fis", "b.fis")
+        assert r.returncode == 0, r.stderr
+        assert (tmp_path / "a.fis").read_text() == (tmp_path / "b.fis").read_text(), path
+        text = (tmp_path / "a.fis").read_text()
+        names = re.findall(r"\[Input\d+\]\nName='([^']*)'", text)
+        ranges = [list(map(float, m.split())) for m in
+                  re.findall(r"\[Input\d+\]\nName='[^']*'\nRange=\[([^\]]*)\]", text)]
+        rows = [[lo + (hi - lo) * f for lo, hi in ranges] for f in (0.13, 0.5, 0.77)]
+        write_csv(tmp_path / "in.csv", names, rows)
+        outs = []
+        for fis in (path, tmp_path / "a.fis"):
+            r = ehctl("fuzzy", "--fis", fis, "--inputs", "in.csv", "--out", "-")
+            assert r.returncode == 0, r.stderr
+            outs.append(r.stdout)
+        assert outs[0] == outs[1], path
+    assert accepted >= 50
+
+
+def test_export_of_the_controllers_rule_bases(ehctl, tmp_path):
+    """The friction controller's PD module, built in C++, exported and read back: the
+    49 rules of its table and the seven uniform triangles."""
+    r = ehctl("fuzzy", "--builtin", "pd-module", "--export-fis", "pd.fis")
+    assert r.returncode == 0, r.stderr
+    text = (tmp_path / "pd.fis").read_text()
+    assert "NumRules=49" in text and text.count("'trimf'") == 21
+    rules = re.findall(r"^(\d) (\d), (\d) \(1\) : 1$", text, flags=re.M)
+    table = [[0, 0, 0, 0, 1, 2, 3], [0, 0, 0, 1, 2, 3, 4], [0, 0, 1, 2, 3, 4, 5],
+             [0, 1, 2, 3, 4, 5, 6], [1, 2, 3, 4, 5, 6, 6], [2, 3, 4, 5, 6, 6, 6],
+             [3, 4, 5, 6, 6, 6, 6]]
+    assert [(int(a), int(b), int(c)) for a, b, c in rules] == \
+        [(i + 1, j + 1, table[i][j] + 1) for i in range(7) for j in range(7)]
+    r = ehctl("fuzzy", "--fis", "pd.fis", "--export-fis", "again.fis")
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "again.fis").read_text().replace("Name='pd-module'", "") == \
+        text.replace("Name='pd-module'", "")

@@ -53,14 +53,22 @@
 #include <cstdint>
 #include <limits>
 
-#include "ehctl/control/fuzzy/centroid.hpp"
+#include "ehctl/control/fuzzy/defuzzify.hpp"
+#include "ehctl/control/fuzzy/exact_centroid.hpp"
 #include "ehctl/control/fuzzy/norms.hpp"
+#include "ehctl/control/fuzzy/partition_centroid.hpp"
 #include "ehctl/control/fuzzy/rule.hpp"
+#include "ehctl/control/fuzzy/sugeno.hpp"
 #include "ehctl/control/fuzzy/term.hpp"
+#include "ehctl/control/fuzzy/term_bounds.hpp"
 #include "ehctl/control/fuzzy/variable.hpp"
 #include "ehctl/core/status.hpp"
 
 namespace ehctl::control::fuzzy {
+
+/// MATLAB's Type: Mamdani (fuzzy consequents, defuzzified) or Sugeno (functions of the
+/// inputs as consequents, averaged).
+enum class SystemType : std::uint8_t { kMamdani, kSugeno };
 
 enum class EvaluationFault : std::uint8_t {
   kNone = 0,
@@ -84,6 +92,7 @@ class Engine {
   using Outputs = std::array<T, MaxOutputs>;
   /// α_jk: the clip level of term k of output j after aggregation.
   using Activations = std::array<std::array<T, MaxTerms>, MaxOutputs>;
+  using SugenoTermType = SugenoTerm<T, MaxInputs>;
 
   static constexpr std::size_t kMaxInputs = MaxInputs;
   static constexpr std::size_t kMaxOutputs = MaxOutputs;
@@ -101,6 +110,16 @@ class Engine {
     TNorm conjunction = TNorm::kMinimum;  ///< AND
     SNorm disjunction = SNorm::kMaximum;  ///< OR
     Implication implication = Implication::kMinimum;
+    Aggregation aggregation = Aggregation::kMaximum;
+    /// Mamdani: centroid, bisector, mom, som, lom; Sugeno: weighted average or sum.
+    Defuzzification defuzzification = Defuzzification::kCentroid;
+    SystemType type = SystemType::kMamdani;
+    /// Sugeno only: the consequent terms of each output (outputs[j].term_count of them;
+    /// outputs[j].terms is unused).
+    std::array<std::array<SugenoTermType, MaxTerms>, MaxOutputs> sugeno_terms{};
+    /// Curved or non-max Mamdani outputs: the bound sought on the output's error, as a
+    /// fraction of the output range (defuzzify.hpp).
+    T tolerance = T(sizeof(T) >= sizeof(double) ? 1e-9 : 1e-5);
     /// Use the closed-form fast paths where their preconditions hold (see the file
     /// comment); false forces the general path everywhere (same results to rounding).
     bool fast_path = true;
@@ -117,10 +136,27 @@ class Engine {
       outputs[output_count++] = v;
       return Status::ok();
     }
+    /// Sugeno: append a consequent term to output `j` (added with add_output first).
+    Status add_sugeno_term(std::size_t j, const SugenoTermType& t) {
+      if (j >= output_count || outputs[j].term_count >= MaxTerms)
+        return Status::error(StatusCode::kOutOfRange, "outputs.terms", "no such output or full");
+      sugeno_terms[j][outputs[j].term_count++] = t;
+      return Status::ok();
+    }
     Status add_rule(const RuleType& r) {
       if (rule_count >= MaxRules)
         return Status::error(StatusCode::kOutOfRange, "rules", "more rules than MaxRules");
       rules[rule_count++] = r;
+      return Status::ok();
+    }
+
+    static Status range_valid(const VariableType& v, bool allow_point) {
+      if (!(std::isfinite(v.minimum) && std::isfinite(v.maximum)))
+        return Status::error(StatusCode::kNotFinite, "range", "must be finite");
+      if (!(v.minimum < v.maximum || (allow_point && v.minimum == v.maximum)))
+        return Status::error(StatusCode::kOrdering, "range", "minimum must be < maximum");
+      if (std::isinf(v.default_value))
+        return Status::error(StatusCode::kNotFinite, "default_value", "must be finite or NaN");
       return Status::ok();
     }
 
@@ -131,8 +167,34 @@ class Engine {
         return Status::error(StatusCode::kOutOfRange, "output_count", "must be in 1..MaxOutputs");
       if (rule_count > MaxRules)
         return Status::error(StatusCode::kOutOfRange, "rule_count", "must be <= MaxRules");
-      for (std::size_t i = 0; i < input_count; ++i) EHCTL_RETURN_IF_ERROR(inputs[i].validate());
-      for (std::size_t j = 0; j < output_count; ++j) EHCTL_RETURN_IF_ERROR(outputs[j].validate());
+      for (std::size_t i = 0; i < input_count; ++i) {
+        // An input without terms (MATLAB allows it; no rule may use it) needs a range only.
+        if (inputs[i].term_count == 0) {
+          EHCTL_RETURN_IF_ERROR(range_valid(inputs[i], false));
+          continue;
+        }
+        EHCTL_RETURN_IF_ERROR(inputs[i].validate());
+      }
+      const bool sugeno = type == SystemType::kSugeno;
+      const bool sugeno_method = defuzzification == Defuzzification::kWeightedAverage ||
+                                 defuzzification == Defuzzification::kWeightedSum;
+      if (sugeno != sugeno_method)
+        return Status::error(StatusCode::kInvalidInput, "defuzzification",
+                             "wtaver / wtsum are for Sugeno systems only, and only they");
+      if (!(tolerance > T(0)))
+        return Status::error(StatusCode::kNotPositive, "tolerance", "must be > 0");
+      for (std::size_t j = 0; j < output_count; ++j) {
+        if (!sugeno) {
+          EHCTL_RETURN_IF_ERROR(outputs[j].validate());
+          continue;
+        }
+        // A Sugeno range only gives the value when no rule fires: it may be one point.
+        EHCTL_RETURN_IF_ERROR(range_valid(outputs[j], true));
+        if (outputs[j].term_count == 0 || outputs[j].term_count > MaxTerms)
+          return Status::error(StatusCode::kOutOfRange, "terms", "need 1..MaxTerms terms");
+        for (std::size_t k = 0; k < outputs[j].term_count; ++k)
+          EHCTL_RETURN_IF_ERROR(sugeno_terms[j][k].validate());
+      }
       for (std::size_t r = 0; r < rule_count; ++r) {
         const RuleType& rule = rules[r];
         if (!(rule.weight >= T(0) && rule.weight <= T(1)))
@@ -158,6 +220,11 @@ class Engine {
     Outputs outputs{};
     EvaluationFault fault = EvaluationFault::kNone;
     std::uint32_t defaulted = 0;  ///< bit j: no rule fired for output j (fallback used)
+    /// |outputs[j] − exact| <= error_bound[j] (rounding aside): 0 for the closed forms
+    /// (piecewise-linear max centroid, Sugeno), the quadrature's proven bound otherwise.
+    Outputs error_bound{};
+    /// bit j: the bound of output j is not proven (defuzzify.hpp says when).
+    std::uint32_t uncertified = 0;
     bool ok() const { return fault == EvaluationFault::kNone && defaulted == 0; }
   };
 
@@ -198,23 +265,15 @@ class Engine {
     }
 
     std::array<T, MaxInputs * kStride> mu{};  // (zeroed: GCC cannot see every slot set)
-    for (std::size_t i = 0; i < ni; ++i) {
-      const VariableType& var = params_.inputs[i];
-      const T x = var.clamp(inputs[i]);
-      T* m = mu.data() + i * kStride;
-      for (std::size_t k = 0; k < var.term_count; ++k) m[k] = var.terms[k].membership(x);
-      if (has_negation_)
-        for (std::size_t k = 0; k < var.term_count; ++k) m[MaxTerms + k] = T(1) - m[k];
-      m[kOneSlot] = T(1);
-      m[kZeroSlot] = T(0);
-    }
-    switch (params_.conjunction) {
-      case TNorm::kProduct:
-        fire_all<Product>(mu.data(), activations);
-        break;
-      case TNorm::kMinimum:
-        fire_all<Minimum>(mu.data(), activations);
-        break;
+
+    fill_memberships(inputs, mu);
+    if (params_.type == SystemType::kSugeno) {
+      // Sugeno sums the strengths of the rules that share a consequent.
+      fire(mu.data(), [&](std::size_t j, std::size_t k, T h) { activations[j][k] += h; });
+    } else {
+      fire(mu.data(), [&](std::size_t j, std::size_t k, T h) {
+        if (h > activations[j][k]) activations[j][k] = h;
+      });
     }
     return true;
   }
@@ -222,14 +281,31 @@ class Engine {
   Evaluation evaluate(const Inputs& inputs) const {
     Evaluation result;
     Activations activations;
+    if (params_.type == SystemType::kMamdani && params_.aggregation != Aggregation::kMaximum &&
+        status_) {
+      return evaluate_per_rule(inputs);
+    }
     if (!activate(inputs, activations)) {
       result.fault = status_ ? EvaluationFault::kNonFiniteInput : EvaluationFault::kInvalidEngine;
       result.outputs.fill(std::numeric_limits<T>::quiet_NaN());
       return result;
     }
     result.outputs.fill(std::numeric_limits<T>::quiet_NaN());
+    if (params_.type == SystemType::kSugeno) {
+      evaluate_sugeno(inputs, activations, result);
+      return result;
+    }
     for (std::size_t j = 0; j < params_.output_count; ++j) {
       const VariableType& var = params_.outputs[j];
+      if (!linear_centroid_[j % MaxOutputs]) {
+        std::array<ImpliedSet<T>, MaxTerms> sets;
+        std::size_t count = 0;
+        for (std::size_t k = 0; k < var.term_count; ++k)
+          if (activations[j][k] > T(0))
+            sets[count++] = ImpliedSet<T>{&var.terms[k], &bounds_[j][k], activations[j][k]};
+        finish_output<MaxTerms>(j, sets.data(), count, result);
+        continue;
+      }
       if (fast_centroid_[j].valid()) {
         const CentroidResult<T> c = fast_centroid_[j].evaluate(activations[j].data());
         if (c.area > T(0)) {
@@ -259,6 +335,96 @@ class Engine {
   }
 
  private:
+  void fill_memberships(const Inputs& inputs, std::array<T, MaxInputs * (2 * MaxTerms + 2)>& mu) const {
+    for (std::size_t i = 0; i < params_.input_count; ++i) {
+      const VariableType& var = params_.inputs[i];
+      const T x = var.clamp(inputs[i]);
+      T* m = mu.data() + i * kStride;
+      for (std::size_t k = 0; k < var.term_count; ++k) m[k] = var.terms[k].membership(x);
+      if (has_negation_)
+        for (std::size_t k = 0; k < var.term_count; ++k) m[MaxTerms + k] = T(1) - m[k];
+      m[kOneSlot] = T(1);
+      m[kZeroSlot] = T(0);
+    }
+  }
+
+  template <typename Sink>
+  void fire(const T* mu, Sink&& sink) const {
+    if (params_.conjunction == TNorm::kProduct)
+      fire_all<Product>(mu, sink);
+    else
+      fire_all<Minimum>(mu, sink);
+  }
+
+  // Output j from its implied sets: the certified defuzzifier (defuzzify.hpp).
+  template <std::size_t MaxSets>
+  void finish_output(std::size_t j, const ImpliedSet<T>* sets, std::size_t count,
+                     Evaluation& result) const {
+    const VariableType& var = params_.outputs[j];
+    typename Defuzzifier<T, MaxSets>::Problem problem;
+    problem.sets = sets;
+    problem.count = count;
+    problem.lo = var.minimum;
+    problem.hi = var.maximum;
+    problem.implication = params_.implication;
+    problem.aggregation = params_.aggregation;
+    problem.method = params_.defuzzification;
+    problem.tolerance = params_.tolerance;
+    const Defuzzified<T> d = Defuzzifier<T, MaxSets>::run(problem);
+    if (d.area > T(0) && std::isfinite(d.value)) {
+      result.outputs[j] = d.value;
+      result.error_bound[j] = d.error_bound;
+      if (!d.certified) result.uncertified |= std::uint32_t(1) << j;
+    } else {
+      result.outputs[j] = var.fallback();
+      result.defaulted |= std::uint32_t(1) << j;
+    }
+  }
+
+  // Sum and probor aggregate rule by rule (two rules with one consequent count twice).
+  Evaluation evaluate_per_rule(const Inputs& inputs) const {
+    Evaluation result;
+    result.outputs.fill(std::numeric_limits<T>::quiet_NaN());
+    for (std::size_t i = 0; i < params_.input_count; ++i)
+      if (!std::isfinite(inputs[i])) {
+        result.fault = EvaluationFault::kNonFiniteInput;
+        return result;
+      }
+    std::array<T, MaxInputs * kStride> mu{};
+    fill_memberships(inputs, mu);
+    std::array<std::array<ImpliedSet<T>, MaxRules>, MaxOutputs> sets;
+    std::array<std::size_t, MaxOutputs> count{};
+    fire(mu.data(), [&](std::size_t j, std::size_t k, T h) {
+      if (h > T(0) && count[j] < MaxRules)
+        sets[j][count[j]++] = ImpliedSet<T>{&params_.outputs[j].terms[k], &bounds_[j][k], h};
+    });
+    for (std::size_t j = 0; j < params_.output_count; ++j)
+      finish_output<MaxRules>(j, sets[j].data(), count[j], result);
+    return result;
+  }
+
+  void evaluate_sugeno(const Inputs& inputs, const Activations& activations,
+                       Evaluation& result) const {
+    std::array<T, MaxInputs> x{};
+    for (std::size_t i = 0; i < params_.input_count; ++i) x[i] = params_.inputs[i].clamp(inputs[i]);
+    for (std::size_t j = 0; j < params_.output_count; ++j) {
+      T num = T(0), den = T(0);
+      for (std::size_t k = 0; k < params_.outputs[j].term_count; ++k) {
+        const T h = activations[j][k];
+        if (h > T(0)) {
+          num += h * params_.sugeno_terms[j][k].value(x.data(), params_.input_count);
+          den += h;
+        }
+      }
+      if (den > T(0)) {
+        result.outputs[j] = params_.defuzzification == Defuzzification::kWeightedSum ? num : num / den;
+      } else {
+        result.outputs[j] = params_.outputs[j].fallback();
+        result.defaulted |= std::uint32_t(1) << j;
+      }
+    }
+  }
+
   // Membership table layout per input: μ of each term, then 1 − μ (NOT), then the
   // neutral elements of AND (1) and OR (0) that a "don't care" antecedent points at.
   static constexpr std::size_t kStride = 2 * MaxTerms + 2;
@@ -319,9 +485,9 @@ class Engine {
     }
   }
 
-  template <typename And>
-  void fire_all(const T* mu, Activations& activations) const {
-    fire_range<And>(bucket_begin_[0], bucket_begin_[1], mu, activations);
+  template <typename And, typename Sink>
+  void fire_all(const T* mu, Sink& sink) const {
+    fire_range<And>(bucket_begin_[0], bucket_begin_[1], mu, sink);
     // The fired terms of the key inputs, compacted without branches.
     std::array<std::array<std::uint8_t, MaxTerms>, 2> fired;
     std::array<std::size_t, 2> fired_count{0, 1};
@@ -339,12 +505,12 @@ class Engine {
     for (std::size_t p = 0; p < fired_count[0]; ++p)
       for (std::size_t q = 0; q < fired_count[1]; ++q) {
         const std::size_t cell = fired[0][p] * columns + fired[1][q] + 1;
-        fire_range<And>(bucket_begin_[cell], bucket_begin_[cell + 1], mu, activations);
+        fire_range<And>(bucket_begin_[cell], bucket_begin_[cell + 1], mu, sink);
       }
   }
 
-  template <typename And>
-  void fire_range(std::size_t begin, std::size_t end, const T* mu, Activations& activations) const {
+  template <typename And, typename Sink>
+  void fire_range(std::size_t begin, std::size_t end, const T* mu, Sink& sink) const {
     const std::size_t ni = params_.input_count;
     const std::size_t no = params_.output_count;
     for (std::size_t r = begin; r < end; ++r) {
@@ -360,8 +526,7 @@ class Engine {
       h *= rule.weight;
       for (std::size_t j = 0; j < no; ++j) {
         const int k = rule.consequent[j];
-        if (k >= 0 && h > activations[j][static_cast<std::size_t>(k)])
-          activations[j][static_cast<std::size_t>(k)] = h;
+        if (k >= 0) sink(j, static_cast<std::size_t>(k), h);
       }
     }
   }
@@ -423,17 +588,39 @@ class Engine {
     return window;
   }
 
+  // Per output: whether the piecewise-linear max centroid applies (exact_centroid.hpp),
+  // and every term's bounds for the certified defuzzifier.
+  void compile_outputs() {
+    const bool mamdani = params_.type == SystemType::kMamdani;
+    for (std::size_t j = 0; j < params_.output_count; ++j) {
+      bool linear = mamdani && params_.aggregation == Aggregation::kMaximum &&
+                    params_.defuzzification == Defuzzification::kCentroid;
+      for (std::size_t k = 0; k < params_.outputs[j].term_count && mamdani; ++k) {
+        linear = linear && params_.outputs[j].terms[k].piecewise_linear();
+        bounds_[j][k] = TermBounds<T>::of(params_.outputs[j].terms[k]);
+      }
+      linear_centroid_[j] = linear;
+    }
+  }
+
   void compile_fast() {
     fast_rules_ = false;
     fast_window_ = 0;
     for (auto& c : fast_centroid_) c = PartitionCentroid<T, MaxTerms>{};
+    compile_outputs();
     if (!params_.fast_path) return;
     for (std::size_t j = 0; j < params_.output_count; ++j) {
+      if (!linear_centroid_[j]) continue;
       const VariableType& var = params_.outputs[j];
       fast_centroid_[j].build(var.terms.data(), var.term_count, var.minimum, var.maximum,
                               params_.implication);
     }
-    if (params_.input_count != 2) return;
+    if (params_.input_count != 2 || params_.type != SystemType::kMamdani ||
+        params_.aggregation != Aggregation::kMaximum)
+      return;
+    for (std::size_t i = 0; i < 2; ++i)
+      for (std::size_t k = 0; k < params_.inputs[i].term_count; ++k)
+        if (!params_.inputs[i].terms[k].piecewise_linear()) return;
     std::size_t window = 0;
     for (std::size_t i = 0; i < 2; ++i) {
       const std::size_t w = build_fast_input(params_.inputs[i], fast_inputs_[i]);
@@ -525,6 +712,8 @@ class Engine {
   std::array<FastInput, 2> fast_inputs_{};
   std::array<FastCell, kCells> fast_cells_{};
   std::array<PartitionCentroid<T, MaxTerms>, MaxOutputs> fast_centroid_{};
+  std::array<bool, MaxOutputs> linear_centroid_{};
+  std::array<std::array<TermBounds<T>, MaxTerms>, MaxOutputs> bounds_{};
 };
 
 }  // namespace ehctl::control::fuzzy

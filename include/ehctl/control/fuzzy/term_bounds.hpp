@@ -1,0 +1,256 @@
+#pragma once
+/// @file
+/// What the certified defuzzifier needs to know about a membership function, computed
+/// once at setup:
+///
+///  - `kinks`: the points where the function is not smooth (trimf / trapmf corners,
+///    the middle and ends of smf / zmf / pimf, gauss2mf's centres, gbellmf's centre,
+///    dsigmf's zero). Between two kinks it is C⁴.
+///  - `peaks`: its interior extrema (gaussmf / gbellmf centre, the extremum of dsigmf /
+///    psigmf). Between consecutive kinks and peaks it is monotone.
+///  - `derivative[n]`, n = 0…4: bounds on |μ⁽ⁿ⁾(x)| over every smooth piece.
+///
+/// The bounds are the exact maxima of the standard shapes, rounded up: the Gaussian
+/// e^(−t²/2) has |d⁰…⁴| <= 1, e^(−1/2), 1, 1.3802, 3 (the Hermite functions' maxima);
+/// the logistic 1/(1 + e^(−t)) has 1, 1/4, 0.096226, 1/8, 0.12769; smf / zmf are
+/// quadratics. Products (gauss2mf, psigmf, pimf) use Leibniz's rule, dsigmf the sum.
+/// gbellmf's bounds are the maxima of its derivatives (Faà di Bruno) over 6000
+/// points of a logarithmic grid, times 1.5; when its exponent 2b is below 4 and not a
+/// whole number its fourth derivative is unbounded at the centre, and
+/// `certified == false` says that no bound is proven for integrals over it.
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <type_traits>
+
+#include "ehctl/control/fuzzy/term.hpp"
+
+namespace ehctl::control::fuzzy {
+
+template <typename T>
+struct TermBounds {
+ private:
+  using Wide = std::conditional_t<(sizeof(T) < sizeof(double)), double, T>;
+
+ public:
+  static constexpr std::size_t kMaxKinks = 6;
+  static constexpr std::size_t kMaxPeaks = 2;
+  std::array<T, 5> derivative{};
+  std::array<T, kMaxKinks> kinks{};
+  std::size_t kink_count = 0;
+  std::array<T, kMaxPeaks> peaks{};
+  std::size_t peak_count = 0;
+  bool certified = true;
+
+  /// |(f·g)⁽ⁿ⁾| <= Σ C(n,k)|f⁽ᵏ⁾||g⁽ⁿ⁻ᵏ⁾|.
+  static std::array<T, 5> product(const std::array<T, 5>& f, const std::array<T, 5>& g) {
+    static constexpr T kBinomial[5][5] = {
+        {1, 0, 0, 0, 0}, {1, 1, 0, 0, 0}, {1, 2, 1, 0, 0}, {1, 3, 3, 1, 0}, {1, 4, 6, 4, 1}};
+    std::array<T, 5> out{};
+    for (std::size_t n = 0; n < 5; ++n)
+      for (std::size_t k = 0; k <= n; ++k) out[n] += kBinomial[n][k] * f[k] * g[n - k];
+    return out;
+  }
+
+  static TermBounds of(const Term<T>& term) {
+    TermBounds b;
+    const auto p = [&](std::size_t i) { return term.parameter(i); };
+    switch (term.shape()) {
+      case TermShape::kTriangle:
+      case TermShape::kTrapezoid:
+        b.derivative = {T(1), term.rise_gain() > term.fall_gain() ? term.rise_gain() : term.fall_gain(),
+                        T(0), T(0), T(0)};
+        b.add_kink(term.a());
+        b.add_kink(term.b());
+        b.add_kink(term.c());
+        b.add_kink(term.d());
+        break;
+      case TermShape::kLinearS:
+      case TermShape::kLinearZ:
+        b.derivative = {T(1), p(1) > p(0) ? T(1) / (p(1) - p(0)) : T(0), T(0), T(0), T(0)};
+        b.add_kink(p(0));
+        b.add_kink(p(1));
+        break;
+      case TermShape::kGaussian:
+        b.derivative = gaussian(p(0));
+        b.add_peak(p(1));
+        break;
+      case TermShape::kGaussian2:
+        b.derivative = product(gaussian(p(0)), gaussian(p(2)));
+        b.add_kink(p(1));
+        b.add_kink(p(3));
+        break;
+      case TermShape::kBell:
+        b.derivative = bell(p(0), p(1), b.certified);
+        b.add_kink(p(2));
+        b.add_peak(p(2));
+        break;
+      case TermShape::kSigmoid:
+        b.derivative = logistic(p(0));
+        break;
+      case TermShape::kSigmoidDifference: {
+        const auto f = logistic(p(0));
+        const auto g = logistic(p(2));
+        for (std::size_t n = 0; n < 5; ++n) b.derivative[n] = f[n] + g[n];
+        b.derivative[0] = T(1);
+        if (p(0) != p(2)) b.add_kink((p(0) * p(1) - p(2) * p(3)) / (p(0) - p(2)));
+        b.find_peaks(term);
+        break;
+      }
+      case TermShape::kSigmoidProduct:
+        b.derivative = product(logistic(p(0)), logistic(p(2)));
+        b.find_peaks(term);
+        break;
+      case TermShape::kS:
+      case TermShape::kZ:
+        b.derivative = quadratic(p(0), p(1));
+        b.add_kink(p(0));
+        b.add_kink((p(0) + p(1)) / T(2));
+        b.add_kink(p(1));
+        break;
+      case TermShape::kPi:
+        b.derivative = product(quadratic(p(0), p(1)), quadratic(p(2), p(3)));
+        b.add_kink(p(0));
+        b.add_kink((p(0) + p(1)) / T(2));
+        b.add_kink(p(1));
+        b.add_kink(p(2));
+        b.add_kink((p(2) + p(3)) / T(2));
+        b.add_kink(p(3));
+        break;
+    }
+    return b;
+  }
+
+  /// The same bounds on [u, v] only, tighter in the tails of gaussmf, gauss2mf and the
+  /// sigmoids (where the aggregate is tiny and global bounds would force tiny panels):
+  ///  - e^(−t²/2)·Heₙ(t) decreases for t >= 3 (beyond the last root of Heₙ₊₁, 2.86),
+  ///    so over |t| >= t₀ >= 3 each |dⁿ| is at most its value at t₀;
+  ///  - for |t| >= 4 every logistic derivative of order 1…4 is a series
+  ///    Σ ±kⁿe^(−k|t|) <= 1.33·e^(−|t|) (the terms decrease fast for |t| >= 4).
+  std::array<T, 5> local(const Term<T>& term, T u, T v) const {
+    const auto p = [&](std::size_t i) { return term.parameter(i); };
+    switch (term.shape()) {
+      case TermShape::kGaussian: return gaussian_tail(p(0), p(1), u, v, derivative);
+      case TermShape::kGaussian2: {
+        const std::array<T, 5> one = {T(1), T(0), T(0), T(0), T(0)};
+        const std::array<T, 5> l = v <= p(1) ? gaussian_tail(p(0), p(1), u, v, gaussian(p(0)))
+                                             : (u >= p(1) ? one : gaussian(p(0)));
+        const std::array<T, 5> r = u >= p(3) ? gaussian_tail(p(2), p(3), u, v, gaussian(p(2)))
+                                             : (v <= p(3) ? one : gaussian(p(2)));
+        return product(l, r);
+      }
+      case TermShape::kSigmoid: return logistic_tail(p(0), p(1), u, v);
+      case TermShape::kSigmoidDifference: {
+        auto f = logistic_tail(p(0), p(1), u, v);
+        const auto g = logistic_tail(p(2), p(3), u, v);
+        for (std::size_t n = 1; n < 5; ++n) f[n] += g[n];
+        return f;
+      }
+      case TermShape::kSigmoidProduct:
+        return product(logistic_tail(p(0), p(1), u, v), logistic_tail(p(2), p(3), u, v));
+      default: return derivative;
+    }
+  }
+
+ private:
+  static Wide distance(Wide c, Wide u, Wide v) { return c < u ? u - c : (c > v ? c - v : Wide(0)); }
+  static std::array<T, 5> gaussian_tail(T sigma, T c, T u, T v, const std::array<T, 5>& global) {
+    const Wide is = 1 / std::fabs(Wide(sigma));
+    const Wide t = distance(c, u, v) * is;
+    if (t < 3) return global;
+    const Wide g = std::exp(-t * t / 2) * 1.0001;
+    const Wide h[5] = {1, t, t * t - 1, t * t * t - 3 * t, t * t * t * t - 6 * t * t + 3};
+    std::array<T, 5> out{};
+    Wide s = 1;
+    for (std::size_t n = 0; n < 5; ++n, s *= is) out[n] = T(std::fabs(h[n]) * g * s);
+    return out;
+  }
+  static std::array<T, 5> logistic_tail(T slope, T c, T u, T v) {
+    const Wide a = std::fabs(Wide(slope));
+    const Wide t = a * distance(c, u, v);
+    if (t < 4) return logistic(slope);
+    const Wide e = 1.33 * std::exp(-t);
+    return {T(1), T(e * a), T(e * a * a), T(e * a * a * a), T(e * a * a * a * a)};
+  }
+
+  void add_kink(T x) {
+    if (kink_count < kMaxKinks) kinks[kink_count++] = x;
+  }
+  void add_peak(T x) {
+    if (peak_count < kMaxPeaks) peaks[peak_count++] = x;
+  }
+
+  static std::array<T, 5> scaled(const Wide (&unit)[5], Wide inverse_width) {
+    std::array<T, 5> out{};
+    Wide s = 1;
+    for (std::size_t n = 0; n < 5; ++n, s *= inverse_width) out[n] = T(unit[n] * s);
+    return out;
+  }
+  static std::array<T, 5> gaussian(T sigma) {
+    static constexpr Wide kUnit[5] = {1.0, 0.60654, 1.0001, 1.3802, 3.0001};
+    return scaled(kUnit, Wide(1) / std::fabs(Wide(sigma)));
+  }
+  static std::array<T, 5> logistic(T slope) {
+    static constexpr Wide kUnit[5] = {1.0, 0.25001, 0.096226, 0.12501, 0.12769};
+    return scaled(kUnit, std::fabs(Wide(slope)));
+  }
+  static std::array<T, 5> quadratic(T a, T b) {
+    if (!(b > a)) return {T(1), T(0), T(0), T(0), T(0)};
+    const Wide w = Wide(b) - Wide(a);
+    return {T(1), T(2 / w), T(4 / (w * w)), T(0), T(0)};
+  }
+  // 1/(1 + t^q), q = 2b, for t > 0, by Faà di Bruno with u = t^q and g(u) = 1/(1 + u).
+  static std::array<T, 5> bell(T width, T slope, bool& certified) {
+    const Wide q = 2 * Wide(slope);
+    certified = q >= 4 || q == std::floor(q);
+    Wide best[5] = {1, 0, 0, 0, 0};
+    for (int i = 0; i <= 6000; ++i) {
+      const Wide t = std::pow(Wide(10), Wide(-6) + Wide(12) * i / 6000);
+      const Wide u = std::pow(t, q);
+      const Wide u1 = q * u / t;
+      const Wide u2 = q * (q - 1) * u / (t * t);
+      const Wide u3 = q * (q - 1) * (q - 2) * u / (t * t * t);
+      const Wide u4 = q * (q - 1) * (q - 2) * (q - 3) * u / (t * t * t * t);
+      const Wide r = 1 / (1 + u);
+      const Wide g1 = -r * r, g2 = 2 * r * r * r, g3 = -6 * r * r * r * r, g4 = 24 * r * r * r * r * r;
+      const Wide d[5] = {r, g1 * u1, g2 * u1 * u1 + g1 * u2, g3 * u1 * u1 * u1 + 3 * g2 * u1 * u2 + g1 * u3,
+                         g4 * u1 * u1 * u1 * u1 + 6 * g3 * u1 * u1 * u2 +
+                             g2 * (3 * u2 * u2 + 4 * u1 * u3) + g1 * u4};
+      for (int n = 1; n < 5; ++n)
+        if (std::isfinite(d[n]) && std::fabs(d[n]) > best[n]) best[n] = std::fabs(d[n]);
+    }
+    for (int n = 1; n < 5; ++n) best[n] *= 1.5;
+    return scaled(best, Wide(1) / std::fabs(Wide(width)));
+  }
+
+  // dsigmf / psigmf: the extrema, where the derivative changes sign, located on a grid
+  // over the sigmoids' transition zones and refined by bisection (setup only).
+  void find_peaks(const Term<T>& term) {
+    const Wide a1 = std::fabs(Wide(term.parameter(0))), a2 = std::fabs(Wide(term.parameter(2)));
+    const Wide c1 = term.parameter(1), c2 = term.parameter(3);
+    const Wide reach = 40 / (a1 < a2 ? (a2 > 0 ? a2 : 1) : (a1 > 0 ? a1 : 1));
+    const Wide lo = (c1 < c2 ? c1 : c2) - reach, hi = (c1 > c2 ? c1 : c2) + reach;
+    const auto slope = [&](Wide x) {
+      const Wide h = (hi - lo) * 1e-7;
+      return Wide(term.membership(T(x + h))) - Wide(term.membership(T(x - h)));
+    };
+    const int n = 4096;
+    Wide x0 = lo, s0 = slope(lo);
+    for (int i = 1; i <= n && peak_count < kMaxPeaks; ++i) {
+      const Wide x1 = lo + (hi - lo) * i / n, s1 = slope(x1);
+      if ((s0 > 0 && s1 < 0) || (s0 < 0 && s1 > 0)) {
+        Wide l = x0, r = x1;
+        for (int k = 0; k < 80; ++k) {
+          const Wide m = (l + r) / 2;
+          ((slope(m) > 0) == (s0 > 0) ? l : r) = m;
+        }
+        add_peak(T((l + r) / 2));
+      }
+      x0 = x1;
+      s0 = s1;
+    }
+  }
+};
+
+}  // namespace ehctl::control::fuzzy
