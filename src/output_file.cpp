@@ -53,6 +53,19 @@ OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
   std::error_code ec;
   if (fs::is_directory(path_, ec))
     throw InputError(path_ + ": is a directory; an output must be a file");
+  struct stat st {};
+  if (::stat(path_.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+    // A device or pipe (/dev/null, /dev/stdout, a FIFO) is written in place: renaming
+    // a file over it would replace the device node.
+    fd_ = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC);
+    if (fd_ < 0) {
+      const int e = errno;
+      throw RunError(path_ + ": cannot open file for writing (" + reason(e) + ")");
+    }
+    direct_ = true;
+    buffer_.reserve(kBufferBytes);
+    return;
+  }
   const fs::path dest(path_);
   temp_ = (fs::path(folder_of(path_)) / ("." + dest.filename().string() + ".tmp-XXXXXX")).string();
   fd_ = ::mkostemp(temp_.data(), O_CLOEXEC);
@@ -113,6 +126,12 @@ void OutputFile::commit() {
   }
   if (fd_ < 0) throw RunError(path_ + ": already written");
   flush_buffer();
+  if (direct_) {
+    const bool ok = !failed_ && ::close(fd_) == 0;
+    fd_ = -1;
+    if (!ok) throw RunError(path_ + ": write failed (" + reason(failed_ ? error_ : errno) + ")");
+    return;
+  }
   if (!failed_ && ::fsync(fd_) != 0) {
     failed_ = true;
     error_ = errno;

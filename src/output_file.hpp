@@ -3,7 +3,8 @@
 /// Output files written so that a failure never leaves a truncated file behind:
 /// the text goes to a temporary file in the destination's own folder, is fsync'd,
 /// then renamed over the destination (atomic on POSIX file systems), and the
-/// folder is fsync'd. Until commit() the destination is untouched; on any failure
+/// folder is fsync'd. An existing destination that is not a regular file (/dev/null,
+/// a FIFO) is written in place instead. Until commit() the destination is untouched; on any failure
 /// (or destruction without commit) the temporary file is removed.
 ///
 /// Before a command does its work it calls check_outputs() with every output it
@@ -40,6 +41,7 @@ class OutputFile {
   std::string path_;
   std::string temp_;
   int fd_ = -1;
+  bool direct_ = false;  ///< a device or pipe, written in place
   bool failed_ = false;
   int error_ = 0;
   std::string buffer_;

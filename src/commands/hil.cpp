@@ -294,7 +294,7 @@ void run_hil(const HilOptions& o) {
   for (const auto& s : o.params.sets) common.insert(common.end(), {"--set", s});
   if (o.rt) common.push_back("--rt");
 
-  LogInPlace log(o.log);
+  LogInPlace log_file(o.log);
   PrivateNetwork net;
   const HostCpuTime cpu_before = host_cpu_time();
   nlohmann::json plant, controller;
@@ -312,7 +312,7 @@ void run_hil(const HilOptions& o) {
       std::vector<std::string> log_cmd{"lcm-logger", "-f", "-q", "--flush-interval=50",
                                        std::string("--lcm-url=") + kHilLcmUrl +
                                            "&recv_buf_size=4194304",
-                                       log.recording()};
+                                       log_file.recording()};
       std::string chrt_err;
       if (run_quiet({"chrt", "-f", "50", "true"}, chrt_err) == 0)
         log_cmd.insert(log_cmd.begin(), {"chrt", "-f", "50"});
@@ -323,10 +323,10 @@ void run_hil(const HilOptions& o) {
       // Subscribed once it has created its file; the plant starts after the controller's
       // first heartbeat, so tick 0 is in the log.
       const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(5);
-      while (!fs::exists(log.recording()) && std::chrono::steady_clock::now() < give_up &&
+      while (!fs::exists(log_file.recording()) && std::chrono::steady_clock::now() < give_up &&
              !g_interrupted)
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
-      if (!fs::exists(log.recording())) throw RunError("lcm-logger did not create " + o.log);
+      if (!fs::exists(log_file.recording())) throw RunError("lcm-logger did not create " + o.log);
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     std::vector<std::string> c{controller_bin.string()};
@@ -352,7 +352,7 @@ void run_hil(const HilOptions& o) {
     const int controller_rc = children.stop(controller_pid);
     if (logger > 0) {
       children.stop(logger);
-      log.commit();
+      log_file.commit();
     }
     if (plant_rc != 0 && !interrupted)
       throw RunError("plant_node failed (exit " + std::to_string(plant_rc) + ")");

@@ -244,9 +244,6 @@ LugreDynamicFit<T> fit_lugre_dynamic(const T* t, const T* v, const T* f, const i
       return fail(StatusCode::kInvalidInput, "t", "must increase strictly within a run");
     }
     if (!run_ends) continue;
-    if (std::find(seen_runs.begin(), seen_runs.end(), run[i]) != seen_runs.end()) {
-      return fail(StatusCode::kInvalidInput, "run", "rows of a run must be contiguous");
-    }
     seen_runs.push_back(run[i]);
     if (i + 1 - begin < 2)
       return fail(StatusCode::kInvalidInput, "run", "each run needs >= 2 rows");
@@ -258,6 +255,10 @@ LugreDynamicFit<T> fit_lugre_dynamic(const T* t, const T* v, const T* f, const i
     direction.rows += i + 1 - begin;
     begin = i + 1;
   }
+  // A run id seen at two run ends: its rows are split (sorted, n log n in the runs).
+  std::sort(seen_runs.begin(), seen_runs.end());
+  if (std::adjacent_find(seen_runs.begin(), seen_runs.end()) != seen_runs.end())
+    return fail(StatusCode::kInvalidInput, "run", "rows of a run must be contiguous");
   out.status = internal::fit_lugre_dynamic_branch(positive, true, steady, out.params.positive,
                                                   out.rms_residual_positive);
   if (!out.status) return out;

@@ -1,0 +1,45 @@
+"""A non-finite metric is a failure naming the metric (exit 1), never shown as a missing
+figure; a target never reached keeps its own representation (null in JSON, "n/a" in
+text, exit 0). HIL durations shorter than one tick are bad usage (issue 13, item 8)."""
+import json
+
+
+def test_diverged_run_fails_naming_the_metric(ehctl, tmp_path):
+    # A rotor inertia of 1e-300 kg m^2 passes validation (> 0) and the plant blows up.
+    r = ehctl("sim", "ehb-rect", "--set", "plant.inertia=1e-300", "--json", "s.json")
+    assert r.returncode == 1, (r.returncode, r.stdout, r.stderr)
+    assert "metric rmse_total_mpa is NaN" in r.stderr, r.stderr
+    assert "n/a" not in r.stdout
+    assert not (tmp_path / "s.json").exists()
+
+
+def test_target_never_reached_is_null_and_exit_0(ehctl, tmp_path):
+    # Friction scaled by 1e300: the motor can never reach the 10 MPa band, the run stays finite.
+    r = ehctl("sim", "ehb-rect", "--set", "plant.friction.scale=1e300", "--json", "s.json")
+    assert r.returncode == 0, r.stderr
+    m = json.loads((tmp_path / "s.json").read_text())["metrics"]
+    assert m["time_to_target_s"] is None
+    assert isinstance(m["rmse_total_mpa"], float)
+    assert "time_to_target_s n/a" in r.stdout
+
+
+def test_pedal_step_figures_stay_null(ehctl, tmp_path):
+    r = ehctl("sim", "ehb-pedal", "--json", "s.json")
+    assert r.returncode == 0, r.stderr
+    m = json.loads((tmp_path / "s.json").read_text())["metrics"]
+    for key in ("time_to_target_s", "rise_time_10_90_s", "overshoot_mpa", "steady_state_error_mpa"):
+        assert m[key] is None, key
+    assert isinstance(m["rmse_mpa"], float)
+
+
+def test_hil_duration_shorter_than_a_tick_is_bad_usage(ehctl):
+    for duration in ("1e-7", "0.0004"):
+        r = ehctl("hil", "--scenario", "ehb-rect", "--duration", duration)
+        assert r.returncode == 2, (duration, r.stderr)
+        assert "shorter than one 1 ms tick" in r.stderr, r.stderr
+
+
+def test_hil_duration_not_finite_is_bad_usage(ehctl):
+    for duration in ("inf", "-1", "nan"):
+        r = ehctl("hil", "--scenario", "ehb-rect", "--duration", duration)
+        assert r.returncode == 2, (duration, r.stderr)
