@@ -5,7 +5,8 @@
 #
 # Environment: EHCTL_BUILD_DIR (default <repo>/build), EHCTL_JOBS (default 2),
 # EHCTL_SKIP_DEPS=1 to skip scripts/install-deps.sh, EHCTL_CMAKE_ARGS (extra
-# configure arguments, word-split).
+# configure arguments, word-split), EHCTL_SKIP_SANITIZERS=1 to skip the sanitizer
+# build and fuzzing, EHCTL_SANITIZE_FUZZ_S (seconds per fuzz harness, default 60).
 set -uo pipefail
 
 repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -101,6 +102,19 @@ PY
   pytest_lines+=("$(printf '  %-24s %-48s %s' "pytest $suite" "$counts" "$status")")
 done
 
+# ---- sanitizers and fuzzing ------------------------------------------------------
+# ASan + UBSan build in its own folder (scripts/run-sanitizers.sh): library tests, the
+# CLI's bad-input cases, each fuzz harness for EHCTL_SANITIZE_FUZZ_S (default 60) s.
+sanitize_status="skipped (EHCTL_SKIP_SANITIZERS=1)"
+sanitize_rc=0
+if [ "${EHCTL_SKIP_SANITIZERS:-0}" != 1 ]; then
+  log "sanitizers (ASan + UBSan) and fuzzing"
+  EHCTL_JOBS="$jobs" EHCTL_VENV="$venv" EHCTL_SANITIZE_BUILD_DIR="${EHCTL_SANITIZE_BUILD_DIR:-$repo_root/build-sanitize}" \
+    bash scripts/run-sanitizers.sh
+  sanitize_rc=$?
+  sanitize_status="$([ "$sanitize_rc" -eq 0 ] && echo ok || echo "FAILED (exit $sanitize_rc)")"
+fi
+
 # ---- totals -------------------------------------------------------------------
 total_s=$((SECONDS - start_s))
 printf '\n==================== ehctl test totals ====================\n'
@@ -110,8 +124,9 @@ if [ "$ctest_rc" -ne 0 ]; then
 fi
 for line in "${pytest_lines[@]+"${pytest_lines[@]}"}"; do printf '%s\n' "$line"; done
 [ "${#suites[@]}" -gt 0 ] || printf '  %-24s %s\n' "pytest" "no suites with test files"
+printf '  %-24s %-48s %s\n' "sanitizers + fuzzing" "scripts/run-sanitizers.sh" "$sanitize_status"
 printf '  time: deps %ds, configure+build %ds, total %ds\n' "$deps_s" "$build_s" "$total_s"
-if [ "$ctest_rc" -ne 0 ] || [ "$pytest_failed" -ne 0 ]; then
+if [ "$ctest_rc" -ne 0 ] || [ "$pytest_failed" -ne 0 ] || [ "$sanitize_rc" -ne 0 ]; then
   printf '  RESULT: FAILED\n'
   exit 1
 fi
