@@ -23,6 +23,7 @@ apt_packages=(
   liblcm-dev liblcm-bin libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
   libsodium-dev
   python3 python3-venv python3-pip iproute2
+  clang-14 libclang-rt-14-dev
 )
 
 # pip requirement -> module it provides (checked by importing it).
