@@ -35,7 +35,15 @@ add_custom_command(
   DEPENDS ${lcm_sources}
   COMMENT "lcm-gen: ehctl_lcm C++ and Python types"
   VERBATIM)
-add_custom_target(ehctl_lcmtypes ALL DEPENDS ${lcm_cpp_headers} ${lcm_py_files})
+# The CAN gateway beside the generated Python types, where `ehctl hil --can` finds it.
+add_custom_command(
+  OUTPUT ${lcm_py_dir}/ehctl_can_gateway.py
+  COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/python/ehctl_can_gateway.py
+          ${lcm_py_dir}/ehctl_can_gateway.py
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/ehctl_can_gateway.py ${lcm_py_files}
+  VERBATIM)
+add_custom_target(ehctl_lcmtypes ALL DEPENDS ${lcm_cpp_headers} ${lcm_py_files}
+                  ${lcm_py_dir}/ehctl_can_gateway.py)
 
 add_library(ehctl_lcm_types INTERFACE)
 add_dependencies(ehctl_lcm_types ehctl_lcmtypes)

@@ -1,0 +1,110 @@
+"""Bad CAN traffic against the running ECU (controller_node --can), one test per kind.
+Each run (can_vehicle.py `bad KIND`): phase A good 5 MPa requests; phase B the bad
+traffic mixed with the good frames: each bad frame is rejected (its fault bit in the
+status frames) and the request holds; phase C the bad traffic alone: no usable
+request, so after the 50 ms timeout the request ramps down at 20 MPa/s and then the
+driver pedal alone commands (mode RampDown, then DriverPedal), within the stated
+times; phase D good frames again: followed again. No process crashes."""
+import pytest
+
+import can_rig
+
+TIMEOUT_S, RAMP_MPA_S, REQUEST_MPA, STATUS_PERIOD_S = 0.050, 20.0, 5.0, 0.010
+MODE_DRIVER, MODE_REQUEST, MODE_RAMP = 1, 2, 3
+# Scheduling slack on a shared 2-core machine: the sender, the gateway and the nodes
+# are all ordinary processes.
+SLACK_S = 0.040
+
+# kind -> (status fault bit, controller count that must grow)
+KINDS = {
+    "crc": ("EhbSt_FaultCrc", "wrong_crc"),
+    "repeat": ("EhbSt_FaultCounter", "wrong_counter"),
+    "skip": ("EhbSt_FaultCounter", "wrong_counter"),
+    "dlc": ("EhbSt_FaultDlc", "wrong_length"),
+    "unknown": ("EhbSt_UnknownIdSeen", "unknown_id"),
+    "range": ("EhbSt_FaultRange", "out_of_range"),
+    "type3": ("EhbSt_FaultRange", "out_of_range"),
+    "flood": (None, "garbage_or_rejected"),
+    "silent": (None, None),
+}
+
+
+def _between(status, t0, t1):
+    return [s for s in status if t0 <= s["t"] < t1]
+
+
+@pytest.mark.parametrize("kind", list(KINDS))
+def test_bad_traffic_is_rejected_and_the_request_falls_back(netns, tmp_path, kind):
+    v, ctl, gw = can_rig.run(netns, tmp_path, ["bad", kind])
+    status, m = v["status"], v["marks"]
+    bit, count = KINDS[kind]
+    assert all(s["crc_ok"] for s in status), "an EhbStatus with a wrong CRC"
+    can = ctl["can"]
+    print(f"{kind}: gateway {gw}; ECU {can}; vehicle rates {v['flood_rate_hz']}")
+
+    # A: the good request is followed.
+    a = _between(status, m["B"] - 0.1, m["B"])
+    assert a and all(s["EhbSt_Mode"] == MODE_REQUEST for s in a), a
+    assert a[-1]["EhbSt_MeasuredPressure"] == pytest.approx(REQUEST_MPA, abs=0.2)
+
+    # B: bad frames among good ones are ignored; the request holds. Not under the
+    # flood: 10 000 frames/s through the Python gateway and LCM lose and delay good
+    # frames too (as a flooded bus would), so there the request may time out in B.
+    b = _between(status, m["B"] + STATUS_PERIOD_S, m["C"])
+    assert b
+    if kind != "flood":
+        assert all(s["EhbSt_Mode"] == MODE_REQUEST for s in b), [s["EhbSt_Mode"] for s in b]
+        assert all(abs(s["EhbSt_MeasuredPressure"] - REQUEST_MPA) < 0.3 for s in b)
+        assert not any(s["EhbSt_FaultTimeout"] for s in b)
+    else:
+        held = sum(s["EhbSt_Mode"] == MODE_REQUEST for s in b)
+        print(f"flood: request held in {held} of {len(b)} status frames of phase B")
+        for fault in ("EhbSt_FaultCrc", "EhbSt_FaultDlc", "EhbSt_UnknownIdSeen"):
+            assert any(s[fault] for s in b), fault
+    if bit:
+        assert any(s[bit] for s in b), f"{bit} never set while the bad frames came"
+        assert any(s[bit] for s in _between(status, m["C"], m["D"]))
+    if count == "garbage_or_rejected":
+        rejected = sum(can[k] for k in ("garbage", "wrong_crc", "wrong_counter", "wrong_length",
+                                        "out_of_range", "unsupported", "unknown_id"))
+        print(f"flood: {v['junk_sent']} junk frames, {v['flood_rate_hz']} Hz; ECU rejected "
+              f"{rejected}; gateway {gw}; ECU {can}")
+        # every frame that reached the ECU was judged; only good ones were used
+        good = sum(1 for s in v["sent"] if s["what"] == "good")
+        assert can["frames"] == rejected + can["used"] + can["initial"]
+        assert can["used"] <= good
+        # How much of the flood LCM delivers depends on the host's load (LCM drops
+        # what a subscriber's queue cannot hold); at least 1000 junk frames must have
+        # been judged for the test to mean anything.
+        assert rejected >= 1000, "the flood never reached the ECU"
+        assert can["used"] >= 0.8 * (good - 30), "good frames outside phase B lost"
+        # The jammer aims at 10 kHz; on a loaded host a Python process may fall short.
+        assert v["junk_sent"] >= 3000, v["flood_rate_hz"]
+    elif count:
+        assert can[count] > 0, can
+
+    # C: the request stream is no longer usable: timeout, ramp, then driver pedal only.
+    t_last = v["last_good_before_C"]
+    c = _between(status, m["C"], m["D"])
+    first_ramp = next(s for s in c if s["EhbSt_Mode"] == MODE_RAMP)
+    assert first_ramp["EhbSt_FaultTimeout"]
+    ramp_start_due = t_last + TIMEOUT_S
+    # (under the flood the ECU may have lost the last good frames: earlier is allowed)
+    early = 1.0 if kind == "flood" else SLACK_S
+    assert ramp_start_due - early <= first_ramp["t"] <= ramp_start_due + STATUS_PERIOD_S + SLACK_S
+    pedal_due = ramp_start_due + REQUEST_MPA / RAMP_MPA_S
+    first_pedal = next(s for s in c if s["t"] > first_ramp["t"] and s["EhbSt_Mode"] == MODE_DRIVER)
+    assert pedal_due - early <= first_pedal["t"] <= pedal_due + STATUS_PERIOD_S + SLACK_S, (
+        first_pedal["t"] - t_last)
+    assert not first_pedal["EhbSt_RequestActive"] and first_pedal["EhbSt_FaultTimeout"]
+    # the ramp: pressure halfway down about halfway through it
+    if kind != "flood":
+        mid = min(c, key=lambda s: abs(s["t"] - (ramp_start_due + pedal_due) / 2))
+        assert mid["EhbSt_MeasuredPressure"] == pytest.approx(REQUEST_MPA / 2, abs=0.8)
+    assert c[-1]["EhbSt_MeasuredPressure"] < 0.2
+    assert can["timeouts"] >= 1
+
+    # D: usable frames again: followed again.
+    d = _between(status, m["D"] + 0.1, m["end"])
+    assert d and d[-1]["EhbSt_Mode"] == MODE_REQUEST
+    assert not d[-1]["EhbSt_FaultTimeout"]
