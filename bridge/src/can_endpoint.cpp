@@ -89,6 +89,11 @@ void CanEndpoint::on_brake_request(const ehctl_lcm::lcmt_ehb_can_frame& f) {
   fallback_.request(target_mpa * 1e6);
 }
 
+double CanEndpoint::pedal_travel_percent(const ehctl_lcm::lcmt_ehctl_sensors& m) const {
+  const double angle = std::isfinite(m.pedal_angle_rad) ? m.pedal_angle_rad : 0.0;
+  return std::clamp(100.0 * angle / pedal_angle_span_, 0.0, 100.0);
+}
+
 bool CanEndpoint::request_timed_out() const {
   return !heard_ || now_us_ - last_request_us_ > receiver_.config().timeout_us;
 }
@@ -100,7 +105,10 @@ void CanEndpoint::arbitrate(const ehctl_lcm::lcmt_ehctl_sensors& m, sim::EhbRefe
   was_timed_out_ = timed_out;
   if (heard_ && timed_out) faults_ |= kTimeout;
   const double request = fallback_.update(now_us_, timed_out);
-  ref.pedal = !fallback_.active();
+  // No external request: the driver's pedal commands; with the pedal released the
+  // pressure chain holds zero (as after a released request, so a release is not also a
+  // switch of gains).
+  ref.pedal = !fallback_.active() && pedal_travel_percent(m) > kDriverBrakingTravel;
   ref.pressure_request_pa = fallback_.active() ? request : 0.0;
 }
 
@@ -110,8 +118,7 @@ void CanEndpoint::report(const ehctl_lcm::lcmt_ehctl_sensors& m, bool controller
   next_status_us_ = m.utime + kStatusPeriodUs;
 
   using Mode = can::BrakeRequestFallback<double>::Mode;
-  const double angle = std::isfinite(m.pedal_angle_rad) ? m.pedal_angle_rad : 0.0;
-  const double travel = std::clamp(100.0 * angle / pedal_angle_span_, 0.0, 100.0);
+  const double travel = pedal_travel_percent(m);
   ehb_ehb_status_t s;
   ehb_ehb_status_init(&s);
   s.ehb_st_mode = controller_fault ? EHB_EHB_STATUS_EHB_ST_MODE_FAULT_CHOICE

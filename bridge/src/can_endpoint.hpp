@@ -9,7 +9,8 @@
 /// DBC ranges; type 2, deceleration, is unsupported here: this ECU has no vehicle
 /// model). A frame failing any check is ignored. Only a frame passing all of them
 /// refreshes the request timeout (50 ms), after which BrakeRequestFallback ramps the
-/// request down (20 MPa/s) and then leaves the brake to the driver's pedal.
+/// request down (20 MPa/s) and then leaves the brake to the driver's pedal (pedal
+/// source while the pedal is pressed, else the pressure chain holding zero).
 /// Frames with other identifiers are ignored and counted. Sends EhbStatus every
 /// 10 ms of sample time; its fault bits report what happened since the previous one.
 #include <cstdint>
@@ -58,6 +59,8 @@ class CanEndpoint {
   void on_frame(const ehctl_lcm::lcmt_ehb_can_frame& f);
   void on_brake_request(const ehctl_lcm::lcmt_ehb_can_frame& f);
   bool request_timed_out() const;
+  /// Pedal position as a share of the pedal-angle sensor's span [%], 0..100.
+  double pedal_travel_percent(const ehctl_lcm::lcmt_ehctl_sensors& m) const;
 
   /// Fault bits of EhbStatus, gathered between two status frames.
   enum Fault : std::uint8_t {

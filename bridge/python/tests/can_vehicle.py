@@ -71,13 +71,20 @@ class Vehicle:
         self.rx.start()
 
     def _receive(self):
-        while not self.stop.is_set():
+        # Times are the kernel's receive stamps (python-can's udp_multicast reads them
+        # with SO_TIMESTAMPNS, on the wall clock), so a backlog in this thread under the
+        # flood does not delay them; after stop, the socket is drained first.
+        while True:
             m = self.bus.recv(0.05)
-            if m is None or m.arbitration_id != STATUS.frame_id:
+            if m is None:
+                if self.stop.is_set():
+                    return
+                continue
+            if m.arbitration_id != STATUS.frame_id:
                 continue
             d = bytes(m.data)
             s = STATUS.decode(d, decode_choices=False)
-            s["t"] = time.monotonic()
+            s["t"] = m.timestamp
             s["crc_ok"] = len(d) == 8 and e2e_crc(STATUS.frame_id, d) == d[0]
             self.status.append(s)
 
@@ -87,21 +94,21 @@ class Vehicle:
         self.bus.send(can.Message(arbitration_id=frame_id or REQ.frame_id, is_extended_id=False,
                                   dlc=dlc, data=data[:dlc]))
         if what != "junk":
-            self.sent.append({"t": time.monotonic(), "what": what})
+            self.sent.append({"t": time.time(), "what": what})
 
     def good(self, pressure_mpa, kind=1):
         self.send(request_frame(self.counter, pressure_mpa, kind))
         self.counter = (self.counter + 1) % 15
 
     def wait_for_ecu(self, timeout=10.0):
-        end = time.monotonic() + timeout
-        while not self.status and time.monotonic() < end:
+        end = time.time() + timeout
+        while not self.status and time.time() < end:
             time.sleep(0.005)
         if not self.status:
             raise SystemExit("no EhbStatus from the ECU")
 
     def close(self):
-        time.sleep(0.05)
+        time.sleep(0.3)  # status frames still on their way
         self.stop.set()
         self.rx.join(1)
         self.bus.shutdown()
@@ -109,12 +116,12 @@ class Vehicle:
 
 def every_period(duration, step):
     """Call step(k) at k * PERIOD for `duration` s (absolute schedule)."""
-    t0 = time.monotonic()
+    t0 = time.time()
     k = 0
     while k * PERIOD < duration - 1e-9:
         target = t0 + k * PERIOD
-        while time.monotonic() < target:
-            time.sleep(min(0.0005, max(0.0, target - time.monotonic())))
+        while time.time() < target:
+            time.sleep(min(0.0005, max(0.0, target - time.time())))
         step(k)
         k += 1
 
@@ -128,7 +135,7 @@ def run_aeb(v, csv_path, idle, tail):
                for k in range(int(round(t_sim[-1] / PERIOD)) + 1)]
     v.wait_for_ecu()
     every_period(idle, lambda k: v.good(0.0, kind=0))
-    t_start = time.monotonic()
+    t_start = time.time()
     every_period(len(profile) * PERIOD, lambda k: v.good(profile[k]))
     every_period(tail, lambda k: v.good(0.0, kind=0))
     return {"t_start": t_start, "profile_mpa": profile, "period_s": PERIOD}
@@ -170,6 +177,10 @@ def bad_frame(v, kind, k, alone):
 def jam(channel, duration, rate_hz, sent, ready, go):
     """Another node on the bus (its own process) sending junk at rate_hz once `go` is
     set: random IDs, half of them BrakeRequest's, random DLC and bytes (made first)."""
+    import os
+    if os.sched_getscheduler(0) == os.SCHED_FIFO:
+        # below the vehicle, gateway and nodes (which preempt it), above the host's load
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(30))
     rng = random.Random(14)
     bus = can.Bus(interface="udp_multicast", channel=channel, hop_limit=0, fd=False)
     junk = []
@@ -180,10 +191,10 @@ def jam(channel, duration, rate_hz, sent, ready, go):
                                 data=bytes(rng.getrandbits(8) for _ in range(dlc))))
     ready.set()
     go.wait(60)
-    t0 = time.monotonic()
+    t0 = time.time()
     n = 0
     while n < len(junk):
-        now = time.monotonic()
+        now = time.time()
         if now - t0 >= duration:
             break
         due = min(len(junk), int((now - t0) * rate_hz) + 1)
@@ -223,9 +234,9 @@ def run_bad(v, kind):
         jammers = {ph: Jammer(v.channel, PHASES[ph], 10000) for ph in "BC"}
     marks = {}
     every_period(0.1, lambda k: v.good(0.0, kind=0))
-    marks["A"] = time.monotonic()
+    marks["A"] = time.time()
     every_period(PHASES["A"], lambda k: v.good(5.0))
-    marks["B"] = time.monotonic()
+    marks["B"] = time.time()
     rates = {}
     if kind == "flood":
         rates["B"] = jammers["B"].run(v, True)
@@ -235,15 +246,15 @@ def run_bad(v, kind):
             if k % 2 == 0 or kind == "repeat":
                 bad_frame(v, kind, k, alone=False)
         every_period(PHASES["B"], mixed)
-    marks["C"] = time.monotonic()
+    marks["C"] = time.time()
     if kind == "flood":
         rates["C"] = jammers["C"].run(v, False)
-        marks["C_end"] = time.monotonic()
+        marks["C_end"] = time.time()
     else:
         every_period(PHASES["C"], lambda k: bad_frame(v, kind, k, alone=True))
-    marks["D"] = time.monotonic()
+    marks["D"] = time.time()
     every_period(PHASES["D"], lambda k: v.good(5.0))
-    marks["end"] = time.monotonic()
+    marks["end"] = time.time()
     last_good = max(s["t"] for s in v.sent if s["what"] == "good" and s["t"] < marks["C"])
     return {"marks": marks, "last_good_before_C": last_good, "flood_rate_hz": rates,
             "junk_sent": v.junk}
