@@ -15,6 +15,10 @@ The gateway checks nothing: E2E and signal checks are the ECU's. It forwards cla
 CAN data frames only (error, remote and CAN FD frames are counted and dropped). On
 udp_multicast, where a sender hears its own frames, it drops the echoes of what it sent.
 
+--netns NAME: open the bus here, then join the network namespace NAME for LCM (so
+a can0 of this namespace serves nodes whose LCM stays on the loopback of NAME, as
+`ehctl hil --can socketcan:can0` runs them).
+
 Stops on SIGINT/SIGTERM or after --duration; prints one JSON line of counts at the
 end (and writes it to --summary).
 """
@@ -55,6 +59,19 @@ def parse_bus(spec):
         raise ValueError(f"--bus {spec!r}: expected INTERFACE:CHANNEL, e.g. {DEFAULT_BUS} or "
                          "socketcan:can0")
     return interface, channel
+
+
+def join_netns(name):
+    """setns(2) this thread into /run/netns/NAME (sockets opened before stay where they
+    were). Python 3.11 has no os.setns: through libc."""
+    import ctypes
+    libc = ctypes.CDLL("libc.so.6", use_errno=True)
+    fd = os.open(f"/run/netns/{name}", os.O_RDONLY)
+    try:
+        if libc.setns(fd, 0x40000000) != 0:  # CLONE_NEWNET
+            raise OSError(ctypes.get_errno(), f"setns {name}")
+    finally:
+        os.close(fd)
 
 
 def open_bus(args):
@@ -176,6 +193,7 @@ def main(argv=None):
     ap.add_argument("--bitrate", type=int, help="bit rate for interfaces that take one [bit/s]")
     ap.add_argument("--duration", type=float, default=0, help="stop after SECONDS (0: on a signal)")
     ap.add_argument("--summary", help="write the counts as JSON here")
+    ap.add_argument("--netns", help="after opening the bus, use LCM in this network namespace")
     args = ap.parse_args(argv)
 
     try:
@@ -193,6 +211,12 @@ def main(argv=None):
     except Exception as e:  # python-can raises its own types for a bus it cannot open
         print(f"ehctl-can-gateway: cannot open the bus: {e}", file=sys.stderr)
         return 2
+    if args.netns:
+        try:
+            join_netns(args.netns)
+        except OSError as e:
+            print(f"ehctl-can-gateway: --netns {args.netns}: {e}", file=sys.stderr)
+            return 2
     lc = lcm.LCM(args.lcm_url)
     gw = Gateway(lc, bus, frame_type, drop_echoes=interface == "udp_multicast")
     lc.subscribe(CAN_TX, gw.to_bus)

@@ -53,6 +53,7 @@ struct HilOptions {
   std::string controller;     // empty: the scenario's default, as `ehctl sim`
   std::string friction_comp;  // empty: the scenario's default, as `ehctl sim`
   ParamOptions params;
+  std::string can;  // INTERFACE:CHANNEL of ehctl-can-gateway; empty: no CAN
 };
 
 pid_t spawn(const std::vector<std::string>& argv, int stdout_fd = -1, int stderr_fd = -1) {
@@ -219,6 +220,20 @@ HostCpuTime host_cpu_time() {
   return t;
 }
 
+/// `--can INTERFACE:CHANNEL`: ehctl-can-gateway between the controller's CAN frames on
+/// LCM and a python-can bus. udp_multicast runs inside the namespace (its multicast
+/// stays on that loopback too); any other interface (socketcan:can0, ...) is opened in
+/// this namespace, where the device is, and the gateway then joins `net` for LCM.
+pid_t start_can_gateway(Children& children, const PrivateNetwork& net, const std::string& bus) {
+  const fs::path gateway = find_node("python/ehctl_can_gateway.py");
+  const char* python = std::getenv("EHCTL_PYTHON");
+  std::vector<std::string> argv{python && *python ? python : "python3", gateway.string(),
+                                "--lcm-url", kHilLcmUrl, "--bus", bus};
+  if (bus.rfind("udp_multicast:", 0) == 0) return children.start(net.exec(argv));
+  argv.insert(argv.end(), {"--netns", net.name()});
+  return children.start(argv);
+}
+
 nlohmann::json read_json(const fs::path& path, const char* what) {
   std::ifstream in(path);
   if (!in) throw RunError(std::string(what) + " wrote no summary (" + path.string() + ")");
@@ -237,6 +252,10 @@ void run_hil(const HilOptions& o) {
   load_parameters(o.params, choice.parameter_set());
   const fs::path plant_bin = find_node("plant_node");
   const fs::path controller_bin = find_node("controller_node");
+  if (!o.can.empty() && (choice.ehs || o.can.find(':') == std::string::npos ||
+                         o.can.front() == ':' || o.can.back() == ':'))
+    throw InputError("--can " + o.can + ": INTERFACE:CHANNEL (e.g. udp_multicast:239.74.163.2, "
+                     "socketcan:can0) with an ehb-* scenario");
 
   struct sigaction sa {};
   sa.sa_handler = on_interrupt;
@@ -299,6 +318,11 @@ void run_hil(const HilOptions& o) {
     std::vector<std::string> c{controller_bin.string()};
     c.insert(c.end(), common.begin(), common.end());
     c.insert(c.end(), {"--summary", (work / "controller.json").string()});
+    pid_t gateway = -1;
+    if (!o.can.empty()) {
+      gateway = start_can_gateway(children, net, o.can);
+      c.push_back("--can");
+    }
     // --rt on two or more CPUs: plant on CPU 0, controller (and their LCM receive
     // threads) on CPU 1, so neither waits for the other's core.
     const bool pin = o.rt && sysconf(_SC_NPROCESSORS_ONLN) >= 2;
@@ -317,6 +341,9 @@ void run_hil(const HilOptions& o) {
       plant_rc = children.stop(plant_pid);  // it writes a partial summary
     }
     const int controller_rc = children.stop(controller_pid);
+    if (gateway > 0 && children.stop(gateway) != 0)
+      throw RunError("ehctl-can-gateway failed (--can " + o.can + "); is python-can installed "
+                     "for $EHCTL_PYTHON?");
     if (logger > 0) children.stop(logger);
     if (plant_rc != 0 && !interrupted)
       throw RunError("plant_node failed (exit " + std::to_string(plant_rc) + ")");
@@ -358,6 +385,7 @@ void run_hil(const HilOptions& o) {
       {"interrupted", interrupted},
       {"metrics", plant["metrics"]}};
   if (!o.log.empty()) summary["log"] = o.log;
+  if (controller.contains("can")) summary["can"] = controller["can"];
   if (!o.summary.empty()) write_text_file(o.summary, summary.dump(2) + "\n");
   print_metrics(std::cout, summary);
   auto num = [](const nlohmann::json& v) {
@@ -390,7 +418,7 @@ void register_hil_command(CLI::App& app) {
   for (const auto& s : sim::ehs_scenarios()) scenarios.push_back(s);
   command
       ->add_option("--scenario", o->scenario,
-                   "ehb-rect | ehb-step | ehb-pedal (default; paper A's EHB) | ehs-sine | "
+                   "ehb-rect | ehb-step | ehb-pedal (default; paper A's EHB) | ehb-can-aeb | ehs-sine | "
                    "ehs-square (paper B's EHS), as `ehctl sim`")
       ->check(CLI::IsMember(scenarios));
   command->add_option("--duration", o->duration,
@@ -414,6 +442,12 @@ void register_hil_command(CLI::App& app) {
   command->add_option("--friction-comp", o->friction_comp,
                       "as `ehctl sim`: EHB on (default) | off; EHS none | steady (default) | "
                       "dynamic (off = none)");
+  command->add_option("--can", o->can,
+                      "EHB: the pressure request comes over CAN (bridge/can/ehb.dbc): start "
+                      "ehctl-can-gateway on this python-can bus, e.g. "
+                      "udp_multicast:239.74.163.2 or socketcan:can0, and run the controller "
+                      "with --can")
+      ->type_name("INTERFACE:CHANNEL");
   add_param_options(*command, o->params);
   command->footer(
       "Needs root (or CAP_SYS_ADMIN) for the private network namespace ehctl-<pid>; LCM\n"

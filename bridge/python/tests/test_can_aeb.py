@@ -140,3 +140,39 @@ def test_aeb_over_can_follows_the_request_and_the_logs_agree(netns, tmp_path):
                              capture_output=True, text=True, check=True).stdout
     assert out.count("EhbStatus(") == len([1 for i, _ in on_bus if i == 0x201])
     assert out.count("BrakeRequest(") == len([1 for i, _ in on_bus if i == 0x101])
+
+
+def test_ehctl_hil_can_runs_the_gateway_beside_the_nodes(tmp_path):
+    """`ehctl hil --can udp_multicast:GROUP` starts the gateway in its own namespace
+    (ehctl-<pid>); a vehicle joining that namespace drives the ECU over the bus."""
+    import os
+    import time
+    csv, _, _, _ = _sim(tmp_path)
+    summary = tmp_path / "hil.json"
+    env = dict(os.environ, EHCTL_PYTHON=sys.executable)
+    hil = subprocess.Popen([EHCTL, "hil", "--scenario", "ehb-can-aeb", "--mode", "realtime",
+                            "--rt", "--duration", "4", "--can", f"udp_multicast:{can_rig.CHANNEL}",
+                            "--summary", summary], env=env, stdout=subprocess.PIPE,
+                           stderr=subprocess.PIPE, text=True)
+    try:
+        ns = Path(f"/run/netns/ehctl-{hil.pid}")
+        end = time.monotonic() + 10
+        while not ns.exists() and time.monotonic() < end and hil.poll() is None:
+            time.sleep(0.01)
+        assert ns.exists(), hil.stderr.read() if hil.poll() is not None else "no namespace"
+        vehicle = subprocess.run(["ip", "netns", "exec", ns.name, sys.executable,
+                                  can_rig.VEHICLE, "aeb", csv, "--channel", can_rig.CHANNEL],
+                                 capture_output=True, text=True, timeout=60)
+        assert vehicle.returncode == 0, vehicle.stderr
+        out, err = hil.communicate(timeout=60)
+        assert hil.returncode == 0, err
+    finally:
+        if hil.poll() is None:
+            hil.kill()
+            hil.wait()
+    v = json.loads(vehicle.stdout.splitlines()[-1])
+    s = json.loads(summary.read_text())
+    assert s["can"]["used"] > 150 and s["can"]["wrong_crc"] == 0, s["can"]
+    held = [x for x in v["status"] if 0.7 < x["t"] - v["t_start"] < 1.25]
+    assert held and all(x["EhbSt_Mode"] == MODE_REQUEST for x in held)
+    assert all(abs(x["EhbSt_MeasuredPressure"] - 9.0) < 0.3 for x in held)
