@@ -32,6 +32,7 @@ python_packages=(
   "pyyaml:yaml"
   "lcm:lcm"
   "python-can==4.6.1:can"
+  "msgpack:msgpack"  # python-can's udp_multicast bus needs it
   # pinned: bridge/can/generated/ is compared with what this version generates
   "cantools==45.1.0:cantools"
 )
