@@ -224,11 +224,16 @@ HostCpuTime host_cpu_time() {
 /// LCM and a python-can bus. udp_multicast runs inside the namespace (its multicast
 /// stays on that loopback too); any other interface (socketcan:can0, ...) is opened in
 /// this namespace, where the device is, and the gateway then joins `net` for LCM.
-pid_t start_can_gateway(Children& children, const PrivateNetwork& net, const std::string& bus) {
+/// With `rt`, it runs SCHED_FIFO 50 where permitted (below the nodes' 80), as the logger.
+pid_t start_can_gateway(Children& children, const PrivateNetwork& net, const std::string& bus,
+                        bool rt) {
   const fs::path gateway = find_node("python/ehctl_can_gateway.py");
   const char* python = std::getenv("EHCTL_PYTHON");
   std::vector<std::string> argv{python && *python ? python : "python3", gateway.string(),
                                 "--lcm-url", kHilLcmUrl, "--bus", bus};
+  std::string chrt_err;
+  if (rt && run_quiet({"chrt", "-f", "50", "true"}, chrt_err) == 0)
+    argv.insert(argv.begin(), {"chrt", "-f", "50"});
   if (bus.rfind("udp_multicast:", 0) == 0) return children.start(net.exec(argv));
   argv.insert(argv.end(), {"--netns", net.name()});
   return children.start(argv);
@@ -320,7 +325,7 @@ void run_hil(const HilOptions& o) {
     c.insert(c.end(), {"--summary", (work / "controller.json").string()});
     pid_t gateway = -1;
     if (!o.can.empty()) {
-      gateway = start_can_gateway(children, net, o.can);
+      gateway = start_can_gateway(children, net, o.can, o.rt);
       c.push_back("--can");
     }
     // --rt on two or more CPUs: plant on CPU 0, controller (and their LCM receive

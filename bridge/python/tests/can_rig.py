@@ -29,7 +29,7 @@ def _wait_line(p, text, timeout=15.0):
     raise AssertionError(f"no '{text}' within {timeout} s")
 
 
-def _fifo():
+def fifo():
     """`chrt -f 40` where permitted: on a loaded host the Python processes of the chain
     (gateway, vehicle, loggers) must not be descheduled for the 50 ms of the timeout."""
     ok = subprocess.run(["chrt", "-f", "40", "true"], capture_output=True).returncode == 0
@@ -39,20 +39,20 @@ def _fifo():
 def run(netns, tmp_path, vehicle_args, plant_seconds=20, lcm_log=None, blf=None):
     """Returns (vehicle JSON, controller summary, gateway counts)."""
     procs = {}
-    fifo = _fifo()
+    prio = fifo()
     if lcm_log:
-        procs["lcm_logger"] = netns.popen(*fifo, "lcm-logger", "-f", "-q", f"--lcm-url={URL}",
+        procs["lcm_logger"] = netns.popen(*prio, "lcm-logger", "-f", "-q", f"--lcm-url={URL}",
                                           "-c", "EHCTL_CAN_.*", lcm_log)
     if blf:
-        procs["can_logger"] = netns.popen(*fifo, sys.executable, "-u", "-m", "can.logger", "-i",
+        procs["can_logger"] = netns.popen(*prio, sys.executable, "-u", "-m", "can.logger", "-i",
                                           "udp_multicast", "-c", CHANNEL, "-f", blf)
         _wait_line(procs["can_logger"], "Connected to")
-    gw = netns.popen(*fifo, sys.executable, GATEWAY, "--lcm-url", URL, "--bus", f"udp_multicast:{CHANNEL}")
+    gw = netns.popen(*prio, sys.executable, GATEWAY, "--lcm-url", URL, "--bus", f"udp_multicast:{CHANNEL}")
     _wait_line(gw, "ready")
     # A 4 MiB receive buffer: the flood test sends 10 000 frames/s through LCM.
     ctl = netns.popen(BRIDGE / "controller_node", "--lcm-url", URL + "&recv_buf_size=4194304",
                       "--scenario", SCENARIO, "--can", "--rt", "--summary", tmp_path / "controller.json")
-    vehicle = netns.popen(*fifo, sys.executable, VEHICLE, *vehicle_args, "--channel", CHANNEL)
+    vehicle = netns.popen(*prio, sys.executable, VEHICLE, *vehicle_args, "--channel", CHANNEL)
     time.sleep(0.5)  # the vehicle's bus and the controller subscribed
     plant = netns.node("plant_node", "--scenario", SCENARIO, "--mode", "realtime", "--rt",
                        "--duration", plant_seconds, "--summary", tmp_path / "plant.json")

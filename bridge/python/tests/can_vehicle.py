@@ -61,12 +61,13 @@ class Vehicle:
     def __init__(self, channel):
         self.channel = channel
         self.bus = can.Bus(interface="udp_multicast", channel=channel, hop_limit=0, fd=False)
-        enlarge_receive_buffer(self.bus)  # the jammer's flood reaches this socket too
+        enlarge_receive_buffer(self.bus, 32 << 20)  # the jammer's flood reaches it too
         self.status = []
         self.sent = []
         self.counter = 0
         self.junk = 0
-        self.stop = threading.Event()
+        self.undecodable = 0
+        self.stop, self.stop_time = threading.Event(), None
         self.rx = threading.Thread(target=self._receive, daemon=True)
         self.rx.start()
 
@@ -76,14 +77,18 @@ class Vehicle:
         # flood does not delay them; after stop, the socket is drained first.
         while True:
             m = self.bus.recv(0.05)
+            if self.stop.is_set() and (m is None or m.timestamp >= self.stop_time):
+                return  # nothing older than the stop left in the socket
             if m is None:
-                if self.stop.is_set():
-                    return
                 continue
             if m.arbitration_id != STATUS.frame_id:
                 continue
             d = bytes(m.data)
-            s = STATUS.decode(d, decode_choices=False)
+            try:
+                s = STATUS.decode(d, decode_choices=False)
+            except Exception:  # not an EhbStatus the ECU sent; a test then fails on it
+                self.undecodable += 1
+                continue
             s["t"] = m.timestamp
             s["crc_ok"] = len(d) == 8 and e2e_crc(STATUS.frame_id, d) == d[0]
             self.status.append(s)
@@ -109,8 +114,9 @@ class Vehicle:
 
     def close(self):
         time.sleep(0.3)  # status frames still on their way
+        self.stop_time = time.time()
         self.stop.set()
-        self.rx.join(1)
+        self.rx.join(20)  # under the flood the backlog takes a while to drain
         self.bus.shutdown()
 
 
@@ -186,7 +192,9 @@ def jam(channel, duration, rate_hz, sent, ready, go):
     junk = []
     for _ in range(int(duration * rate_hz) + 1):
         dlc = rng.randint(0, 8)
-        junk.append(can.Message(arbitration_id=rng.choice([REQ.frame_id, rng.getrandbits(11)]),
+        # any identifier but EhbStatus's: the junk impersonates no ECU
+        frame_id = rng.choice([REQ.frame_id, rng.choice([i for i in range(0x800) if i != 0x201])])
+        junk.append(can.Message(arbitration_id=frame_id,
                                 is_extended_id=False, dlc=dlc,
                                 data=bytes(rng.getrandbits(8) for _ in range(dlc))))
     ready.set()
@@ -275,6 +283,7 @@ def main():
     finally:
         v.close()
     out["status"] = v.status
+    out["undecodable_status"] = v.undecodable
     out["sent"] = v.sent
     json.dump(out, sys.stdout)
     print(flush=True)

@@ -146,30 +146,40 @@ def test_ehctl_hil_can_runs_the_gateway_beside_the_nodes(tmp_path):
     """`ehctl hil --can udp_multicast:GROUP` starts the gateway in its own namespace
     (ehctl-<pid>); a vehicle joining that namespace drives the ECU over the bus."""
     import os
+    import signal
     import time
     csv, _, _, _ = _sim(tmp_path)
     summary = tmp_path / "hil.json"
     env = dict(os.environ, EHCTL_PYTHON=sys.executable)
     hil = subprocess.Popen([EHCTL, "hil", "--scenario", "ehb-can-aeb", "--mode", "realtime",
-                            "--rt", "--duration", "4", "--can", f"udp_multicast:{can_rig.CHANNEL}",
+                            "--rt", "--duration", "10", "--can", f"udp_multicast:{can_rig.CHANNEL}",
                             "--summary", summary], env=env, stdout=subprocess.PIPE,
                            stderr=subprocess.PIPE, text=True)
     try:
         ns = Path(f"/run/netns/ehctl-{hil.pid}")
         end = time.monotonic() + 10
-        while not ns.exists() and time.monotonic() < end and hil.poll() is None:
-            time.sleep(0.01)
-        assert ns.exists(), hil.stderr.read() if hil.poll() is not None else "no namespace"
-        vehicle = subprocess.run(["ip", "netns", "exec", ns.name, sys.executable,
+        def ready():  # created, mounted and routed (ehctl sets it up in steps)
+            r = subprocess.run(["ip", "-n", ns.name, "route", "show"], capture_output=True,
+                               text=True)
+            return r.returncode == 0 and "224.0.0.0/4" in r.stdout
+        while not ready() and time.monotonic() < end and hil.poll() is None:
+            time.sleep(0.02)
+        assert ready(), hil.stderr.read() if hil.poll() is not None else "no namespace"
+        vehicle = subprocess.run([*can_rig.fifo(), "ip", "netns", "exec", ns.name, sys.executable,
                                   can_rig.VEHICLE, "aeb", csv, "--channel", can_rig.CHANNEL],
                                  capture_output=True, text=True, timeout=60)
         assert vehicle.returncode == 0, vehicle.stderr
         out, err = hil.communicate(timeout=60)
         assert hil.returncode == 0, err
     finally:
-        if hil.poll() is None:
-            hil.kill()
-            hil.wait()
+        if hil.poll() is None:  # SIGINT first: ehctl removes its namespace on the way out
+            hil.send_signal(signal.SIGINT)
+            try:
+                hil.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                hil.kill()
+                hil.wait()
+        subprocess.run(["ip", "netns", "del", f"ehctl-{hil.pid}"], capture_output=True)
     v = json.loads(vehicle.stdout.splitlines()[-1])
     s = json.loads(summary.read_text())
     assert s["can"]["used"] > 150 and s["can"]["wrong_crc"] == 0, s["can"]

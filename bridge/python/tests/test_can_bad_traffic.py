@@ -39,6 +39,7 @@ def test_bad_traffic_is_rejected_and_the_request_falls_back(netns, tmp_path, kin
     status, m = v["status"], v["marks"]
     bit, count = KINDS[kind]
     assert all(s["crc_ok"] for s in status), "an EhbStatus with a wrong CRC"
+    assert v["undecodable_status"] == 0
     can = ctl["can"]
     print(f"{kind}: gateway {gw}; ECU {can}; vehicle rates {v['flood_rate_hz']}")
 
@@ -47,18 +48,12 @@ def test_bad_traffic_is_rejected_and_the_request_falls_back(netns, tmp_path, kin
     assert a and all(s["EhbSt_Mode"] == MODE_REQUEST for s in a), a
     assert a[-1]["EhbSt_MeasuredPressure"] == pytest.approx(REQUEST_MPA, abs=0.2)
 
-    # B: bad frames among good ones are ignored; the request holds. Not under the
-    # flood: 10 000 frames/s through the Python gateway and LCM lose and delay good
-    # frames too (as a flooded bus would), so there the request may time out in B.
+    # B: bad frames among good ones are ignored; the request holds.
     b = _between(status, m["B"] + STATUS_PERIOD_S, m["C"])
-    assert b
-    if kind != "flood":
-        assert all(s["EhbSt_Mode"] == MODE_REQUEST for s in b), [s["EhbSt_Mode"] for s in b]
-        assert all(abs(s["EhbSt_MeasuredPressure"] - REQUEST_MPA) < 0.3 for s in b)
-        assert not any(s["EhbSt_FaultTimeout"] for s in b)
-    else:
-        held = sum(s["EhbSt_Mode"] == MODE_REQUEST for s in b)
-        print(f"flood: request held in {held} of {len(b)} status frames of phase B")
+    assert b and all(s["EhbSt_Mode"] == MODE_REQUEST for s in b), [s["EhbSt_Mode"] for s in b]
+    assert all(abs(s["EhbSt_MeasuredPressure"] - REQUEST_MPA) < 0.3 for s in b)
+    assert not any(s["EhbSt_FaultTimeout"] for s in b)
+    if kind == "flood":
         for fault in ("EhbSt_FaultCrc", "EhbSt_FaultDlc", "EhbSt_UnknownIdSeen"):
             assert any(s[fault] for s in b), fault
     if bit:
@@ -73,13 +68,12 @@ def test_bad_traffic_is_rejected_and_the_request_falls_back(netns, tmp_path, kin
         good = sum(1 for s in v["sent"] if s["what"] == "good")
         assert can["frames"] == rejected + can["used"] + can["initial"]
         assert can["used"] <= good
-        # How much of the flood LCM delivers depends on the host's load (LCM drops
-        # what a subscriber's queue cannot hold); at least 1000 junk frames must have
-        # been judged for the test to mean anything.
-        assert rejected >= 1000, "the flood never reached the ECU"
-        assert can["used"] >= 0.8 * (good - 30), "good frames outside phase B lost"
-        # The jammer aims at 10 kHz; on a loaded host a Python process may fall short.
-        assert v["junk_sent"] >= 3000, v["flood_rate_hz"]
+        # (LCM drops what a subscriber's queue cannot hold: on a loaded host a little
+        # of the flood may not arrive)
+        assert rejected >= 0.9 * v["junk_sent"], "the flood did not reach the ECU"
+        assert can["used"] >= good - 5, "good frames lost"
+        # the jammer aims at 10 kHz (0.8 s: 8000 frames); a Python process may fall short
+        assert v["junk_sent"] >= 6000, v["flood_rate_hz"]
     elif count:
         assert can[count] > 0, can
 
@@ -89,23 +83,15 @@ def test_bad_traffic_is_rejected_and_the_request_falls_back(netns, tmp_path, kin
     first_ramp = next(s for s in c if s["EhbSt_Mode"] == MODE_RAMP)
     assert first_ramp["EhbSt_FaultTimeout"]
     ramp_start_due = t_last + TIMEOUT_S
-    # (under the flood the ECU may have lost the last good frames: earlier is allowed)
-    early = 1.0 if kind == "flood" else SLACK_S
-    # (and the status frames reach the vehicle late, by up to a few hundred ms: the
-    # Python gateway forwards them while it also takes in 10 000 frames/s. So under the
-    # flood only the order of the reactions is checked here; their timing is the same
-    # code's as for every other kind.)
-    late = 0.5 if kind == "flood" else SLACK_S
-    assert ramp_start_due - early <= first_ramp["t"] <= ramp_start_due + STATUS_PERIOD_S + late
+    assert ramp_start_due - SLACK_S <= first_ramp["t"] <= ramp_start_due + STATUS_PERIOD_S + SLACK_S
     pedal_due = ramp_start_due + REQUEST_MPA / RAMP_MPA_S
     first_pedal = next(s for s in c if s["t"] > first_ramp["t"] and s["EhbSt_Mode"] == MODE_DRIVER)
-    assert pedal_due - early <= first_pedal["t"] <= pedal_due + STATUS_PERIOD_S + late, (
+    assert pedal_due - SLACK_S <= first_pedal["t"] <= pedal_due + STATUS_PERIOD_S + SLACK_S, (
         first_pedal["t"] - t_last)
     assert not first_pedal["EhbSt_RequestActive"] and first_pedal["EhbSt_FaultTimeout"]
     # the ramp: pressure halfway down about halfway through it
-    if kind != "flood":
-        mid = min(c, key=lambda s: abs(s["t"] - (ramp_start_due + pedal_due) / 2))
-        assert mid["EhbSt_MeasuredPressure"] == pytest.approx(REQUEST_MPA / 2, abs=0.8)
+    mid = min(c, key=lambda s: abs(s["t"] - (ramp_start_due + pedal_due) / 2))
+    assert mid["EhbSt_MeasuredPressure"] == pytest.approx(REQUEST_MPA / 2, abs=0.8)
     assert c[-1]["EhbSt_MeasuredPressure"] < 0.2
     assert can["timeouts"] >= 1
 
