@@ -58,6 +58,7 @@ struct HilOptions {
   std::string friction_comp;  // empty: the scenario's default, as `ehctl sim`
   bool no_auth = false;       // --no-auth: an unauthenticated bus (benchmark baseline)
   ParamOptions params;
+  std::string can;  // INTERFACE:CHANNEL of ehctl-can-gateway; empty: no CAN
 };
 
 constexpr std::size_t kKeyBytes = 32;  // bridge/src/message_auth.hpp
@@ -117,6 +118,25 @@ HostCpuTime host_cpu_time() {
   return t;
 }
 
+/// `--can INTERFACE:CHANNEL`: ehctl-can-gateway between the controller's CAN frames on
+/// LCM and a python-can bus. udp_multicast runs inside the namespace (its multicast
+/// stays on that loopback too); any other interface (socketcan:can0, ...) is opened in
+/// this namespace, where the device is, and the gateway then joins `net` for LCM.
+/// With `rt`, it runs SCHED_FIFO 50 where permitted (below the nodes' 80), as the logger.
+pid_t start_can_gateway(Children& children, const PrivateNetwork& net, const std::string& bus,
+                        bool rt) {
+  const fs::path gateway = find_node("python/ehctl_can_gateway.py");
+  const char* python = std::getenv("EHCTL_PYTHON");
+  std::vector<std::string> argv{python && *python ? python : "python3", gateway.string(),
+                                "--lcm-url", kHilLcmUrl, "--bus", bus};
+  std::string chrt_err;
+  if (rt && run_quiet({"chrt", "-f", "50", "true"}, chrt_err) == 0)
+    argv.insert(argv.begin(), {"chrt", "-f", "50"});
+  if (bus.rfind("udp_multicast:", 0) == 0) return children.start(net.exec(argv));
+  argv.insert(argv.end(), {"--netns", net.name()});
+  return children.start(argv);
+}
+
 nlohmann::json read_json(const fs::path& path, const char* what) {
   std::ifstream in(path);
   if (!in) throw RunError(std::string(what) + " wrote no summary (" + path.string() + ")");
@@ -167,6 +187,10 @@ void run_hil(const HilOptions& o) {
   check_outputs({{"--summary", o.summary}, {"--log", o.log}});  // before the run, not after
   const fs::path plant_bin = find_node("plant_node");
   const fs::path controller_bin = find_node("controller_node");
+  if (!o.can.empty() && (choice.plant != "ehb" || o.can.find(':') == std::string::npos ||
+                         o.can.front() == ':' || o.can.back() == ':'))
+    throw InputError("--can " + o.can + ": INTERFACE:CHANNEL (e.g. udp_multicast:239.74.163.2, "
+                     "socketcan:can0) with an ehb-* scenario");
 
   install_interrupt_handlers();
   for (const auto& what : remove_stale_runs())
@@ -251,6 +275,11 @@ void run_hil(const HilOptions& o) {
     std::vector<std::string> c{controller_bin.string()};
     c.insert(c.end(), common.begin(), common.end());
     c.insert(c.end(), {"--summary", (work / "controller.json").string()});
+    pid_t gateway = -1;
+    if (!o.can.empty()) {
+      gateway = start_can_gateway(children, net, o.can, o.rt);
+      c.push_back("--can");
+    }
     // --rt on two or more CPUs: plant on CPU 0, controller (and their LCM receive
     // threads) on CPU 1, so neither waits for the other's core.
     const bool pin = o.rt && sysconf(_SC_NPROCESSORS_ONLN) >= 2;
@@ -269,6 +298,9 @@ void run_hil(const HilOptions& o) {
       plant_rc = children.stop(plant_pid);  // it writes a partial summary
     }
     const int controller_rc = children.stop(controller_pid);
+    if (gateway > 0 && children.stop(gateway) != 0)
+      throw RunError("ehctl-can-gateway failed (--can " + o.can + "); is python-can installed "
+                     "for $EHCTL_PYTHON?");
     if (logger > 0) {
       children.stop(logger);
       log_file.commit();
@@ -317,6 +349,7 @@ void run_hil(const HilOptions& o) {
     summary["log"] = o.log;
     if (!o.no_auth) summary["log_key"] = o.log + ".key";
   }
+  if (controller.contains("can")) summary["can"] = controller["can"];
   if (!o.summary.empty()) write_text_file(o.summary, summary.dump(2) + "\n");
   print_metrics(std::cout, summary);
   auto num = [](const nlohmann::json& v) {
@@ -350,7 +383,7 @@ void register_hil_command(CLI::App& app) {
   for (const auto& s : sim::ehs_scenarios()) scenarios.push_back(s);
   command
       ->add_option("--scenario", o->scenario,
-                   "ehb-rect | ehb-step | ehb-pedal (default; paper A's EHB) | ehs-sine | "
+                   "ehb-rect | ehb-step | ehb-pedal (default; paper A's EHB) | ehb-can-aeb | ehs-sine | "
                    "ehs-square (paper B's EHS), as `ehctl sim`")
       ->check(CLI::IsMember(scenarios));
   command->add_option("--duration", o->duration,
@@ -376,6 +409,12 @@ void register_hil_command(CLI::App& app) {
   command->add_option("--friction-comp", o->friction_comp,
                       "as `ehctl sim`: EHB on (default) | off; EHS none | steady (default) | "
                       "dynamic (off = none)");
+  command->add_option("--can", o->can,
+                      "EHB: the pressure request comes over CAN (bridge/can/ehb.dbc): start "
+                      "ehctl-can-gateway on this python-can bus, e.g. "
+                      "udp_multicast:239.74.163.2 or socketcan:can0, and run the controller "
+                      "with --can")
+      ->type_name("INTERFACE:CHANNEL");
   add_param_options(*command, o->params);
   command->footer(
       "Needs root (or CAP_SYS_ADMIN) for the private network namespace ehctl-<pid>; LCM\n"
