@@ -31,6 +31,9 @@ python_packages=(
   "pytest:pytest"
   "pyyaml:yaml"
   "lcm:lcm"
+  "pyarrow:pyarrow"          # ehctl campaign: the Parquet table
+  "dask:dask"                # ehctl campaign --scheduler: a Dask distributed cluster
+  "distributed:distributed"
 )
 
 # ---- 1. Debian packages ------------------------------------------------------

@@ -59,7 +59,10 @@ def write_table(campaign, rows, out):
 
     cols, data = columns(campaign, rows)
     types = {"int": pa.int64(), "str": pa.string(), "float": pa.float64()}
-    table = pa.table({name: pa.array(data[name], type=types[kind]) for name, kind in cols})
+    # A metric the scenario does not define (JSON null, NaN here) is a Parquet null.
+    table = pa.table({name: pa.array(data[name], type=types[kind],
+                                     mask=[v != v for v in data[name]] if kind == "float" else None)
+                      for name, kind in cols})
     pq.write_table(table, out / "runs.parquet")
     with open(out / "runs.csv", "w", encoding="utf-8", newline="") as f:
         w = csv.writer(f, lineterminator="\n")

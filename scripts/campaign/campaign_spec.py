@@ -40,14 +40,19 @@ class SpecError(Exception):
 
 
 class SpecLoader(yaml.SafeLoader):
-    """YAML 1.2 booleans only: `on`/`off`/`yes`/`no` stay strings (friction_comp: [on, off])."""
+    """YAML 1.2 booleans and floats: `on`/`off`/`yes`/`no` stay strings (friction_comp:
+    [on, off]) and 1e9 is a number, as yaml-cpp (ehctl's parameter files) reads them."""
 
 
+_BOOL, _FLOAT = "tag:yaml.org,2002:bool", "tag:yaml.org,2002:float"
 SpecLoader.yaml_implicit_resolvers = copy.deepcopy(yaml.SafeLoader.yaml_implicit_resolvers)
 for _first, _resolvers in SpecLoader.yaml_implicit_resolvers.items():
-    _resolvers[:] = [(tag, rx) for tag, rx in _resolvers if tag != "tag:yaml.org,2002:bool"]
-SpecLoader.add_implicit_resolver("tag:yaml.org,2002:bool", re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"),
+    _resolvers[:] = [(tag, rx) for tag, rx in _resolvers if tag not in (_BOOL, _FLOAT)]
+SpecLoader.add_implicit_resolver(_BOOL, re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"),
                                  list("tTfF"))
+SpecLoader.add_implicit_resolver(
+    _FLOAT, re.compile(r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?"
+                       r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$"), list("-+0123456789."))
 
 
 def set_text(value):
