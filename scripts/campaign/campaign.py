@@ -203,6 +203,7 @@ def parse_args(argv):
     ap.add_argument("--worker-ehctl", default="")
     ap.add_argument("--fresh", action="store_true")
     ap.add_argument("--no-plots", action="store_true")
+    ap.add_argument("--check", action="store_true")
     return ap.parse_args(argv)
 
 
@@ -215,6 +216,13 @@ def main(argv):
     except campaign_spec.SpecError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
+    if args.check:
+        print(f"{args.spec}: ok, {campaign.n_runs} runs = {campaign.samples} samples x "
+              f"{len(campaign.cases)} cases (" +
+              ", ".join(f"{c['scenario']} {c['controller']} {c['friction_comp']}"
+                        for c in campaign.cases) + "); parameters: " +
+              ("; ".join(f"{p.key} {p.describe()}" for p in campaign.parameters) or "none"))
+        return 0
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     try:

@@ -1,5 +1,5 @@
 // ehctl campaign SPEC.yaml [--out DIR] [--scheduler tcp://HOST:PORT] [--workers N]
-//   [--batch N] [--worker-ehctl PATH] [--fresh] [--no-plots]
+//   [--batch N] [--worker-ehctl PATH] [--fresh] [--no-plots] [--check]
 //
 // Monte Carlo / grid validation campaigns over `ehctl sim`. This command checks its
 // command line and then becomes (execv) the Python driver scripts/campaign/campaign.py,
@@ -39,6 +39,7 @@ struct CampaignOptions {
   std::string worker_ehctl;
   bool fresh = false;
   bool plots = true;
+  bool check = false;
 };
 
 // $EHCTL_PYTHON, else the source tree's .venv python (it has numpy, pyarrow, dask),
@@ -74,6 +75,7 @@ void run_campaign(const CampaignOptions& o) {
   if (!o.worker_ehctl.empty()) argv.insert(argv.end(), {"--worker-ehctl", o.worker_ehctl});
   if (o.fresh) argv.emplace_back("--fresh");
   if (!o.plots) argv.emplace_back("--no-plots");
+  if (o.check) argv.emplace_back("--check");
 
   std::vector<char*> args;
   for (auto& a : argv) args.push_back(a.data());
@@ -108,6 +110,7 @@ void register_campaign_command(CLI::App& app) {
       ->type_name("PATH");
   command->add_flag("--fresh", o->fresh, "discard DIR's journal and start again");
   command->add_flag("!--no-plots", o->plots, "skip the PNGs");
+  command->add_flag("--check", o->check, "check the spec, print the plan, run nothing");
   command->footer(
       "Writes DIR/runs.parquet and runs.csv (one row per run: drawn parameters, every metric,\n"
       "status), DIR/summary.md and summary.json (quantiles, sensitivity, the worst run of each\n"

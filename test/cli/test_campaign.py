@@ -238,6 +238,14 @@ def test_command_line_errors_exit_2(ehctl_bin, tmp_path):
     assert bad.returncode == 2 and "tcp://HOST:PORT" in bad.stderr
 
 
+def test_the_example_spec_checks_and_has_2001_runs(ehctl_bin, tmp_path):
+    spec = REPO / "examples" / "campaigns" / "ehb_tolerances.yaml"
+    proc = campaign(ehctl_bin, spec, tmp_path / "out", "--check")
+    assert proc.returncode == 0, proc.stderr
+    assert "2001 runs = 667 samples x 3 cases" in proc.stdout
+    assert not (tmp_path / "out").exists()
+
+
 def test_a_journal_of_another_spec_is_refused(reference, ehctl_bin, tmp_path):
     spec, ref_out = reference
     other = write(tmp_path / "other.yaml", SPEC.replace("seed: 11", "seed: 12"))
