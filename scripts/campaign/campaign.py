@@ -13,6 +13,7 @@ import concurrent.futures
 import json
 import os
 import pathlib
+import signal
 import sys
 import threading
 import time
@@ -255,6 +256,10 @@ def main(argv):
         journal.append(rows)
         progress.update(rows)
 
+    def stop(signum, frame):
+        raise KeyboardInterrupt  # SIGTERM stops like Ctrl-C: journal kept, exit 130
+
+    signal.signal(signal.SIGTERM, stop)
     t0 = time.monotonic()
     try:
         batches = batches_of(campaign, todo, batch)

@@ -101,6 +101,12 @@ class Parameter:
             return [self._abs(float(v)) for v in np.linspace(lo, hi, n)]
         return None  # uniform, normal: not a grid
 
+    def size(self):
+        """How many grid values (before the nominal is known)."""
+        if self.kind == "fixed":
+            return 1
+        return len(self.args) if self.kind == "list" else self.args[2]  # linspace
+
     def center(self):
         if self.kind == "uniform":
             return self._abs(0.5 * (self.args[0] + self.args[1]))
@@ -372,7 +378,7 @@ def load(path, ehctl):
             c.repeats = _number(loader, path, top["repeats"][1], "repeats", integer=True)
             if c.repeats < 1:
                 raise SpecError(path, top["repeats"][1], "repeats must be >= 1: zero runs")
-        c.grid_sizes = [len(p.grid_values()) for p in c.parameters]
+        c.grid_sizes = [p.size() for p in c.parameters]
         c.samples = int(np.prod(c.grid_sizes, dtype=np.int64)) * c.repeats
     else:
         if "repeats" in top:

@@ -238,6 +238,34 @@ def test_command_line_errors_exit_2(ehctl_bin, tmp_path):
     assert bad.returncode == 2 and "tcp://HOST:PORT" in bad.stderr
 
 
+def test_a_grid_runs_every_combination_once(ehctl_bin, tmp_path):
+    spec = write(tmp_path / "grid.yaml", """\
+seed: 4
+scenarios: [ehb-rect]
+controllers: [pid]
+friction_comp: [on, off]
+grid: true
+repeats: 2
+parameters:
+  plant.friction.scale: {linspace: [0.5, 1.5, 3]}
+  plant.bulk_modulus: {list: [0.9, 1.1], relative: true}
+  controller.lambda: 90
+""")
+    proc = campaign(ehctl_bin, spec, tmp_path / "out")
+    assert proc.returncode == 0, proc.stderr
+    t = table(tmp_path / "out").to_pylist()
+    assert len(t) == 3 * 2 * 2 * 2  # grid points x repeats x compensations
+    combos = {}
+    for r in t:
+        key = (r["plant.friction.scale"], r["plant.bulk_modulus"], r["friction_comp"])
+        combos.setdefault(key, set()).add(r["seed"])
+    assert set(combos) == {(f, b, c) for f in (0.5, 1.0, 1.5) for b in (0.9 * 1.2e9, 1.1 * 1.2e9)
+                           for c in ("on", "off")}
+    assert all(len(seeds) == 2 for seeds in combos.values())  # two noise seeds per point
+    assert {r["controller.lambda"] for r in t} == {90.0}
+    assert {r["status"] for r in t} == {"ok"}
+
+
 def test_the_example_spec_checks_and_has_2001_runs(ehctl_bin, tmp_path):
     spec = REPO / "examples" / "campaigns" / "ehb_tolerances.yaml"
     proc = campaign(ehctl_bin, spec, tmp_path / "out", "--check")
