@@ -114,7 +114,10 @@ class Progress:
         ran = self.done - self.start_done
         rate = ran / max(now - self.t0, 1e-9)
         left = self.total - self.done
-        eta = time.strftime("%M:%S", time.gmtime(left / rate)) if rate > 0 else "--:--"
+        eta = "-:--:--"
+        if rate > 0:
+            secs = int(left / rate)
+            eta = f"{secs // 3600}:{secs // 60 % 60:02d}:{secs % 60:02d}"
         line = (f"campaign: {self.done}/{self.total} runs ({100.0 * self.done / self.total:.0f} %), "
                 f"{rate:.1f} runs/s, ETA {eta}, {self.bad} not ok")
         sys.stderr.write(("\r" + line + "\033[K") if self.tty else line + "\n")

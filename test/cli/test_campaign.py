@@ -11,12 +11,11 @@ import subprocess
 import sys
 import time
 
+import distributed  # scripts/install-deps.sh installs pyarrow and distributed: no skipping
+import pyarrow.parquet as pq
 import pytest
 
 from conftest import REPO
-
-pa = pytest.importorskip("pyarrow", reason="install-deps.sh installs pyarrow")  # noqa: F841
-import pyarrow.parquet as pq  # noqa: E402
 
 # A small campaign with every distribution kind: 9 samples x 2 controllers.
 SPEC = """\
@@ -87,7 +86,6 @@ def test_table_has_a_row_per_run_with_draws_inside_their_distributions(reference
 
 
 def test_dask_local_cluster_gives_the_identical_table(reference, ehctl_bin, tmp_path):
-    distributed = pytest.importorskip("distributed", reason="install-deps.sh installs it")
     spec, ref_out = reference
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   host="127.0.0.1", dashboard_address=None) as cluster:
