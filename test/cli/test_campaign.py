@@ -163,7 +163,7 @@ seed: 3
 scenarios: [ehb-rect]
 controllers: [smc, pid, fuzzy]
 samples: 6
-timeout_s: 1
+timeout_s: 2
 parameters:
   plant.friction.positive.f_c: {uniform: [0.05, 0.19]}
   plant.friction.positive.f_s: {uniform: [0.12, 0.3]}
