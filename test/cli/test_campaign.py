@@ -155,6 +155,19 @@ def test_resume_after_kill_runs_only_the_missing_rows(reference, ehctl_bin, tmp_
     assert table(out).equals(table(ref_out))
 
 
+def test_a_journal_line_cut_by_a_kill_is_dropped_and_run_again(reference, ehctl_bin, tmp_path):
+    spec, ref_out = reference
+    out = tmp_path / "out"
+    out.mkdir()
+    lines = (ref_out / "journal.jsonl").read_text().splitlines(keepends=True)
+    cut = lines[-1][: len(lines[-1]) // 2]  # the last row, half written
+    (out / "journal.jsonl").write_text("".join(lines[:-1]) + cut)
+    proc = campaign(ehctl_bin, spec, out)
+    assert proc.returncode == 0, proc.stderr
+    assert f"{N_RUNS - 1} in the journal, 1 to run" in proc.stderr
+    assert table(out).equals(table(ref_out))
+
+
 def test_failed_runs_are_rows_with_their_status(ehctl_bin, tmp_path):
     # f_c and f_s both drawn: each range is valid against the other's centre, but where
     # the draw gives f_c > f_s ehctl refuses the run (exit 2) -> status invalid.
