@@ -176,7 +176,7 @@ def execute_dask(address, ehctl, batches, timeout_s, on_done):
         # The workers import the runner from this file (standard library only).
         client.upload_file(str(HERE / "campaign_runs.py"))
         futures = {}
-        for n, b in enumerate(batches):
+        for b in batches:
             fut = client.submit(campaign_runs.run_batch, ehctl, strip(b), timeout_s, pure=False)
             futures[fut] = b
         lost = 0
