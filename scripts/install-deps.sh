@@ -37,6 +37,9 @@ python_packages=(
   "msgpack:msgpack"  # python-can's udp_multicast bus needs it
   # pinned: bridge/can/generated/ is compared with what this version generates
   "cantools==45.1.0:cantools"
+  "pyarrow:pyarrow"          # ehctl campaign: the Parquet table
+  "dask:dask"                # ehctl campaign --scheduler: a Dask distributed cluster
+  "distributed:distributed"
 )
 
 # ---- 1. Debian packages ------------------------------------------------------

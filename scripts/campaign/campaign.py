@@ -13,6 +13,7 @@ import concurrent.futures
 import json
 import os
 import pathlib
+import signal
 import sys
 import threading
 import time
@@ -113,7 +114,10 @@ class Progress:
         ran = self.done - self.start_done
         rate = ran / max(now - self.t0, 1e-9)
         left = self.total - self.done
-        eta = time.strftime("%M:%S", time.gmtime(left / rate)) if rate > 0 else "--:--"
+        eta = "-:--:--"
+        if rate > 0:
+            secs = int(left / rate)
+            eta = f"{secs // 3600}:{secs // 60 % 60:02d}:{secs % 60:02d}"
         line = (f"campaign: {self.done}/{self.total} runs ({100.0 * self.done / self.total:.0f} %), "
                 f"{rate:.1f} runs/s, ETA {eta}, {self.bad} not ok")
         sys.stderr.write(("\r" + line + "\033[K") if self.tty else line + "\n")
@@ -172,7 +176,7 @@ def execute_dask(address, ehctl, batches, timeout_s, on_done):
         # The workers import the runner from this file (standard library only).
         client.upload_file(str(HERE / "campaign_runs.py"))
         futures = {}
-        for n, b in enumerate(batches):
+        for b in batches:
             fut = client.submit(campaign_runs.run_batch, ehctl, strip(b), timeout_s, pure=False)
             futures[fut] = b
         lost = 0
@@ -203,6 +207,7 @@ def parse_args(argv):
     ap.add_argument("--worker-ehctl", default="")
     ap.add_argument("--fresh", action="store_true")
     ap.add_argument("--no-plots", action="store_true")
+    ap.add_argument("--check", action="store_true")
     return ap.parse_args(argv)
 
 
@@ -215,6 +220,13 @@ def main(argv):
     except campaign_spec.SpecError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
+    if args.check:
+        print(f"{args.spec}: ok, {campaign.n_runs} runs = {campaign.samples} samples x "
+              f"{len(campaign.cases)} cases (" +
+              ", ".join(f"{c['scenario']} {c['controller']} {c['friction_comp']}"
+                        for c in campaign.cases) + "); parameters: " +
+              ("; ".join(f"{p.key} {p.describe()}" for p in campaign.parameters) or "none"))
+        return 0
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     try:
@@ -247,6 +259,10 @@ def main(argv):
         journal.append(rows)
         progress.update(rows)
 
+    def stop(signum, frame):
+        raise KeyboardInterrupt  # SIGTERM stops like Ctrl-C: journal kept, exit 130
+
+    signal.signal(signal.SIGTERM, stop)
     t0 = time.monotonic()
     try:
         batches = batches_of(campaign, todo, batch)

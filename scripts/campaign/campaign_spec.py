@@ -40,14 +40,19 @@ class SpecError(Exception):
 
 
 class SpecLoader(yaml.SafeLoader):
-    """YAML 1.2 booleans only: `on`/`off`/`yes`/`no` stay strings (friction_comp: [on, off])."""
+    """YAML 1.2 booleans and floats: `on`/`off`/`yes`/`no` stay strings (friction_comp:
+    [on, off]) and 1e9 is a number, as yaml-cpp (ehctl's parameter files) reads them."""
 
 
+_BOOL, _FLOAT = "tag:yaml.org,2002:bool", "tag:yaml.org,2002:float"
 SpecLoader.yaml_implicit_resolvers = copy.deepcopy(yaml.SafeLoader.yaml_implicit_resolvers)
 for _first, _resolvers in SpecLoader.yaml_implicit_resolvers.items():
-    _resolvers[:] = [(tag, rx) for tag, rx in _resolvers if tag != "tag:yaml.org,2002:bool"]
-SpecLoader.add_implicit_resolver("tag:yaml.org,2002:bool", re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"),
+    _resolvers[:] = [(tag, rx) for tag, rx in _resolvers if tag not in (_BOOL, _FLOAT)]
+SpecLoader.add_implicit_resolver(_BOOL, re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"),
                                  list("tTfF"))
+SpecLoader.add_implicit_resolver(
+    _FLOAT, re.compile(r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?"
+                       r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$"), list("-+0123456789."))
 
 
 def set_text(value):
@@ -95,6 +100,12 @@ class Parameter:
             lo, hi, n = self.args
             return [self._abs(float(v)) for v in np.linspace(lo, hi, n)]
         return None  # uniform, normal: not a grid
+
+    def size(self):
+        """How many grid values (before the nominal is known)."""
+        if self.kind == "fixed":
+            return 1
+        return len(self.args) if self.kind == "list" else self.args[2]  # linspace
 
     def center(self):
         if self.kind == "uniform":
@@ -367,7 +378,7 @@ def load(path, ehctl):
             c.repeats = _number(loader, path, top["repeats"][1], "repeats", integer=True)
             if c.repeats < 1:
                 raise SpecError(path, top["repeats"][1], "repeats must be >= 1: zero runs")
-        c.grid_sizes = [len(p.grid_values()) for p in c.parameters]
+        c.grid_sizes = [p.size() for p in c.parameters]
         c.samples = int(np.prod(c.grid_sizes, dtype=np.int64)) * c.repeats
     else:
         if "repeats" in top:
