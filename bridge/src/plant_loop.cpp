@@ -29,7 +29,8 @@ bool PlantLoop::admit_command(std::int64_t seq, std::int64_t utime, bool usable,
   if (v == Verdict::kAccept && !usable) v = Verdict::kInvalid;
   // The controller's answer to a sample sent twice may come twice: the later copy is
   // expected, not a rejection.
-  if ((v == Verdict::kDuplicate || v == Verdict::kStale) && seq == resent_seq_) {
+  if ((v == Verdict::kDuplicate || v == Verdict::kStale) &&
+      std::find(resent_seqs_.begin(), resent_seqs_.end(), seq) != resent_seqs_.end()) {
     ++stats_.extra_copies;
     return false;
   }
@@ -73,7 +74,7 @@ void PlantLoop::resend_sample() {
   restamp(sample_buffer_.data(), sample_size_, loop_options_.auth, freshness_);
   lcm_.publish(sample_channel_, sample_buffer_.data(), sample_size_);
   ++stats_.samples_resent;
-  resent_seq_ = slot_.seq();
+  resent_seqs_[resent_next_++ % resent_seqs_.size()] = slot_.seq();
 }
 
 bool PlantLoop::wait_for_controller(std::string& error) {

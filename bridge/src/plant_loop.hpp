@@ -5,6 +5,7 @@
 /// (realtime), then apply it over [t_k, t_k+1). The watchdog, the command slot, the
 /// rejection counts, round-trip / jitter / deadline accounting and the status channel
 /// live here; a plant node adds only its model, its messages and its fail-safe.
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -163,7 +164,14 @@ class PlantLoop {
   std::vector<std::uint8_t> sample_buffer_;
   const char* sample_channel_ = nullptr;
   int sample_size_ = 0;
-  std::int64_t resent_seq_ = -1;  ///< the latest tick whose sample was sent again
+  /// The latest ticks whose sample was sent again (their answers may come twice).
+  std::array<std::int64_t, 16> resent_seqs_ = filled(-1);
+  std::size_t resent_next_ = 0;
+  static constexpr std::array<std::int64_t, 16> filled(std::int64_t v) {
+    std::array<std::int64_t, 16> a{};
+    for (auto& x : a) x = v;
+    return a;
+  }
   void resend_sample();
 };
 
