@@ -1,22 +1,16 @@
 #include "param_schema.hpp"
 
-#include <cmath>
-
-// yaml-cpp 0.7's node/impl.h trips GCC 12's -Wdangling-pointer (a false positive
-// reported at the header's lines once inlined here); silence it for that header only.
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 12
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wdangling-pointer"
-#endif
 #include <yaml-cpp/yaml.h>
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 12
-#pragma GCC diagnostic pop
-#endif
 
 #include <algorithm>
+#include <cerrno>
+#include <climits>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <sstream>
+#include <stdexcept>
 
 #include "errors.hpp"
 #include "number_format.hpp"
@@ -86,13 +80,70 @@ std::size_t display_width(const std::string& text) {
   }));
 }
 
+std::string expected_text(const ParamSchema::Field& field) {
+  switch (field.kind) {
+    case ParamSchema::Kind::kNumber: return "a number";
+    case ParamSchema::Kind::kInteger: return "an integer";
+    case ParamSchema::Kind::kBool: return "true or false";
+    case ParamSchema::Kind::kChoice: return "one of " + join(field.choices, ", ");
+  }
+  return "a value";
+}
+
+// A whole decimal number in int's range, nothing else ("1e3", "2.0" and "0x10" are not).
+bool parse_int(const std::string& text, int& out, bool& out_of_range) {
+  const std::string t(trim(text));
+  out_of_range = false;
+  if (t.empty()) return false;
+  std::size_t i = (t[0] == '-' || t[0] == '+') ? 1 : 0;
+  if (i == t.size()) return false;
+  for (std::size_t j = i; j < t.size(); ++j)
+    if (t[j] < '0' || t[j] > '9') return false;
+  errno = 0;
+  const long long value = std::strtoll(t.c_str(), nullptr, 10);
+  if (errno == ERANGE || value < INT_MIN || value > INT_MAX) {
+    out_of_range = true;
+    return false;
+  }
+  out = static_cast<int>(value);
+  return true;
+}
+
 }  // namespace
+
+void throw_unnamed_enum(const std::string& key) {
+  throw std::logic_error(key + ": an enum parameter needs enum_names()");
+}
+
+std::string field_comment(const FieldInfo& info) {
+  std::string text = std::string(info.what) + " [" + info.unit + "]";
+  if (*info.source != '\0') text += std::string(", ") + info.source;
+  return text;
+}
 
 void ParamSchema::add_number(const std::string& key, double& value, const std::string& comment) {
   Field field;
   field.key = key;
   field.comment = comment;
   field.number = &value;
+  fields_.push_back(std::move(field));
+}
+
+void ParamSchema::add_integer(const std::string& key, int& value, const std::string& comment) {
+  Field field;
+  field.key = key;
+  field.comment = comment;
+  field.kind = Kind::kInteger;
+  field.integer = &value;
+  fields_.push_back(std::move(field));
+}
+
+void ParamSchema::add_bool(const std::string& key, bool& value, const std::string& comment) {
+  Field field;
+  field.key = key;
+  field.comment = comment;
+  field.kind = Kind::kBool;
+  field.boolean = &value;
   fields_.push_back(std::move(field));
 }
 
@@ -103,6 +154,7 @@ void ParamSchema::add_choice(const std::string& key, std::vector<std::string> ch
   Field field;
   field.key = key;
   field.comment = comment;
+  field.kind = Kind::kChoice;
   field.choices = std::move(choices);
   field.get_choice = std::move(get);
   field.set_choice = std::move(set);
@@ -149,10 +201,37 @@ std::vector<std::string> ParamSchema::children(const std::string& section) const
 }
 
 std::string ParamSchema::value_text(const Field& field) const {
-  return field.is_choice() ? field.get_choice() : format_yaml_number(*field.number);
+  switch (field.kind) {
+    case Kind::kNumber: return format_yaml_number(*field.number);
+    case Kind::kInteger: return std::to_string(*field.integer);
+    case Kind::kBool: return *field.boolean ? "true" : "false";
+    case Kind::kChoice: return field.get_choice();
+  }
+  return "";
 }
 
 void ParamSchema::set_from_text(Field& field, const std::string& text, const std::string& where) {
+  if (field.kind == Kind::kInteger) {
+    int value = 0;
+    bool out_of_range = false;
+    if (!parse_int(text, value, out_of_range)) {
+      throw InputError(where + ": " + field.key + ": '" + std::string(trim(text)) + "' is " +
+                       (out_of_range ? "out of range for an integer" : "not an integer"));
+    }
+    *field.integer = value;
+    return;
+  }
+  if (field.kind == Kind::kBool) {
+    const std::string value(trim(text));
+    if (value == "true" || value == "1") {
+      *field.boolean = true;
+    } else if (value == "false" || value == "0") {
+      *field.boolean = false;
+    } else {
+      throw InputError(where + ": " + field.key + ": '" + value + "' is not true or false");
+    }
+    return;
+  }
   if (field.is_choice()) {
     const std::string value(trim(text));
     if (std::find(field.choices.begin(), field.choices.end(), value) == field.choices.end()) {
@@ -170,6 +249,9 @@ void ParamSchema::set_from_text(Field& field, const std::string& text, const std
 }
 
 void ParamSchema::load_yaml_file(const std::string& path) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error))
+    throw InputError(path + ": is a directory, not a parameter file");
   std::ifstream file(path);
   if (!file) throw InputError(path + ": cannot open parameter file for reading");
   std::ostringstream text;
@@ -186,7 +268,8 @@ void ParamSchema::load_yaml_text(const std::string& text, const std::string& nam
     throw InputError(at(name, e.mark) + ": YAML syntax error: " + e.msg);
   }
   try {
-    load_node(root, "", name);
+    std::map<std::string, std::string> seen;
+    load_node(root, "", name, seen);
   } catch (const YAML::Exception& e) {
     throw InputError(at(name, e.mark) + ": " + e.msg);
   }
@@ -194,7 +277,7 @@ void ParamSchema::load_yaml_text(const std::string& text, const std::string& nam
 }
 
 void ParamSchema::load_node(const YAML::Node& node, const std::string& section,
-                            const std::string& name) {
+                            const std::string& name, std::map<std::string, std::string>& seen) {
   if (node.IsNull()) return;  // an empty file or an empty section changes nothing
   if (!node.IsMap()) {
     throw InputError(at(name, node.Mark()) + ": " + (section.empty() ? "<top level>" : section) +
@@ -202,24 +285,29 @@ void ParamSchema::load_node(const YAML::Node& node, const std::string& section,
                      kind_of(node));
   }
   for (auto it = node.begin(); it != node.end(); ++it) {
-    const YAML::Node& key_node = it->first;
-    const YAML::Node& value = it->second;
+    // Copies: the iterator's pair is a temporary proxy, a reference into it dangles.
+    const YAML::Node key_node = it->first;
+    const YAML::Node value = it->second;
     if (!key_node.IsScalar()) {
       throw InputError(at(name, key_node.Mark()) + ": " +
                        (section.empty() ? "<top level>" : section) + ": keys must be names");
     }
     const std::string key = child_key(section, key_node.Scalar());
+    // A key (or section) given twice would silently let the last one win.
+    if (const auto first = seen.find(key); first != seen.end()) {
+      throw InputError(at(name, key_node.Mark()) + ": " + key + ": given twice (first at " +
+                       first->second + ")");
+    }
+    seen[key] = at_line(name, key_node.Mark());
     if (Field* field = find_mutable(key)) {
       if (!value.IsScalar()) {
         throw InputError(at(name, value.Mark()) + ": " + key + ": expected " +
-                         (field->is_choice() ? "one of " + join(field->choices, ", ")
-                                             : std::string("a number")) +
-                         ", got " + kind_of(value));
+                         expected_text(*field) + ", got " + kind_of(value));
       }
       set_from_text(*field, value.Scalar(), at(name, value.Mark()));
       origin_[key] = at_line(name, value.Mark());
     } else if (is_section(key)) {
-      load_node(value, key, name);
+      load_node(value, key, name, seen);
     } else {
       throw InputError(at(name, key_node.Mark()) + ": " + key + ": unknown key '" +
                        key_node.Scalar() + "' (expected one of: " + join(children(section), ", ") +
@@ -316,12 +404,6 @@ std::string ParamSchema::to_yaml(
     out += '\n';
   }
   return out;
-}
-
-Status check_whole_number(double value, double lo, double hi, const char* field) {
-  if (!(std::isfinite(value) && value == std::floor(value) && value >= lo && value <= hi))
-    return Status::error(StatusCode::kOutOfRange, field, "must be a whole number in range");
-  return Status::ok();
 }
 
 }  // namespace ehctl::cli

@@ -61,7 +61,7 @@ sim::EhbScenarioOptions ehb_scenario_options(const ScenarioChoice& c, const Para
                                              std::uint64_t seed, sim::Scalar scalar) {
   auto options = base_options<sim::EhbScenarioOptions>(c, params, seed, scalar);
   options.controller.friction_compensation = c.friction_comp == "on";
-  options.controller.type = sim::ehb_controller_type(c.controller);
+  options.controller.controller = sim::ehb_controller_type(c.controller);
   return options;
 }
 

@@ -23,7 +23,7 @@ sim::EhbScenarioOptions ehb_run_options(sim::EhbScenarioOptions o, const std::st
                                         sim::Scalar scalar, double scale) {
   o.scenario = scenario;
   o.controller.friction_compensation = comp;
-  o.controller.type = type;
+  o.controller.controller = type;
   o.scalar = scalar;
   o.friction_scale *= scale;
   return o;
@@ -99,10 +99,11 @@ void write_controller_table(const sim::EhbScenarioOptions& base, const std::file
   };
   const char* fz = "Fuzzy (paper B's)";
   const auto& c = base.controller;
-  const double fuzzy_slope = c.fuzzy_output_scale / c.fuzzy_error_scale;
+  const double fuzzy_slope = c.fuzzy.output_scale / c.fuzzy.error_scale;
   const double j_over_kh = base.plant.inertia / base.plant.hydraulic_gain();
-  const double pedal_slope = j_over_kh * c.pedal_reaching_rate * c.pedal_lambda +
-                             c.pedal_switching_gain * c.pedal_lambda / c.pedal_boundary_layer;
+  const double pedal_slope = j_over_kh * c.pedal_smc.reaching_rate * c.pedal_smc.lambda +
+                             c.pedal_smc.switching_gain * c.pedal_smc.lambda /
+                                 c.pedal_smc.boundary_layer;
   const Got fuzzy_pedal = g(fz, "ehb-pedal", "on"), smc_pedal = g("SMC", "ehb-pedal", "on");
   md << "\nWhere fuzzy stands: on the driver pedal test it tracks "
      << (fuzzy_pedal.m.rmse_mpa < smc_pedal.m.rmse_mpa ? "better" : "worse") << " than the SMC ("
@@ -125,7 +126,7 @@ void write_controller_table(const sim::EhbScenarioOptions& base, const std::file
      << fmt(g("SMC", "ehb-rect", "on").m.time_to_target_s)
      << " s for the SMC): the table's PB row, u ≈ 1 + ė/E_d, holds the approach rate near "
         "E_d = "
-     << fmt(c.fuzzy_error_rate_scale * 1e-6, "%.0f")
+     << fmt(c.fuzzy.error_rate_scale * 1e-6, "%.0f")
      << " MPa/s (load torque fed forward at the measured pressure, so u = 0 coasts), which "
         "is what keeps it from overshooting: with both universes saturated there is no room "
         "for the SMC's full-torque rise and model-based braking point, and a larger E_d "

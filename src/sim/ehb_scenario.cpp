@@ -33,66 +33,14 @@ constexpr double kPrefillTime = 0.1;
   throw cli::InputError(what + "." + s.field() + ": " + s.rule());
 }
 
-template <typename To, typename From>
-plant::EhbParams<To> cast_plant(const plant::EhbParams<From>& p) {
-  plant::EhbParams<To> q;
-  q.inertia = To(p.inertia);
-  q.motor_damping = To(p.motor_damping);
-  q.screw_lead = To(p.screw_lead);
-  q.screw_efficiency = To(p.screw_efficiency);
-  q.torque_limit = To(p.torque_limit);
-  q.no_load_speed = To(p.no_load_speed);
-  q.piston_area = To(p.piston_area);
-  q.max_stroke = To(p.max_stroke);
-  q.idle_stroke = To(p.idle_stroke);
-  q.dead_volume = To(p.dead_volume);
-  q.bulk_modulus = To(p.bulk_modulus);
-  q.fluid_viscosity = To(p.fluid_viscosity);
-  q.circuit_count = p.circuit_count;
-  for (std::size_t i = 0; i < q.circuits.size(); ++i) {
-    q.circuits[i].pipe_diameter = To(p.circuits[i].pipe_diameter);
-    q.circuits[i].pipe_length = To(p.circuits[i].pipe_length);
-    q.circuits[i].parallel_pipes = To(p.circuits[i].parallel_pipes);
-    q.circuits[i].wheel_area = To(p.circuits[i].wheel_area);
-    q.circuits[i].wheel_stiffness = To(p.circuits[i].wheel_stiffness);
-  }
-  q.pedal_ratio = To(p.pedal_ratio);
-  q.backup_ratio = To(p.backup_ratio);
-  q.substeps = p.substeps;
-  return q;
-}
-
-template <typename To>
-plant::EhbSensorParams<To> cast_sensors(const plant::EhbSensorParams<double>& s) {
-  plant::EhbSensorParams<To> q;
-  q.pedal_arm_radius = To(s.pedal_arm_radius);
-  q.pedal_angle_span = To(s.pedal_angle_span);
-  q.pedal_bits = s.pedal_bits;
-  q.pedal_noise_lsb = To(s.pedal_noise_lsb);
-  q.encoder_counts_per_rev = s.encoder_counts_per_rev;
-  q.pressure_range = To(s.pressure_range);
-  q.pressure_bits = s.pressure_bits;
-  q.pressure_noise = To(s.pressure_noise);
-  return q;
-}
-
-template <typename To>
-typename friction::Tustin<To>::Params cast_tustin(const friction::Tustin<double>::Params& p) {
-  typename friction::Tustin<To>::Params q;
-  q.shape = p.shape;
-  q.positive = {To(p.positive.f_c), To(p.positive.f_s), To(p.positive.v_s), To(p.positive.f_v)};
-  q.negative = {To(p.negative.f_c), To(p.negative.f_s), To(p.negative.v_s), To(p.negative.f_v)};
-  return q;
-}
-
 // Paper A §5.2: the compensator's four lines are a least-squares fit to friction
 // measured on a 5 mm/s grid over ±v_max (the controller's nominal Tustin stands in
 // for the rig measurements here; `ehctl identify four-line` does the same from data).
 template <typename T>
-typename friction::FourLine<T>::Params identified_four_line(const EhbControllerConfig& c) {
-  const friction::Tustin<double> nominal(c.compensator_tustin);
+typename friction::FourLine<T>::Params identified_four_line(const EhbCompensatorDesign& c) {
+  const friction::Tustin<double> nominal(c.nominal);
   std::vector<double> v, f;
-  const int n = static_cast<int>(std::lround(c.compensator_v_max / 0.005));
+  const int n = static_cast<int>(std::lround(c.v_max / 0.005));
   for (int i = -n; i <= n; ++i) {
     if (i == 0) continue;
     v.push_back(0.005 * i);
@@ -100,11 +48,7 @@ typename friction::FourLine<T>::Params identified_four_line(const EhbControllerC
   }
   const auto fit = identification::fit_four_line(v.data(), f.data(), v.size());
   if (!fit.status) bad("controller.compensator", fit.status);
-  const auto& p = fit.params;
-  typename friction::FourLine<T>::Params q;
-  q.positive = {T(p.positive.f_zero), T(p.positive.v_min), T(p.positive.f_min), T(p.positive.v_max), T(p.positive.f_max)};
-  q.negative = {T(p.negative.f_zero), T(p.negative.v_min), T(p.negative.f_min), T(p.negative.v_max), T(p.negative.f_max)};
-  return q;
+  return cast<T>(fit.params);
 }
 
 double duration_of(const std::string& scenario) { return ehb_scenario_duration(scenario); }
@@ -229,32 +173,12 @@ plant::EhbPlant<double> make_ehb_plant(const EhbScenarioOptions& o) {
 template <typename T>
 control::EhbPressureController<T> make_ehb_controller(const EhbScenarioOptions& o) {
   using Chain = control::EhbPressureController<T>;
-  auto p = Chain::Params::from_plant(cast_plant<T>(o.plant), cast_sensors<T>(o.sensors));
-  const auto& c = o.controller;
-  p.controller = c.type;
-  p.friction_compensation = c.friction_compensation;
-  p.smc.lambda = T(c.lambda);
-  p.smc.reaching_rate = T(c.reaching_rate);
-  p.smc.switching_gain = T(c.switching_gain);
-  p.smc.boundary_layer = T(c.boundary_layer);
-  p.pedal_smc.lambda = T(c.pedal_lambda);
-  p.pedal_smc.reaching_rate = T(c.pedal_reaching_rate);
-  p.pedal_smc.switching_gain = T(c.pedal_switching_gain);
-  p.pedal_smc.boundary_layer = T(c.pedal_boundary_layer);
-  p.pid.kp = T(c.pid_kp);
-  p.pid.ki = T(c.pid_ki);
-  p.pid.kd = T(c.pid_kd);
-  p.pid.derivative_filter = T(c.pid_derivative_filter);
-  p.fuzzy.error_scale = T(c.fuzzy_error_scale);
-  p.fuzzy.error_rate_scale = T(c.fuzzy_error_rate_scale);
-  p.fuzzy.friction_scale = T(c.fuzzy_friction_scale);
-  p.fuzzy.output_scale = T(c.fuzzy_output_scale);
-  p.prefill = c.prefill;
-  p.speed_filter_time_constant = T(c.speed_filter_time_constant);
-  p.smc.rest_speed_band = T(c.rest_speed_band);
+  auto p = field_cast<typename Chain::Params>(o.controller);
+  p.set_plant_model(cast<T>(o.plant), cast<T>(o.sensors));
   p.sample_time = T(kTick);
-  const auto tustin = cast_tustin<T>(c.compensator_tustin);
-  if (const Status s = tustin.validate(); !s) bad("controller.compensator", s);
+  const auto& c = o.compensator;
+  if (const Status s = c.validate(); !s) bad("controller.compensator", s);
+  if (const Status s = c.nominal.validate(); !s) bad("controller.compensator", s);
   const friction::FourLine<T> compensator(identified_four_line<T>(c));
   Chain chain(p, compensator);
   if (const Status s = chain.status(); !s) bad("controller", s);

@@ -17,28 +17,26 @@ namespace ehctl::sim {
 
 enum class Scalar { kDouble, kFloat };
 
-/// Controller tunables in double; cast to the controller's scalar when built.
-struct EhbControllerConfig {
-  control::EhbControllerType type = control::EhbControllerType::kSlidingMode;
-  bool friction_compensation = true;
-  double lambda = 80;            // [1/s]
-  double reaching_rate = 100;    // η [1/s]
-  double switching_gain = 0.2;   // K [N·m]
-  double boundary_layer = 2e7;   // Φ [Pa/s]
-  // Brake-by-wire pedal gain set (see ehb_pressure_controller.hpp).
-  double pedal_lambda = 15, pedal_reaching_rate = 1, pedal_switching_gain = 0.5,
-         pedal_boundary_layer = 8e6;
-  double pid_kp = 4e-6, pid_ki = 5e-5, pid_kd = 1e-7, pid_derivative_filter = 2e-3;  // [N·m/Pa...]
-  // Two-module fuzzy (ehb_fuzzy_pressure.hpp): E [Pa], E_d [Pa/s], E_f and U [N·m].
-  double fuzzy_error_scale = 5e5, fuzzy_error_rate_scale = 4e7, fuzzy_friction_scale = 3,
-         fuzzy_output_scale = 3;
-  bool prefill = true;
-  double speed_filter_time_constant = 2e-3;  // [s]
-  double rest_speed_band = 2e-3;          // [m/s]
-  // Compensator: paper A's four-line linearisation of this Tustin model up to v_max.
-  friction::Tustin<double>::Params compensator_tustin = plant::default_ehb_friction<double>();
-  double compensator_v_max = 0.1;  // [m/s]
+/// The ECU's friction compensator: paper A's four lines, least-squares fitted to this
+/// nominal Tustin model on a 5 mm/s grid over ±v_max (paper A §5.2).
+struct EhbCompensatorDesign {
+  friction::Tustin<double>::Params nominal = plant::default_ehb_friction<double>();
+  double v_max = 0.1;  ///< identification range [m/s]
+
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    EHCTL_FIELD(v, self, v_max, "identification range +-v_max", "m/s", "paper A 5.2, 100 mm/s");
+    v.section("", "", self.nominal);
+  }
+  /// The fit's grid has 2·v_max/5 mm points: bounded so a typo cannot ask for gigabytes.
+  Status validate() const {
+    if (!(v_max >= 0.01 && v_max <= 10))
+      return Status::error(StatusCode::kOutOfRange, "v_max", "must be in [0.01, 10] m/s");
+    return Status::ok();
+  }
 };
+
+using EhbChainParams = control::EhbPressureController<double>::Params;
 
 struct EhbScenarioOptions {
   std::string scenario = "ehb-pedal";  // ehb-rect | ehb-step | ehb-pedal
@@ -48,7 +46,10 @@ struct EhbScenarioOptions {
   friction::Tustin<double>::Params plant_friction = plant::default_ehb_friction<double>();
   double friction_scale = 1.0;     // multiplies the plant's true friction only
   plant::EhbSensorParams<double> sensors{};
-  EhbControllerConfig controller{};
+  /// The chain's parameters; the fields it derives from the plant and sensors are set
+  /// from `plant` and `sensors` when the chain is built (Params::set_plant_model).
+  EhbChainParams controller = EhbChainParams::from_plant({}, {});
+  EhbCompensatorDesign compensator{};
 };
 
 /// One sample per 1 ms tick.

@@ -76,7 +76,7 @@ std::vector<Sample> velocity_run(const EhsIdentificationOptions& o,
     const double v_ref = v_ref_of(t, arg);
     const double p_load = m.p1 - m.p2;
     double ff = 0;
-    if (o.feedforward != 0) {
+    if (o.feedforward) {
       const double drop = std::max((m.supply_pressure - (v_ref >= 0 ? p_load : -p_load)) / 2, 2e5);
       ff = area * v_ref / (k_orifice * std::sqrt(drop));
     }

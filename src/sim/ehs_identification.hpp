@@ -23,7 +23,7 @@ struct EhsIdentificationOptions {
   plant::EhsSensorParams<double> sensors{};
   double velocity_kp = 0.3;  // [1/(m/s)]: valve command per velocity error
   double velocity_ki = 30;   // [1/m]: per position error, ≈ 30 rad/s loop bandwidth
-  double feedforward = 1.0;  // flow feedforward on (1) / off (0)
+  bool feedforward = true;   // orifice-law flow feedforward
   // Damping loop, dynamic pressure feedback: valve command −= gain · bandpass((p1 − p2)·A).
   // The hydraulic mode (≈ 115 Hz) is nearly undamped, and in the Stribeck band
   // (≈ 3–19 mm/s) LuGre's σ1 term damps it negatively, so with the PI loop alone the
@@ -37,6 +37,39 @@ struct EhsIdentificationOptions {
   double pressure_feedback_centre = 400.0;  // [Hz]: band-pass centre frequency
   double pressure_feedback_q = 1.0;         // [-]: band-pass quality factor
   int four_line_repetitions = 5;
+
+  /// The loop's own settings (`identification.*`); plant, friction and sensors are the
+  /// scenario's.
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    constexpr const char* kChosen = "chosen (sim/ehs_identification.hpp)";
+    EHCTL_FIELD(v, self, velocity_kp, "PI velocity loop: valve command per velocity error",
+                "1/(m/s)", kChosen);
+    EHCTL_FIELD(v, self, velocity_ki, "PI velocity loop: valve command per position error, ~30 rad/s",
+                "1/m", kChosen);
+    EHCTL_FIELD(v, self, feedforward, "orifice-law flow feedforward on", "-", "");
+    EHCTL_FIELD_AS(v, self, pressure_feedback_gain, "damping.gain",
+                   "valve command per N of band-passed (p1 - p2)*A, 0 = off", "1/N", kChosen);
+    EHCTL_FIELD_AS(v, self, pressure_feedback_centre, "damping.centre",
+                   "band-pass centre: above the ~115 Hz mode, leads ~73 deg there", "Hz", kChosen);
+    EHCTL_FIELD_AS(v, self, pressure_feedback_q, "damping.q", "band-pass quality factor", "-",
+                   kChosen);
+    EHCTL_FIELD(v, self, four_line_repetitions, "runs averaged per four-line speed", "-",
+                "paper A section 5.2, five");
+  }
+
+  Status validate() const {
+    EHCTL_RETURN_IF_ERROR(check::positive(velocity_kp, "velocity_kp"));
+    EHCTL_RETURN_IF_ERROR(check::non_negative(velocity_ki, "velocity_ki"));
+    EHCTL_RETURN_IF_ERROR(check::non_negative(pressure_feedback_gain, "damping.gain"));
+    EHCTL_RETURN_IF_ERROR(check::positive(pressure_feedback_q, "damping.q"));
+    // Tustin pre-warping needs the centre below the 500 Hz Nyquist frequency.
+    if (!(pressure_feedback_centre > 0 && pressure_feedback_centre < 500))
+      return Status::error(StatusCode::kOutOfRange, "damping.centre", "must be in (0, 500) Hz");
+    if (four_line_repetitions < 1 || four_line_repetitions > 1000)
+      return Status::error(StatusCode::kOutOfRange, "four_line_repetitions", "must be in 1..1000");
+    return Status::ok();
+  }
 };
 
 /// One LuGre σ0/σ1 fit of the constant-acceleration runs.

@@ -15,60 +15,6 @@ namespace {
 
 constexpr double kTick = kEhsTick;
 
-template <typename To>
-friction::LugreParams<To> cast_lugre(const friction::LugreParams<double>& p) {
-  friction::LugreParams<To> q;
-  auto branch = [](const friction::LugreParams<double>::Branch& b) {
-    return typename friction::LugreParams<To>::Branch{To(b.f_c),    To(b.f_s),    To(b.v_s),
-                                                      To(b.sigma0), To(b.sigma1), To(b.sigma2)};
-  };
-  q.positive = branch(p.positive);
-  q.negative = branch(p.negative);
-  return q;
-}
-
-template <typename To>
-typename control::EhsForceController<To>::Params cast_controller(
-    const control::EhsForceController<double>::Params& p) {
-  typename control::EhsForceController<To>::Params q;
-  q.type = p.type;
-  q.compensation = p.compensation;
-  q.area = To(p.area);
-  q.velocity_filter = To(p.velocity_filter);
-  q.rate_feedforward = To(p.rate_feedforward);
-  q.compensator = cast_lugre<To>(p.compensator);
-  q.pid.kp = To(p.pid.kp);
-  q.pid.ki = To(p.pid.ki);
-  q.pid.kd = To(p.pid.kd);
-  q.pid.derivative_filter = To(p.pid.derivative_filter);
-  q.pid.output_min = To(p.pid.output_min);
-  q.pid.output_max = To(p.pid.output_max);
-  q.pid.anti_windup = p.pid.anti_windup;
-  q.pid.tracking_time = To(p.pid.tracking_time);
-  q.fuzzy.error_scale = To(p.fuzzy.error_scale);
-  q.fuzzy.friction_scale = To(p.fuzzy.friction_scale);
-  q.fuzzy.error_rate_scale = To(p.fuzzy.error_rate_scale);
-  q.fuzzy.output_scale = To(p.fuzzy.output_scale);
-  q.fuzzy.derivative_filter = To(p.fuzzy.derivative_filter);
-  q.fuzzy.output_small = To(p.fuzzy.output_small);
-  q.fuzzy.output_medium = To(p.fuzzy.output_medium);
-  q.fuzzy.conjunction = p.fuzzy.conjunction;
-  auto& s = q.smc;
-  const auto& d = p.smc;
-  s.area = To(d.area);
-  s.chamber_volume = To(d.chamber_volume);
-  s.bulk_modulus = To(d.bulk_modulus);
-  s.orifice_coefficient = To(d.orifice_coefficient);
-  s.leakage = To(d.leakage);
-  s.load_stiffness = To(d.load_stiffness);
-  s.min_pressure_drop = To(d.min_pressure_drop);
-  s.lambda = To(d.lambda);
-  s.reaching_rate = To(d.reaching_rate);
-  s.switching_gain = To(d.switching_gain);
-  s.boundary_layer = To(d.boundary_layer);
-  return q;
-}
-
 template <typename T>
 EhsRunResult run_typed(const EhsScenarioOptions& o) {
   const auto plant = make_ehs_plant(o.plant, o.plant_friction, o.friction_scale);
@@ -152,7 +98,8 @@ template <typename T>
 control::EhsForceController<T> make_ehs_controller(const EhsScenarioOptions& o) {
   if (const Status s = o.sensors.validate(); !s) bad_input("sensors", s);
   if (const Status s = o.controller.validate(); !s) bad_input("controller", s);
-  control::EhsForceController<T> controller(cast_controller<T>(o.controller));
+  control::EhsForceController<T> controller(
+      field_cast<typename control::EhsForceController<T>::Params>(o.controller));
   if (const Status s = controller.status(); !s) bad_input("controller", s);
   return controller;
 }

@@ -64,6 +64,7 @@
 /// @endcode
 
 #include "ehctl/control/fuzzy_friction_controller.hpp"
+#include "ehctl/core/fields.hpp"
 #include "ehctl/core/status.hpp"
 
 namespace ehctl::control {
@@ -80,6 +81,21 @@ class EhbFuzzyPressure {
     T friction_scale = T(3);      ///< E_f [N·m]: = U, the estimate passes 1:1
     T output_scale = T(3);        ///< U [N·m]: the motor torque limit
     fuzzy::TNorm conjunction = fuzzy::TNorm::kMinimum;  ///< AND of both modules
+
+    template <class Self, class Visitor>
+    static void visit_fields(Self& self, Visitor& v) {
+      EHCTL_FIELD(v, self, error_scale, "E, error universe edge", "Pa",
+                  "U/E = 6e-6 N*m/Pa, the active SMC's slope at rest (5.2e-6), grid-checked "
+                  "(ehb_fuzzy_pressure.hpp)");
+      EHCTL_FIELD(v, self, error_rate_scale, "E_d, error-rate universe edge", "Pa/s",
+                  "E/E_d = 12.5 ms decay; also the slew rate of large steps, faster overshoots "
+                  "(grid, ehb_fuzzy_pressure.hpp)");
+      EHCTL_FIELD(v, self, friction_scale, "E_f", "N*m",
+                  "= output_scale, so the compensator's torque passes 1:1");
+      EHCTL_FIELD(v, self, output_scale, "U", "N*m",
+                  "= plant.torque_limit, the fuzzy part may use the whole motor");
+      EHCTL_DERIVED_FIELD(v, self, conjunction, "AND of both modules", "-");
+    }
 
     Status validate() const {
       EHCTL_RETURN_IF_ERROR(check::positive(error_scale, "error_scale"));

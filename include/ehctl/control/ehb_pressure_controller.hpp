@@ -47,6 +47,7 @@
 #include "ehctl/control/pid.hpp"
 #include "ehctl/control/pressure_map.hpp"
 #include "ehctl/control/sliding_mode.hpp"
+#include "ehctl/core/fields.hpp"
 #include "ehctl/core/status.hpp"
 #include "ehctl/estimation/pedal_stroke_filter.hpp"
 #include "ehctl/friction/four_line.hpp"
@@ -121,30 +122,63 @@ class EhbPressureController {
     }
 
     /// Model parameters from the plant and its sensors (the ECU's copies: encoder
-    /// resolution, pedal arm radius), design parameters from the defaults.
+    /// resolution, pedal arm radius), design parameters from the defaults; the fuzzy
+    /// scales U and E_f default to the motor's torque limit.
     static Params from_plant(const plant::EhbParams<T>& plant,
                              const plant::EhbSensorParams<T>& sensors = {}) {
       Params p;
-      auto with_design = [&plant](const typename Smc::Params& design) {
-        typename Smc::Params q = Smc::Params::from_plant(plant);
-        q.lambda = design.lambda;
-        q.reaching_rate = design.reaching_rate;
-        q.switching_gain = design.switching_gain;
-        q.boundary_layer = design.boundary_layer;
-        return q;
-      };
-      p.smc = with_design(default_smc());
-      p.pedal_smc = with_design(default_pedal_smc());
-      p.load_torque_per_pa = plant.load_torque(T(1));
-      p.pid.output_min = -plant.torque_limit;
-      p.pid.output_max = plant.torque_limit;
+      p.set_plant_model(plant, sensors);
       p.fuzzy.output_scale = plant.torque_limit;
       p.fuzzy.friction_scale = plant.torque_limit;
-      p.idle_stroke = plant.idle_stroke;
-      p.map.pedal_ratio = plant.pedal_ratio;
-      p.radians_per_count = sensors.radians_per_count();
-      p.pedal_arm_radius = sensors.pedal_arm_radius;
       return p;
+    }
+
+    /// Copies what the ECU knows of the plant and its sensors (the derived fields of the
+    /// field list) and leaves every design parameter alone.
+    void set_plant_model(const plant::EhbParams<T>& plant,
+                         const plant::EhbSensorParams<T>& sensors) {
+      smc.set_model(plant);
+      pedal_smc.set_model(plant);
+      load_torque_per_pa = plant.load_torque(T(1));
+      pid.output_min = -plant.torque_limit;
+      pid.output_max = plant.torque_limit;
+      idle_stroke = plant.idle_stroke;
+      map.pedal_ratio = plant.pedal_ratio;
+      radians_per_count = sensors.radians_per_count();
+      pedal_arm_radius = sensors.pedal_arm_radius;
+    }
+
+    template <class Self, class Visitor>
+    static void visit_fields(Self& self, Visitor& v) {
+      static constexpr const char* kPedalSmcHidden[] = {"rest_speed_band", nullptr};
+      static constexpr const char* kPidHidden[] = {"output_min", "output_max", nullptr};
+      static constexpr const char* kMapHidden[] = {"pedal_ratio", nullptr};
+      static constexpr const char* kFilterHidden[] = {"sample_time", nullptr};
+      EHCTL_DERIVED_FIELD(v, self, controller, "controller type (--controller)", "-");
+      EHCTL_DERIVED_FIELD(v, self, friction_compensation, "compensator on (--friction-comp)", "-");
+      EHCTL_DERIVED_FIELD(v, self, sample_time, "Ts", "s");
+      EHCTL_DERIVED_FIELD(v, self, radians_per_count, "encoder resolution", "rad/count");
+      EHCTL_DERIVED_FIELD(v, self, pedal_arm_radius, "r_p (sensors' pedal_arm_radius)", "m");
+      v.section("", "", self.smc);  // active braking: controller.lambda, ...
+      EHCTL_FIELD(v, self, speed_filter_time_constant, "encoder speed filter", "s",
+                  "1 count/ms = 1.5 rad/s of quantisation");
+      EHCTL_FIELD(v, self, prefill, "virtual pressure in the idle stroke", "-", "");
+      v.section("pedal", "SMC gains under the driver's pedal (brake-by-wire): soft",
+                self.pedal_smc, kPedalSmcHidden);
+      v.section("pid", "PID baseline, pressure error -> torque", self.pid, kPidHidden);
+      v.section("fuzzy",
+                "paper B's two-module fuzzy on the EHB, pressure error -> torque (rule tables: "
+                "ehb_fuzzy_pressure.hpp)",
+                self.fuzzy);
+      EHCTL_DERIVED_FIELD(v, self, load_torque_per_pa, "c_p", "N*m/Pa");
+      v.section("map", "desired pressure map D_P (pressure_map.hpp)", self.map, kMapHidden);
+      v.section("pedal_filter", "steady-state pedal-stroke Kalman filter K_F (paper A eq. 36)",
+                self.pedal_filter, kFilterHidden);
+      EHCTL_DERIVED_FIELD(v, self, idle_stroke, "piston idle stroke (plant's)", "m");
+      EHCTL_FIELD(v, self, prefill_push_rod, "push-rod stroke that counts as pedal touched", "m",
+                  "chosen");
+      EHCTL_FIELD(v, self, home_tolerance, "released and this close to home: motor off", "m",
+                  "chosen");
     }
 
     Status validate() const {

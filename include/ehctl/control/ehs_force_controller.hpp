@@ -38,6 +38,7 @@
 #include "ehctl/control/ehs_force_smc.hpp"
 #include "ehctl/control/fuzzy_friction_controller.hpp"
 #include "ehctl/control/pid.hpp"
+#include "ehctl/core/fields.hpp"
 #include "ehctl/core/status.hpp"
 #include "ehctl/friction/lugre.hpp"
 #include "ehctl/friction/lugre_steady.hpp"
@@ -131,6 +132,26 @@ class EhsForceController {
     void set_plant_model(const plant::EhsParams<T>& plant) {
       area = plant.area();
       smc.set_model(plant);
+    }
+
+    template <class Self, class Visitor>
+    static void visit_fields(Self& self, Visitor& v) {
+      static constexpr const char* kPidHidden[] = {"output_min", "output_max", nullptr};
+      EHCTL_DERIVED_FIELD(v, self, type, "controller (--controller)", "-");
+      EHCTL_DERIVED_FIELD(v, self, compensation, "friction estimate (--friction-comp)", "-");
+      EHCTL_DERIVED_FIELD(v, self, area, "A (plant's)", "m^2");
+      EHCTL_FIELD(v, self, velocity_filter, "encoder velocity filter time constant", "s",
+                  "5 ms, chosen");
+      EHCTL_FIELD(v, self, rate_feedforward,
+                  "weight of the command-rate feed-forward PID and fuzzy both get: 1 = the "
+                  "model's opening for C*dF_cmd/dt, 0 = off",
+                  "-", "paper B has none");
+      v.section("compensator", "estimated friction, LuGre", self.compensator);
+      v.section("pid", "PID, force error [N] -> valve command [-]", self.pid, kPidHidden);
+      v.section("fuzzy", "two-module fuzzy (fuzzy_friction_controller.hpp: rule tables)",
+                self.fuzzy);
+      v.section("smc", "sliding-mode force control (ehs_force_smc.hpp); model from plant.*",
+                self.smc);
     }
 
     Status validate() const {

@@ -40,6 +40,7 @@
 #include <cmath>
 
 #include "ehctl/core/math.hpp"
+#include "ehctl/core/fields.hpp"
 #include "ehctl/core/status.hpp"
 #include "ehctl/plant/ehs_params.hpp"
 
@@ -64,6 +65,23 @@ class EhsForceSmc {
     T reaching_rate = T(60);     ///< η [1/s]
     T switching_gain = T(2000);  ///< K_s [N/s]
     T boundary_layer = T(100);   ///< Φ [N]
+
+    template <class Self, class Visitor>
+    static void visit_fields(Self& self, Visitor& v) {
+      constexpr const char* kTuned = "tuned against the load cell (ehs_force_controller.hpp)";
+      EHCTL_DERIVED_FIELD(v, self, area, "A", "m^2");
+      EHCTL_DERIVED_FIELD(v, self, chamber_volume, "V0", "m^3");
+      EHCTL_DERIVED_FIELD(v, self, bulk_modulus, "beta", "Pa");
+      EHCTL_DERIVED_FIELD(v, self, orifice_coefficient, "K", "m^3/(s*Pa^0.5)");
+      EHCTL_DERIVED_FIELD(v, self, leakage, "C_l", "m^3/(s*Pa)");
+      EHCTL_DERIVED_FIELD(v, self, load_stiffness, "k_L", "N/m");
+      EHCTL_FIELD(v, self, lambda, "integral weight lambda", "1/s", kTuned);
+      EHCTL_FIELD(v, self, reaching_rate, "reaching rate eta", "1/s", kTuned);
+      EHCTL_FIELD(v, self, switching_gain, "switching gain K_s", "N/s", kTuned);
+      EHCTL_FIELD(v, self, boundary_layer, "boundary layer Phi", "N", kTuned);
+      EHCTL_FIELD(v, self, min_pressure_drop, "floor of the orifice drop (no 1/0)", "Pa",
+                  "chosen");
+    }
 
     /// Default design with the model of `p` (set_model).
     static Params from_plant(const plant::EhsParams<T>& p) {

@@ -86,6 +86,7 @@
 #include <cstdint>
 
 #include "ehctl/control/fuzzy/fuzzy.hpp"
+#include "ehctl/core/fields.hpp"
 #include "ehctl/core/status.hpp"
 
 namespace ehctl::control {
@@ -119,6 +120,25 @@ class FuzzyFrictionController {
     T output_small = T(1) / T(3);
     T output_medium = T(2) / T(3);
     fuzzy::TNorm conjunction = fuzzy::TNorm::kMinimum;  ///< AND of both modules
+
+    template <class Self, class Visitor>
+    static void visit_fields(Self& self, Visitor& v) {
+      constexpr const char* kTuned = "tuned against the load cell (ehs_force_controller.hpp)";
+      EHCTL_FIELD(v, self, error_scale, "E, error at universe edge", "N", kTuned);
+      EHCTL_FIELD(v, self, friction_scale, "E_f, friction estimate at universe edge", "N",
+                  "= E, so m ~ (e + F^)/E");
+      EHCTL_FIELD(v, self, error_rate_scale, "E_d, error rate at universe edge", "N/s",
+                  "E/E_d = 5 ms ~ T_d, tuned against the load cell (ehs_force_controller.hpp)");
+      EHCTL_FIELD(v, self, output_scale, "U, command at output PB", "-",
+                  "1, the full valve for big errors");
+      EHCTL_FIELD(v, self, output_small, "centre of output PS (NS mirrored) as a fraction of U",
+                  "-", "0.05, gentle near zero error, tuned against the load cell");
+      EHCTL_FIELD(v, self, output_medium, "centre of output PM (NM mirrored) as a fraction of U",
+                  "-", "0.12, tuned against the load cell");
+      EHCTL_FIELD(v, self, derivative_filter, "error-rate filter time constant", "s",
+                  "5 ms, chosen");
+      EHCTL_DERIVED_FIELD(v, self, conjunction, "AND of both modules", "-");
+    }
 
     Status validate() const {
       EHCTL_RETURN_IF_ERROR(check::positive(error_scale, "error_scale"));

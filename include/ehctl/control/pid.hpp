@@ -28,12 +28,17 @@
 #include <cmath>
 #include <limits>
 
+#include "ehctl/core/fields.hpp"
 #include "ehctl/core/math.hpp"
 #include "ehctl/core/status.hpp"
 
 namespace ehctl::control {
 
 enum class AntiWindup { kNone, kConditionalIntegration, kBackCalculation };
+
+inline constexpr const char* kAntiWindupNames[] = {"none", "conditional_integration",
+                                                   "back_calculation"};
+constexpr EnumNames enum_names(AntiWindup) { return {kAntiWindupNames, 3}; }
 
 template <typename T>
 class Pid {
@@ -49,6 +54,19 @@ class Pid {
     T output_max = std::numeric_limits<T>::infinity();   ///< [u]
     AntiWindup anti_windup = AntiWindup::kConditionalIntegration;
     T tracking_time = T(0.1);    ///< T_t of back-calculation [s], > 0
+
+    template <class Self, class Visitor>
+    static void visit_fields(Self& self, Visitor& v) {
+      EHCTL_FIELD(v, self, kp, "proportional gain", "u/e", "");
+      EHCTL_FIELD(v, self, ki, "integral gain", "u/(e*s)", "");
+      EHCTL_FIELD(v, self, kd, "derivative gain", "u*s/e", "");
+      EHCTL_FIELD(v, self, derivative_filter, "derivative filter time constant", "s", "");
+      EHCTL_FIELD(v, self, output_min, "lower output limit (-inf: none)", "u", "");
+      EHCTL_FIELD(v, self, output_max, "upper output limit (inf: none)", "u", "");
+      EHCTL_FIELD(v, self, anti_windup,
+                  "anti-windup: none | conditional_integration | back_calculation", "-", "");
+      EHCTL_FIELD(v, self, tracking_time, "back-calculation anti-windup time constant", "s", "");
+    }
 
     Status validate() const {
       EHCTL_RETURN_IF_ERROR(check::finite(kp, "kp"));

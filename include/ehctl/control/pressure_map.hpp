@@ -33,6 +33,7 @@
 #include <cmath>
 #include <cstddef>
 
+#include "ehctl/core/fields.hpp"
 #include "ehctl/core/status.hpp"
 
 namespace ehctl::control {
@@ -44,6 +45,15 @@ struct PressureMapParams {
   T a = T(1e8);               ///< linear coefficient [Pa/m], >= 0
   T b = T(8e9);               ///< quadratic coefficient [Pa/m²]; < 0 only if p_max comes first
   T p_max = T(15e6);          ///< clamp [Pa], > 0
+
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    EHCTL_FIELD(v, self, pedal_ratio, "pedal stroke / push-rod stroke", "-", "paper A 4");
+    EHCTL_FIELD(v, self, idle_stroke, "push-rod idle stroke x_idle", "m", "paper A 4.2");
+    EHCTL_FIELD(v, self, a, "linear coefficient of p(d) = a*d + b*d^2", "Pa/m", "pressure_map.hpp");
+    EHCTL_FIELD(v, self, b, "quadratic coefficient", "Pa/m^2", "pressure_map.hpp");
+    EHCTL_FIELD(v, self, p_max, "pressure clamp", "Pa", "pressure_map.hpp");
+  }
 
   Status validate() const {
     EHCTL_RETURN_IF_ERROR(check::positive(pedal_ratio, "pedal_ratio"));

@@ -33,6 +33,7 @@
 #include <cmath>
 
 #include "ehctl/core/math.hpp"
+#include "ehctl/core/fields.hpp"
 #include "ehctl/core/status.hpp"
 #include "ehctl/friction/four_line.hpp"
 #include "ehctl/friction/friction_model.hpp"
@@ -64,16 +65,41 @@ class SlidingModePressureController {
     T rest_speed_band = T(2e-3);       ///< |v*| over which the at-rest compensation fades in [m/s]
     bool friction_compensation = true;
 
+    template <class Self, class Visitor>
+    static void visit_fields(Self& self, Visitor& v) {
+      EHCTL_DERIVED_FIELD(v, self, inertia, "J", "kg*m^2");
+      EHCTL_DERIVED_FIELD(v, self, damping, "B", "N*m*s/rad");
+      EHCTL_DERIVED_FIELD(v, self, hydraulic_gain, "K_h = dp/dtheta", "Pa/rad");
+      EHCTL_DERIVED_FIELD(v, self, load_torque_per_pa, "c_p", "N*m/Pa");
+      EHCTL_DERIVED_FIELD(v, self, stroke_per_rad, "P_h/2pi", "m/rad");
+      EHCTL_FIELD(v, self, lambda, "sliding surface slope lambda", "1/s", "tuned (README, EHB)");
+      EHCTL_FIELD(v, self, reaching_rate, "proportional reaching rate eta", "1/s",
+                  "tuned (README, EHB)");
+      EHCTL_FIELD(v, self, switching_gain, "switching gain K, above the friction model error",
+                  "N*m", "tuned (README, EHB)");
+      EHCTL_FIELD(v, self, boundary_layer, "boundary layer Phi", "Pa/s", "tuned (README, EHB)");
+      EHCTL_DERIVED_FIELD(v, self, torque_limit, "|T_m| limit", "N*m");
+      EHCTL_FIELD(v, self, rest_speed, "rotor speed below which it counts as at rest", "rad/s",
+                  "chosen");
+      EHCTL_FIELD(v, self, rest_speed_band, "at-rest compensation fade-in", "m/s", "chosen");
+      EHCTL_DERIVED_FIELD(v, self, friction_compensation, "compensator on", "-");
+    }
+
     /// Model parameters from the plant's parameter set (the nominal design model).
     static Params from_plant(const plant::EhbParams<T>& p) {
       Params c;
-      c.inertia = p.inertia;
-      c.damping = p.motor_damping;
-      c.hydraulic_gain = p.hydraulic_gain();
-      c.load_torque_per_pa = p.load_torque(T(1));
-      c.stroke_per_rad = p.stroke_per_rad();
-      c.torque_limit = p.torque_limit;
+      c.set_model(p);
       return c;
+    }
+    /// Copies the model fields (the derived ones of the field list) from the plant's
+    /// parameter set, leaving the design alone.
+    void set_model(const plant::EhbParams<T>& p) {
+      inertia = p.inertia;
+      damping = p.motor_damping;
+      hydraulic_gain = p.hydraulic_gain();
+      load_torque_per_pa = p.load_torque(T(1));
+      stroke_per_rad = p.stroke_per_rad();
+      torque_limit = p.torque_limit;
     }
 
     Status validate() const {

@@ -36,6 +36,7 @@
 
 #include <cmath>
 
+#include "ehctl/core/fields.hpp"
 #include "ehctl/core/status.hpp"
 #include "ehctl/estimation/kalman_filter.hpp"
 #include "ehctl/estimation/steady_state_kalman.hpp"
@@ -62,6 +63,19 @@ struct PedalStrokeFilterParams {
   T initial_velocity = T(0);        ///< ṡ(0) [m/s]
   T initial_stroke_std = T(1e-3);   ///< σ of s(0) [m], >= 0 (pedal at rest ± 1 mm)
   T initial_velocity_std = T(0.1);  ///< σ of ṡ(0) [m/s], >= 0
+
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    EHCTL_FIELD(v, self, sample_time, "Ts", "s", "");
+    EHCTL_FIELD(v, self, acceleration_noise_std, "sigma_a, pedal acceleration noise", "m/s^2",
+                "chosen (pedal_stroke_filter.hpp)");
+    EHCTL_FIELD(v, self, measurement_noise_std, "sigma_y, stroke measurement noise", "m",
+                "12 bit over 0.6 rad x 0.25 m, 1 LSB rms");
+    EHCTL_FIELD(v, self, initial_stroke, "s(0)", "m", "");
+    EHCTL_FIELD(v, self, initial_velocity, "ds/dt(0)", "m/s", "");
+    EHCTL_FIELD(v, self, initial_stroke_std, "sigma of s(0)", "m", "pedal at rest +- 1 mm");
+    EHCTL_FIELD(v, self, initial_velocity_std, "sigma of ds/dt(0)", "m/s", "");
+  }
 
   Status validate() const {
     EHCTL_RETURN_IF_ERROR(check::positive(sample_time, "sample_time"));

@@ -13,6 +13,7 @@
 #include <cmath>
 
 #include "ehctl/core/math.hpp"
+#include "ehctl/core/fields.hpp"
 #include "ehctl/core/status.hpp"
 #include "ehctl/friction/friction_model.hpp"
 #include "ehctl/friction/static_friction_model.hpp"
@@ -38,6 +39,17 @@ struct FourLineBranch {
   T f_min = T(171.6273);   ///< friction at v_min [N or N·m], >= 0
   T v_max = T(0.1);        ///< speed of the last point v_pmax [m/s or rad/s], > v_min
   T f_max = T(180.6727);   ///< friction at v_max [N or N·m], >= 0
+
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    constexpr const char* kSource = "Tustin-derived, paper B Table 2";
+    EHCTL_FIELD(v, self, f_zero, "friction at 0+ (= F_s)", "N or N*m", kSource);
+    EHCTL_FIELD(v, self, v_min, "speed of minimum friction v_pm, > 0", "m/s or rad/s", kSource);
+    EHCTL_FIELD(v, self, f_min, "friction at v_min", "N or N*m", kSource);
+    EHCTL_FIELD(v, self, v_max, "speed of the last point v_pmax, > v_min", "m/s or rad/s",
+                "chosen: 0.1 m/s");
+    EHCTL_FIELD(v, self, f_max, "friction at v_max", "N or N*m", kSource);
+  }
 
   Status validate(bool is_positive = true) const {
     EHCTL_RETURN_IF_ERROR(check::non_negative(f_zero, EHCTL_BRANCH_FIELD(is_positive, "f_zero")));
@@ -68,6 +80,11 @@ struct FourLineParams {
   FourLineBranch<T> positive{};  ///< v > 0
   FourLineBranch<T> negative{T(372.657), T(0.0467356), T(202.9594), T(0.1),
                              T(209.3280)};  ///< v < 0
+
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    visit_branches(self, v);
+  }
 
   Status validate() const {
     EHCTL_RETURN_IF_ERROR(positive.validate(true));

@@ -32,6 +32,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "ehctl/core/fields.hpp"
 #include "ehctl/core/status.hpp"
 
 namespace ehctl::friction {
@@ -42,6 +43,16 @@ struct NoState {};
 /// Stribeck curve shape: `exp(-|v|/v_s)` (paper A's Tustin) or `exp(-(v/v_s)^2)`
 /// (paper B's LuGre g(v)).
 enum class StribeckShape { kExponential, kGaussian };
+
+inline constexpr const char* kStribeckShapeNames[] = {"exponential", "gaussian"};
+constexpr EnumNames enum_names(StribeckShape) { return {kStribeckShapeNames, 2}; }
+
+/// The two direction branches of a friction parameter set, as field-list sections.
+template <class Self, class Visitor>
+void visit_branches(Self& self, Visitor& v) {
+  v.section("positive", "used for v > 0", self.positive);
+  v.section("negative", "used for v < 0 (magnitudes: the force is negative)", self.negative);
+}
 
 namespace internal {
 template <typename M, typename = void>

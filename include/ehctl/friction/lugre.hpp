@@ -23,6 +23,7 @@
 
 #include "ehctl/core/integrators.hpp"
 #include "ehctl/core/math.hpp"
+#include "ehctl/core/fields.hpp"
 #include "ehctl/core/status.hpp"
 #include "ehctl/friction/friction_model.hpp"
 #include "ehctl/friction/stribeck.hpp"
@@ -39,6 +40,17 @@ struct LugreParams {
     T sigma0 = T(2e6);    ///< bristle stiffness σ0 [N/m or N·m/rad], > 0
     T sigma1 = T(1000);   ///< bristle damping σ1 [N·s/m or N·m·s/rad], >= 0
     T sigma2 = T(175.202);  ///< viscous coefficient σ2 [N·s/m or N·m·s/rad], >= 0
+
+    template <class Self, class Visitor>
+    static void visit_fields(Self& self, Visitor& v) {
+      EHCTL_FIELD(v, self, f_c, "Coulomb friction F_c", "N or N*m", "paper B Table 2");
+      EHCTL_FIELD(v, self, f_s, "static friction F_s, >= f_c", "N or N*m", "paper B Table 2");
+      EHCTL_FIELD(v, self, v_s, "Stribeck velocity, > 0", "m/s or rad/s", "paper B Table 2");
+      EHCTL_FIELD(v, self, sigma0, "bristle stiffness, > 0", "N/m or N*m/rad", "paper B Table 2");
+      EHCTL_FIELD(v, self, sigma1, "bristle damping", "N*s/m or N*m*s/rad", "paper B Table 2");
+      EHCTL_FIELD(v, self, sigma2, "viscous coefficient", "N*s/m or N*m*s/rad",
+                  "paper B Table 2");
+    }
 
     Status validate(bool is_positive = true) const {
       EHCTL_RETURN_IF_ERROR(check::non_negative(f_c, EHCTL_BRANCH_FIELD(is_positive, "f_c")));
@@ -59,6 +71,11 @@ struct LugreParams {
 
   Branch positive{};  ///< v > 0 (and v = 0 after positive motion)
   Branch negative{T(194.730), T(372.657), T(0.00966), T(6e5), T(1000), T(145.923)};  ///< v < 0
+
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    visit_branches(self, v);
+  }
 
   Status validate() const {
     EHCTL_RETURN_IF_ERROR(positive.validate(true));

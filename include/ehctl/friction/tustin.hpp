@@ -9,6 +9,7 @@
 /// with `breakaway_force()` (= f_s of the branch).
 
 #include "ehctl/core/math.hpp"
+#include "ehctl/core/fields.hpp"
 #include "ehctl/core/status.hpp"
 #include "ehctl/friction/friction_model.hpp"
 #include "ehctl/friction/static_friction_model.hpp"
@@ -24,6 +25,16 @@ struct TustinBranch {
   T f_s = T(456.037);  ///< static (breakaway) level [N or N·m], >= f_c
   T v_s = T(0.00756);  ///< Stribeck velocity [m/s or rad/s], > 0
   T f_v = T(175.202);  ///< viscous coefficient [N·s/m or N·m·s/rad], >= 0
+
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    // The source of the values is the owner's (paper B Table 2 by default, the EHB
+    // plant's in its parameter set): its section comment says it.
+    EHCTL_FIELD(v, self, f_c, "Coulomb friction F_c", "N or N*m", "");
+    EHCTL_FIELD(v, self, f_s, "static (breakaway) friction F_s, >= f_c", "N or N*m", "");
+    EHCTL_FIELD(v, self, v_s, "Stribeck velocity, > 0", "m/s or rad/s", "");
+    EHCTL_FIELD(v, self, f_v, "viscous coefficient sigma2", "N*s/m or N*m*s/rad", "");
+  }
 
   Status validate(bool is_positive = true) const {
     EHCTL_RETURN_IF_ERROR(check::non_negative(f_c, EHCTL_BRANCH_FIELD(is_positive, "f_c")));
@@ -47,6 +58,13 @@ struct TustinParams {
   StribeckShape shape = StribeckShape::kExponential;
   TustinBranch<T> positive{};                                                ///< used for v > 0
   TustinBranch<T> negative{T(194.730), T(372.657), T(0.00966), T(145.923)};  ///< v < 0, Table 2
+
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    EHCTL_FIELD(v, self, shape, "Stribeck shape s(v): exponential exp(-|v|/v_s) (paper A) | "
+                "gaussian exp(-(v/v_s)^2)", "-", "");
+    visit_branches(self, v);
+  }
 
   Status validate() const {
     EHCTL_RETURN_IF_ERROR(positive.validate(true));

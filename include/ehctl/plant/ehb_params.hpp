@@ -14,6 +14,7 @@
 #include <array>
 #include <cmath>
 
+#include "ehctl/core/fields.hpp"
 #include "ehctl/core/status.hpp"
 
 namespace ehctl::plant {
@@ -34,6 +35,16 @@ struct EhbCircuit {
   /// take 3.6 cm³ at 10 MPa (1.2 cm³ per front, 0.6 cm³ per rear caliper, typical
   /// catalogue figures): k_w = A_w²/C, C = 3.6e-13 m³/Pa.
   T wheel_stiffness = T(1.3029e8);
+
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    EHCTL_FIELD(v, self, pipe_diameter, "d_p", "m", "3/16 in brake line, 3.2 mm bore");
+    EHCTL_FIELD(v, self, pipe_length, "L_p", "m", "between a front (1.2 m) and a rear (4 m) line");
+    EHCTL_FIELD(v, self, parallel_pipes, "lines in parallel", "-", "4 wheels");
+    EHCTL_FIELD(v, self, wheel_area, "A_w", "m^2", "2 x (54 mm front + 38 mm rear) caliper pistons");
+    EHCTL_FIELD(v, self, wheel_stiffness, "k_w", "N/m",
+                "3.6 cm^3 of caliper volume at 10 MPa (catalogue)");
+  }
 
   Status validate() const {
     EHCTL_RETURN_IF_ERROR(check::positive(pipe_diameter, "circuit.pipe_diameter"));
@@ -129,6 +140,39 @@ struct EhbParams {
     T compliance = ((max_stroke - idle_stroke) * piston_area + dead_volume) / bulk_modulus;
     for (int i = 0; i < circuit_count; ++i) compliance += wheel_compliance(i);
     return piston_area * stroke_per_rad() / compliance;
+  }
+
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    constexpr const char* kCar = "chosen for a passenger car (ehb_params.hpp)";
+    EHCTL_FIELD(v, self, inertia, "J_e", "kg*m^2", "400 W BLDC rotor 1.2e-4 + screw and nut 0.6e-4");
+    EHCTL_FIELD(v, self, motor_damping, "B_m", "N*m*s/rad",
+                "bearings and windings, 0.05 N*m at 500 rad/s");
+    EHCTL_FIELD(v, self, screw_lead, "P_h", "m/rev", "2 mm miniature ball screw");
+    EHCTL_FIELD(v, self, screw_efficiency, "eta_h", "-", "ball-screw catalogue value");
+    EHCTL_FIELD(v, self, torque_limit, "peak motor torque", "N*m",
+                "400 W BLDC, 12 V / 80 A inverter");
+    EHCTL_FIELD(v, self, no_load_speed, "no-load speed (torque envelope)", "rad/s",
+                "7200 rpm at 12 V");
+    EHCTL_FIELD(v, self, piston_area, "A_m", "m^2", "22.22 mm (7/8 in) tandem master-cylinder bore");
+    EHCTL_FIELD(v, self, max_stroke, "L_m, master-cylinder stroke", "m", kCar);
+    EHCTL_FIELD(v, self, idle_stroke, "idle stroke, no pressure while the port is open", "m",
+                "paper A 4.2 (2.8 mm)");
+    EHCTL_FIELD(v, self, dead_volume, "V_dead, ports, fittings, sensor bore", "m^3", kCar);
+    EHCTL_FIELD(v, self, bulk_modulus, "beta", "Pa",
+                "DOT 4 with hose compliance (pure fluid 1.5-1.7 GPa)");
+    EHCTL_FIELD(v, self, fluid_viscosity, "mu_p", "Pa*s", "DOT 4 at 20 C, 10 mm^2/s x 1050 kg/m^3");
+    EHCTL_FIELD(v, self, pedal_ratio, "pedal stroke / push-rod stroke", "-",
+                "paper A 4 (3.4, clevis linkage)");
+    EHCTL_FIELD(v, self, backup_ratio, "piston per push-rod travel in backup mode", "-",
+                "area ratio, chosen for a passenger car");
+    EHCTL_FIELD(v, self, substeps, "RK4 sub-steps per 1 ms tick", "-",
+                "master chamber time constant ~34 us");
+    EHCTL_DERIVED_FIELD(v, self, circuit_count, "circuits in use (the paper lumps one)", "-");
+    v.section("circuit", "lumped lines and calipers (paper A eqs. 6-12)", self.circuits[0]);
+    v.section("circuit_2", "", self.circuits[1], kAllHidden);
+    v.section("circuit_3", "", self.circuits[2], kAllHidden);
+    v.section("circuit_4", "", self.circuits[3], kAllHidden);
   }
 
   Status validate() const {

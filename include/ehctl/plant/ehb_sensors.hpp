@@ -37,6 +37,7 @@
 #include "ehctl/core/random.hpp"
 #include "ehctl/core/status.hpp"
 #include "ehctl/plant/adc.hpp"
+#include "ehctl/core/fields.hpp"
 #include "ehctl/plant/ehb_params.hpp"
 
 namespace ehctl::plant {
@@ -51,6 +52,25 @@ struct EhbSensorParams {
   T pressure_range = T(25e6);       ///< full scale [Pa]
   int pressure_bits = 12;           ///< ADC resolution [bit]
   T pressure_noise = T(10e3);       ///< noise before quantisation [Pa rms]
+
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    EHCTL_FIELD(v, self, pedal_arm_radius, "pedal pad to pivot", "m",
+                "cars 0.25-0.30 (push rod at /3.4 = 74 mm); angle = pad stroke (arc) / radius; "
+                "the ECU takes stroke = angle * radius");
+    EHCTL_FIELD(v, self, pedal_angle_span, "pedal-link angle sensor range", "rad",
+                "34.4 deg = 150 mm of pad at 0.25 m, 12 bit -> 36.6 um of stroke per LSB");
+    EHCTL_FIELD(v, self, pedal_bits, "pedal angle sensor resolution", "bit", "");
+    EHCTL_FIELD(v, self, pedal_noise_lsb, "pedal angle sensor electrical noise", "LSB rms",
+                "low-cost Hall sensor");
+    EHCTL_FIELD(v, self, encoder_counts_per_rev, "motor encoder", "counts/rev",
+                "12-bit magnetic encoder");
+    EHCTL_FIELD(v, self, pressure_range, "pressure transducer full scale", "Pa",
+                "0-25 MPa brake sensor");
+    EHCTL_FIELD(v, self, pressure_bits, "pressure ADC resolution", "bit", "");
+    EHCTL_FIELD(v, self, pressure_noise, "pressure noise before quantisation", "Pa rms",
+                "0.04 % of full scale");
+  }
 
   Status validate() const {
     EHCTL_RETURN_IF_ERROR(check::positive(pedal_arm_radius, "pedal_arm_radius"));

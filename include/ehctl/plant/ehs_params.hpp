@@ -19,6 +19,7 @@
 
 #include <cmath>
 
+#include "ehctl/core/fields.hpp"
 #include "ehctl/core/status.hpp"
 
 namespace ehctl::plant {
@@ -145,6 +146,58 @@ struct EhsParams {
     const T k0 = spring_stiffness_min;
     const T delta = T(2) * force / (k0 + std::sqrt(k0 * k0 + T(2) * slope * force));
     return spring_contact + delta;
+  }
+
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    EHCTL_FIELD(v, self, pump_displacement, "gear pump displacement", "m^3/rev",
+                "11 cc/rev, paper B Table 1");
+    EHCTL_FIELD(v, self, pump_speed, "pump speed", "rev/s",
+                "1450 rpm 4-pole motor on 50 Hz, chosen (ehs_params.hpp)");
+    EHCTL_FIELD(v, self, pump_volumetric_efficiency, "volumetric efficiency", "-",
+                "gear-pump catalogue value");
+    EHCTL_FIELD(v, self, relief_pressure, "relief cracking pressure", "Pa",
+                "5.4 MPa load needs p_s >= 8.1 MPa, chosen (ehs_params.hpp)");
+    EHCTL_FIELD(v, self, relief_override, "relief override at full pump flow", "Pa",
+                "3-8 % of setting, chosen (ehs_params.hpp)");
+    EHCTL_FIELD(v, self, supply_volume, "supply line volume", "m^3",
+                "1 m of 1/2 in hose, chosen (ehs_params.hpp)");
+    EHCTL_FIELD(v, self, spool_time_constant, "valve spool lag", "s",
+                "-3 dB at 16 Hz, proportional valve, chosen (ehs_params.hpp)");
+    EHCTL_FIELD(v, self, discharge_coefficient, "orifice C_d", "-", "sharp-edged orifice (Merritt)");
+    EHCTL_FIELD(v, self, area_gradient, "orifice area gradient w", "m",
+                "full periphery of a 10 mm spool");
+    EHCTL_FIELD(v, self, max_opening, "spool opening at full command", "m",
+                "16 L/min per land at 1 MPa, chosen (ehs_params.hpp)");
+    EHCTL_FIELD(v, self, oil_density, "oil density", "kg/m^3",
+                "ISO VG 46 at 45 C (paper B: 40-50 C)");
+    EHCTL_FIELD(v, self, orifice_linear_region, "orifice regularisation below this drop", "Pa",
+                "C1 signed sqrt");
+    EHCTL_FIELD(v, self, tank_pressure, "tank pressure, gauge", "Pa", "");
+    EHCTL_FIELD(v, self, bore, "cylinder bore", "m", "paper B Table 1");
+    EHCTL_FIELD(v, self, rod, "rod diameter", "m", "paper B Table 1 (A = 6.41e-4 m^2)");
+    EHCTL_FIELD(v, self, stroke, "stroke", "m", "paper B Table 1");
+    EHCTL_FIELD(v, self, dead_volume, "dead volume per chamber", "m^3",
+                "hose + ports, chosen (ehs_params.hpp)");
+    EHCTL_FIELD(v, self, bulk_modulus, "effective bulk modulus", "Pa",
+                "oil with hoses and air (Merritt)");
+    EHCTL_FIELD(v, self, leakage, "cross-port leakage C_l", "m^3/(s*Pa)",
+                "0.06 L/min at 5 MPa, chosen (ehs_params.hpp)");
+    EHCTL_FIELD(v, self, mass, "moving mass", "kg",
+                "rod + piston + fixture, chosen (ehs_params.hpp)");
+    EHCTL_FIELD(v, self, substeps, "RK4 sub-steps per 1 ms tick", "-",
+                "fastest mode 5.1e3 1/s (supply line)");
+    EHCTL_FIELD_AS(v, self, spring_connected, "spring.connected",
+                   "spring attached (identification runs unhook it)", "-", "");
+    EHCTL_FIELD_AS(v, self, spring_contact, "spring.contact",
+                   "piston position of first contact, 0 = mid-stroke", "m", "");
+    EHCTL_FIELD_AS(v, self, spring_stiffness_min, "spring.stiffness_min",
+                   "tangent stiffness at contact", "N/m", "paper B, 180 kN/m");
+    EHCTL_FIELD_AS(v, self, spring_stiffness_max, "spring.stiffness_max",
+                   "tangent stiffness when compressed", "N/m", "paper B, 220 kN/m");
+    EHCTL_FIELD_AS(v, self, spring_full_compression, "spring.full_compression",
+                   "compression at which stiffness reaches max", "m",
+                   "4000 N there, chosen (ehs_params.hpp)");
   }
 
   Status validate() const {

@@ -22,6 +22,7 @@
 
 #include "ehctl/core/math.hpp"
 #include "ehctl/core/random.hpp"
+#include "ehctl/core/fields.hpp"
 #include "ehctl/core/status.hpp"
 #include "ehctl/plant/adc.hpp"
 
@@ -34,6 +35,19 @@ struct EhsSensorParams {
   T pressure_noise = T(10e3);     ///< noise before quantisation [Pa rms]
   T encoder_resolution = T(1e-5); ///< position per count [m]
   T load_cell_noise = T(3.0);     ///< [N rms]
+
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    EHCTL_FIELD(v, self, pressure_range, "pressure transducer full scale", "Pa",
+                "0-400 bar, paper B Table 1");
+    EHCTL_FIELD(v, self, pressure_bits, "DAQ resolution", "bit", "");
+    EHCTL_FIELD(v, self, pressure_noise, "pressure noise before quantisation", "Pa rms",
+                "0.025 % FS");
+    EHCTL_FIELD(v, self, encoder_resolution, "piston position per encoder count", "m",
+                "1000 P/R x4 on 0.04 m/rev, chosen (ehs_params.hpp)");
+    EHCTL_FIELD(v, self, load_cell_noise, "load-cell noise", "N rms",
+                "strain-gauge amplifier, chosen (ehs_params.hpp)");
+  }
 
   Status validate() const {
     EHCTL_RETURN_IF_ERROR(check::positive(pressure_range, "pressure_range"));
