@@ -85,6 +85,20 @@ def test_table_has_a_row_per_run_with_draws_inside_their_distributions(reference
     assert csv_lines[0].startswith("run,sample,scenario,controller,friction_comp,seed,")
 
 
+def test_a_run_depends_only_on_the_seed_and_its_number(reference, ehctl_bin, tmp_path):
+    # The same spec with fewer samples is a prefix of the reference table (rows are not
+    # drawn from one stream in order), and another seed draws other plants.
+    _, ref_out = reference
+    fewer = write(tmp_path / "fewer.yaml", SPEC.replace("samples: 9", "samples: 3"))
+    proc = campaign(ehctl_bin, fewer, tmp_path / "fewer")
+    assert proc.returncode == 0, proc.stderr
+    assert table(tmp_path / "fewer").equals(table(ref_out).slice(0, 6))
+    other = write(tmp_path / "other.yaml", SPEC.replace("seed: 11", "seed: 12"))
+    assert campaign(ehctl_bin, other, tmp_path / "other").returncode == 0
+    a = table(tmp_path / "other").column("plant.friction.scale").to_pylist()
+    assert not set(a) & set(table(ref_out).column("plant.friction.scale").to_pylist())
+
+
 def test_dask_local_cluster_gives_the_identical_table(reference, ehctl_bin, tmp_path):
     spec, ref_out = reference
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
