@@ -81,7 +81,7 @@ endforeach()
 if(EHCTL_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_executable(bridge_test test/message_gate_test.cpp test/memq_nodes_test.cpp
-                 test/memq_ehs_nodes_test.cpp)
+                 test/memq_ehs_nodes_test.cpp test/can_endpoint_test.cpp)
   target_link_libraries(bridge_test PRIVATE ehctl_bridge_core GTest::gtest_main)
   target_compile_options(bridge_test PRIVATE ${EHCTL_WARNINGS})
   include(GoogleTest)

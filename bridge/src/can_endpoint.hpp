@@ -11,6 +11,8 @@
 /// refreshes the request timeout (50 ms), after which BrakeRequestFallback ramps the
 /// request down (20 MPa/s) and then leaves the brake to the driver's pedal (pedal
 /// source while the pedal is pressed, else the pressure chain holding zero).
+/// The ECU's clock is the sample utime: a frame is stamped with the latest sample's
+/// (so up to one control period early), the timeout judged at each sample.
 /// Frames with other identifiers are ignored and counted. Sends EhbStatus every
 /// 10 ms of sample time; its fault bits report what happened since the previous one.
 #include <cstdint>
