@@ -81,6 +81,8 @@ def test_aeb_over_can_follows_the_request_and_the_logs_agree(netns, tmp_path):
     assert ctl["can"]["wrong_crc"] == ctl["can"]["wrong_counter"] == 0
 
     t0, profile = v["t_start"], v["profile_mpa"]
+    # the scenario as documented: 3 MPa at 0.2 s, 9 MPa at 0.5 s, released at 1.3 s
+    assert [(k, a, b) for k, a, b in _steps(profile)] == [(20, 0, 3), (50, 3, 9), (130, 9, 0)]
     t = np.array([s["t"] for s in status]) - t0
     p = np.array([s["EhbSt_MeasuredPressure"] for s in status])
     mode = np.array([s["EhbSt_Mode"] for s in status])
