@@ -90,7 +90,8 @@ if(EHCTL_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_executable(bridge_test test/message_gate_test.cpp test/memq_nodes_test.cpp
                  test/memq_ehs_nodes_test.cpp test/message_auth_test.cpp
-                 test/alloc_free_loops_test.cpp ${PROJECT_SOURCE_DIR}/test/support/malloc_counter.cpp)
+                 test/alloc_free_loops_test.cpp test/can_endpoint_test.cpp
+                 ${PROJECT_SOURCE_DIR}/test/support/malloc_counter.cpp)
   target_link_libraries(bridge_test PRIVATE ehctl_bridge_core GTest::gtest_main)
   target_compile_options(bridge_test PRIVATE ${EHCTL_WARNINGS})
   include(GoogleTest)
