@@ -61,10 +61,16 @@ def test_outputs_written_and_nothing_else_left(ehctl, tmp_path):
     assert json.loads((tmp_path / "s.json").read_text())["scenario"] == "ehb-rect"
 
 
-def test_dev_null_is_written_in_place(ehctl, tmp_path):
-    r = ehctl("sim", "ehb-rect", "--csv", "/dev/null")
+def test_a_device_is_written_in_place(ehctl, tmp_path):
+    # A private null device (root may mknod): a wrong build that renamed over it
+    # replaces this node, never the machine's /dev/null.
+    import stat
+    node = tmp_path / "null"
+    os.mknod(node, stat.S_IFCHR | 0o666, os.makedev(1, 3))
+    r = ehctl("sim", "ehb-rect", "--csv", "null")
     assert r.returncode == 0, r.stderr
-    assert os.path.exists("/dev/null") and not os.path.isfile("/dev/null")
+    assert stat.S_ISCHR(os.stat(node).st_mode)
+    assert sorted(os.listdir(tmp_path)) == ["null"]
 
 
 def test_unwritable_output_reported_before_the_run(ehctl, tmp_path):

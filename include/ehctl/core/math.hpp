@@ -5,6 +5,7 @@
 /// root that is C1 through zero (orifice flow near Δp = 0).
 
 #include <cmath>
+#include <cstdint>
 
 namespace ehctl {
 
@@ -15,6 +16,18 @@ constexpr T clamp(T x, T lo, T hi) {
 }
 
 /// Symmetric saturation to `[-limit, limit]` (limit >= 0).
+/// An encoder's count word for the real number of counts x: floor(x) as int64, held at
+/// the word's range when x is beyond it, 0 for NaN (a diverged state), so that the
+/// conversion is never undefined.
+template <typename T>
+std::int64_t encoder_word(T x) {
+  constexpr T kLimit = T(9.0e18);  // inside int64's ±9.22e18 for float and double
+  if (!(x == x)) return 0;
+  if (x >= kLimit) return std::int64_t(9000000000000000000LL);
+  if (x <= -kLimit) return -std::int64_t(9000000000000000000LL);
+  return static_cast<std::int64_t>(std::floor(x));
+}
+
 template <typename T>
 constexpr T saturate(T x, T limit) {
   return clamp(x, -limit, limit);

@@ -107,7 +107,7 @@ class EhbSensors {
         sample_adc(params_.pedal_angle(true_pedal_stroke), q_pedal * params_.pedal_noise_lsb,
                    q_pedal, params_.pedal_angle_span, random_);
     m.encoder_counts =
-        static_cast<std::int64_t>(std::floor(T(s.theta) / params_.radians_per_count()));
+        encoder_word(T(s.theta) / params_.radians_per_count());
     m.master_pressure = adc(T(s.master_pressure));
     for (int i = 0; i < circuits; ++i) m.wheel_pressure[i] = adc(T(s.wheel_pressure[i]));
     return m;

@@ -75,7 +75,7 @@ class EhsSensors {
     m.p2 = adc(T(s.p2));
     m.supply_pressure = adc(T(s.supply_pressure));
     m.encoder_counts =
-        static_cast<std::int64_t>(std::floor(T(s.position) / params_.encoder_resolution));
+        encoder_word(T(s.position) / params_.encoder_resolution);
     m.position = T(m.encoder_counts) * params_.encoder_resolution;
     m.load_cell = spring_force + params_.load_cell_noise * T(random_.gaussian());
     return m;
