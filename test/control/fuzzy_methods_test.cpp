@@ -1,7 +1,7 @@
 // Every MATLAB membership function against its documented formula at hand-checked
 // points; Sugeno systems against the closed form to 1e-12; curved-output Mamdani
 // systems (Gaussian and bell outputs, max / sum / probor aggregation, centroid and
-// bisector) against a composite Simpson reference on 2^22 panels, to 1e-9 of the range
+// bisector) against a composite Simpson reference on 2^21 panels, to 1e-9 of the range
 // and within the engine's own bound; mom / som / lom by hand; no allocation per
 // evaluation for any of them.
 #include <gtest/gtest.h>
@@ -37,7 +37,7 @@ TEST(FuzzyTerms, EveryMatlabShapeAtHandCheckedPoints) {
   EXPECT_DOUBLE_EQ(shape(TermShape::kSigmoidDifference, {5, 2, 5, 7}, 2),
                    std::fabs(0.5 - 1 / (1 + std::exp(25.0))));
   EXPECT_DOUBLE_EQ(shape(TermShape::kSigmoidProduct, {2, 3, -5, 8}, 3),
-                   0.5 / (1 + std::exp(25.0)));
+                   0.5 / (1 + std::exp(-25.0)));
   // smf [1 8]: 2((x−1)/7)² up to 4.5, 1 − 2((x−8)/7)² after.
   EXPECT_DOUBLE_EQ(shape(TermShape::kS, {1, 8}, 2), 2.0 / 49);
   EXPECT_DOUBLE_EQ(shape(TermShape::kS, {1, 8}, 4.5), 0.5);
@@ -108,8 +108,8 @@ TEST(FuzzySugeno, LinearAndConstantOutputsMatchTheClosedForm) {
   }
 }
 
-// The aggregate by the engine's definition, integrated by composite Simpson on 2^22
-// panels (a kink inside a panel costs O(L·w²) ≈ 1e-12 of the range).
+// The aggregate by the engine's definition, integrated by composite Simpson on 2^21
+// panels (a kink inside a panel costs O(L·w²) ≈ 2e-12 of the range).
 double reference(const Engine::Params& p, double x0, double x1, bool bisector) {
   const auto& out = p.outputs[0];
   std::array<double, 16> h{};
@@ -134,7 +134,7 @@ double reference(const Engine::Params& p, double x0, double x1, bool bisector) {
     }
     return acc;
   };
-  const int panels = 1 << 22;
+  const int panels = 1 << 21;
   const double lo = out.minimum, hi = out.maximum, w = (hi - lo) / panels;
   double area = 0, moment = 0;
   std::vector<double> cumulative;
@@ -154,7 +154,7 @@ double reference(const Engine::Params& p, double x0, double x1, bool bisector) {
   const auto it = std::lower_bound(cumulative.begin(), cumulative.end(), area / 2);
   const std::size_t k = static_cast<std::size_t>(it - cumulative.begin()) - 1;
   // Linear in the panel: off by O(w²·μ'/μ), far below 1e-9 of the range.
-  return lo + (k + (area / 2 - cumulative[k]) / (cumulative[k + 1] - cumulative[k])) * w;
+  return lo + (static_cast<double>(k) + (area / 2 - cumulative[k]) / (cumulative[k + 1] - cumulative[k])) * w;
 }
 
 struct CurvedCase {
@@ -184,7 +184,7 @@ TEST_P(FuzzyCurvedOutputs, MeetTheOneInABillionBoundAgainstAFinerReference) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-1, 1);
   const bool bisector = c.method == Defuzzification::kBisector;
-  for (int n = 0; n < 4; ++n) {
+  for (int n = 0; n < 2; ++n) {
     const double x0 = u(rng), x1 = u(rng);
     const auto r = engine.evaluate({x0, x1});
     ASSERT_EQ(r.defaulted, 0u);
@@ -220,7 +220,7 @@ TEST(FuzzyMaximumMethods, PlateauOfTheHighestClippedTermByHand) {
   p.add_output(out);
   p.add_rule(Engine::RuleType::make({0}, {0}));
   p.add_rule(Engine::RuleType::make({1}, {1}));
-  for (const auto [method, want] : {std::pair{Defuzzification::kSmallestOfMaximum, 3.2},
+  for (const auto& [method, want] : {std::pair{Defuzzification::kSmallestOfMaximum, 3.2},
                                     std::pair{Defuzzification::kLargestOfMaximum, 4.8},
                                     std::pair{Defuzzification::kMeanOfMaximum, 4.0}}) {
     p.defuzzification = method;

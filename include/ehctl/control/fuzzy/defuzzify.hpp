@@ -305,13 +305,18 @@ class Defuzzifier {
           }
           if (!fine) t.exhausted = true;
           if (stop_x != nullptr && t.area + p.area >= stop_area) {
-            // Inside this panel: μ is approximated linearly between its ends.
-            const T y0 = aggregate_at(pr, it.u), y1 = aggregate_at(pr, it.v);
+            // Inside this panel: μ is taken as the parabola through its three nodes
+            // (the one Simpson's rule integrates), so the part up to u + s is a cubic.
+            const T y0 = aggregate_at(pr, it.u), ym = aggregate_at(pr, (it.u + it.v) / T(2));
+            const T y1 = aggregate_at(pr, it.v);
+            const T c1 = -T(3) * y0 + T(4) * ym - y1, c2 = T(2) * (y0 - T(2) * ym + y1);
             const T need = stop_area - t.area;
             T l = T(0), r = w;
-            for (int i = 0; i < 100; ++i) {
+            for (int i = 0; i < 200; ++i) {
               const T s = (l + r) / T(2);
-              const T part = s * (y0 + (y0 + (y1 - y0) * s / w)) / T(2);
+              if (!(s > l && s < r)) break;
+              const T f = s / w;
+              const T part = s * (y0 + f * (c1 / T(2) + f * c2 / T(3)));
               (part < need ? l : r) = s;
             }
             *stop_x = it.u + (l + r) / T(2);

@@ -1,41 +1,37 @@
 #pragma once
 /// @file
-/// Mamdani inference engine with fixed capacities, built at setup time.
+/// Mamdani and Sugeno inference engine with fixed capacities, built at setup time.
 ///
 /// For inputs x (each clamped to its universe) one evaluation computes
 ///
 ///   fuzzify:    μ_ik = μ_Aik(x_i)                      for every input term
 ///   activate:   h_r  = w_r · (μ_r,0 ∧ μ_r,1 ∧ ...)     ∧ = AND t-norm (min | product),
 ///                                                      or the OR s-norm (max | probor)
-///   aggregate:  α_jk = max over rules r with consequent (j, k) of h_r
-///   implicate:  y_jk(x) = min(α_jk, μ_Bjk(x))  (or α_jk·μ_Bjk(x), product implication)
-///   defuzzify:  out_j = centroid of max_k y_jk over the output universe, exactly
-///               (centroid.hpp), or the output's fallback value when no rule fired.
+///   Mamdani:    implicate each fired rule's consequent with h_r (min: clip, prod:
+///               scale), aggregate (max | sum | probor), defuzzify (centroid |
+///               bisector | mom | som | lom) over the output universe, or the output's
+///               fallback value when no rule fired;
+///   Sugeno:     out_j = Σ_r h_r·z_r(x) / Σ_r h_r (wtaver) or Σ_r h_r·z_r(x) (wtsum).
 ///
-/// Aggregation is always max: it is what keeps the aggregate piecewise linear and
-/// the centroid exact (a probabilistic-sum aggregate is piecewise quadratic).
+/// Which defuzzification runs is decided per output at construction (docs/fuzzy.md):
+/// the closed form for an ordered partition of trimf / trapmf terms with max and
+/// centroid (partition_centroid.hpp), the exact piecewise-linear centroid otherwise
+/// (exact_centroid.hpp), and for curved terms, sum / probor or the other methods the
+/// certified defuzzifier (defuzzify.hpp), whose proven bound comes back in
+/// `Evaluation::error_bound`.
 ///
 /// Real-time contract: `evaluate()` and `activate()` are const, allocate nothing,
 /// throw nothing and do no I/O; scratch lives on the stack in fixed-size arrays.
 /// Rules are compiled at construction into slots of a membership table and grouped
 /// by the terms of inputs 0 and 1, so that an AND rule whose key antecedents do not
 /// fire is never visited (with a t-norm, μ = 0 makes h = 0, which changes no max).
-///
-/// Fast path (checked at construction, `Params::fast_path` to turn it off; the general
-/// path stays for every other system and gives the same results to rounding):
-///  - rules: with two inputs whose terms, sorted by position, let at most W = 2 (or 3)
-///    neighbours be non-zero at any x, and only plain AND rules at most one per grid
-///    cell, an input's interval is located once (a count of term feet <= x) and only
-///    the W×W cells around it fire — 4 memberships and 4 rules for a partition of
-///    unity, bit for bit the general path's activations;
-///  - centroid: for an output whose terms are an ordered partition inside the universe
-///    (PartitionCentroid in centroid.hpp lists the conditions), ∫μ and ∫x·μ are summed
-///    as per-term and per-overlap polynomials in the clip levels, precomputed, with no
-///    breakpoints, sort or branches.
-/// The 7×7 PD table takes both: ≈ 50 ns and ≈ 540 instructions per evaluation
-/// (double; float ≈ 60 ns, 730) against ≈ 230 ns and 2500 on the general path.
+/// Two-input partitions of trimf / trapmf terms fire only the cells around the inputs
+/// (partition_rules.hpp; `Params::fast_path` turns both fast paths off, the general
+/// path gives the same results to rounding). The 7×7 PD table takes both: ≈ 50 ns and
+/// ≈ 540 instructions per evaluation (double; float ≈ 60 ns, 730) against ≈ 230 ns and
+/// 2500 on the general path.
 /// A non-finite input gives NaN outputs and `fault == kNonFiniteInput` (the engine has
-/// no state to hold; controllers built on it hold their last command, DESIGN §6).
+/// no state to hold; controllers built on it hold their last command).
 ///
 /// @code
 ///   using Engine = ehctl::control::fuzzy::Engine<double, 2, 1, 7, 49>;
@@ -57,6 +53,7 @@
 #include "ehctl/control/fuzzy/exact_centroid.hpp"
 #include "ehctl/control/fuzzy/norms.hpp"
 #include "ehctl/control/fuzzy/partition_centroid.hpp"
+#include "ehctl/control/fuzzy/partition_rules.hpp"
 #include "ehctl/control/fuzzy/rule.hpp"
 #include "ehctl/control/fuzzy/sugeno.hpp"
 #include "ehctl/control/fuzzy/term.hpp"
@@ -257,10 +254,12 @@ class Engine {
     for (std::size_t i = 0; i < ni; ++i)
       if (!std::isfinite(inputs[i])) return false;
     if (fast_rules_) {
+      const T x0 = params_.inputs[0].clamp(inputs[0]);
+      const T x1 = params_.inputs[1].clamp(inputs[1]);
       if (params_.conjunction == TNorm::kProduct)
-        fast_fire<Product>(inputs, activations);
+        partition_rules_.template fire<Product>(x0, x1, activations);
       else
-        fast_fire<Minimum>(inputs, activations);
+        partition_rules_.template fire<Minimum>(x0, x1, activations);
       return true;
     }
 
@@ -531,63 +530,6 @@ class Engine {
     }
   }
 
-  // ---- fast path -------------------------------------------------------------------
-  // An input whose terms, sorted by (a, d), let at most W consecutive ones be non-zero
-  // at any x: with k = the number of sorted terms whose a <= x, only sorted terms
-  // k−W … k−1 can be (term s is silent from a_s+W on when d_s <= a_s+W, and at d_s
-  // itself unless its falling edge is vertical). W = 2 for a partition; W = 3 when
-  // corners rounded in float overlap the next-but-one term by an ulp. The memberships
-  // are computed by the same Term::membership(), so they are bit for bit those of the
-  // general path.
-  struct FastInput {
-    std::array<T, MaxTerms> foot{};  // a of the sorted terms, +inf past the end
-    std::array<Term<T>, MaxTerms> term{};
-    std::array<std::uint8_t, MaxTerms> original{};  // sorted position -> term index
-    std::size_t last_first = 0;                      // term_count − W
-  };
-  // The rule of a grid cell (sorted term of input 0, sorted term of input 1), if any:
-  // per output the consequent term and the weight (0 for no rule or no consequent,
-  // which makes h = 0 and changes no max).
-  struct FastCell {
-    std::array<std::uint8_t, MaxOutputs> term{};
-    std::array<T, MaxOutputs> weight{};
-  };
-
-  // The window W (2 or 3) of an input, 0 when neither holds.
-  static std::size_t build_fast_input(const VariableType& var, FastInput& in) {
-    const std::size_t n = var.term_count;
-    if (n < 2 || n > MaxTerms) return 0;
-    std::array<std::size_t, MaxTerms> order;
-    for (std::size_t k = 0; k < n; ++k) order[k] = k;
-    for (std::size_t i = 1; i < n; ++i)
-      for (std::size_t j = i; j > 0; --j) {
-        const Term<T>& l = var.terms[order[j - 1]];
-        const Term<T>& r = var.terms[order[j]];
-        if (!(r.a() < l.a() || (r.a() == l.a() && r.d() < l.d()))) break;
-        const std::size_t t = order[j];
-        order[j] = order[j - 1];
-        order[j - 1] = t;
-      }
-    auto silent_from = [&](std::size_t w) {
-      for (std::size_t s = 0; s + w < n; ++s) {
-        const Term<T>& t = var.terms[order[s]];
-        const T foot = var.terms[order[s + w]].a();
-        if (!(t.d() < foot || (t.d() == foot && t.d() > t.c()))) return false;
-      }
-      return true;
-    };
-    const std::size_t window = silent_from(2) ? 2 : (n >= 3 && silent_from(3) ? 3 : 0);
-    if (window == 0) return 0;
-    in.foot.fill(std::numeric_limits<T>::infinity());
-    for (std::size_t s = 0; s < n; ++s) {
-      in.term[s] = var.terms[order[s]];
-      in.foot[s] = in.term[s].a();
-      in.original[s] = static_cast<std::uint8_t>(order[s]);
-    }
-    in.last_first = n - window;
-    return window;
-  }
-
   // Per output: whether the piecewise-linear max centroid applies (exact_centroid.hpp),
   // and every term's bounds for the certified defuzzifier.
   void compile_outputs() {
@@ -605,7 +547,6 @@ class Engine {
 
   void compile_fast() {
     fast_rules_ = false;
-    fast_window_ = 0;
     for (auto& c : fast_centroid_) c = PartitionCentroid<T, MaxTerms>{};
     compile_outputs();
     if (!params_.fast_path) return;
@@ -618,88 +559,8 @@ class Engine {
     if (params_.input_count != 2 || params_.type != SystemType::kMamdani ||
         params_.aggregation != Aggregation::kMaximum)
       return;
-    for (std::size_t i = 0; i < 2; ++i)
-      for (std::size_t k = 0; k < params_.inputs[i].term_count; ++k)
-        if (!params_.inputs[i].terms[k].piecewise_linear()) return;
-    std::size_t window = 0;
-    for (std::size_t i = 0; i < 2; ++i) {
-      const std::size_t w = build_fast_input(params_.inputs[i], fast_inputs_[i]);
-      if (w == 0) return;
-      window = w > window ? w : window;
-    }
-    for (std::size_t i = 0; i < 2; ++i) {  // the wider window for both
-      if (params_.inputs[i].term_count < window) return;
-      fast_inputs_[i].last_first = params_.inputs[i].term_count - window;
-    }
-    std::array<std::uint8_t, MaxTerms> sorted0{}, sorted1{};  // term index -> position
-    for (std::size_t s = 0; s < params_.inputs[0].term_count; ++s)
-      sorted0[fast_inputs_[0].original[s]] = static_cast<std::uint8_t>(s);
-    for (std::size_t s = 0; s < params_.inputs[1].term_count; ++s)
-      sorted1[fast_inputs_[1].original[s]] = static_cast<std::uint8_t>(s);
-    for (auto& cell : fast_cells_) cell = FastCell{};
-    std::array<bool, kCells> taken{};
-    for (std::size_t r = 0; r < params_.rule_count; ++r) {
-      const RuleType& rule = params_.rules[r];
-      if (rule.connective != Connective::kAnd) return;
-      for (std::size_t i = 0; i < 2; ++i)
-        if (rule.negated[i] || rule.antecedent[i] == RuleType::kAny) return;
-      const std::size_t cell = sorted0[static_cast<std::size_t>(rule.antecedent[0])] * MaxTerms +
-                               sorted1[static_cast<std::size_t>(rule.antecedent[1])];
-      if (taken[cell]) return;  // two rules in one cell: the general path
-      taken[cell] = true;
-      for (std::size_t j = 0; j < params_.output_count; ++j) {
-        const int k = rule.consequent[j];
-        fast_cells_[cell].term[j] = static_cast<std::uint8_t>(k >= 0 ? k : 0);
-        fast_cells_[cell].weight[j] = k >= 0 ? rule.weight : T(0);
-      }
-    }
-    fast_window_ = window;
-    fast_rules_ = true;
-  }
-
-  // The first of the W sorted terms that can be non-zero at x.
-  template <std::size_t W>
-  static std::size_t fast_first(const FastInput& in, T x) {
-    std::size_t n = 0;
-    for (std::size_t s = 0; s < MaxTerms; ++s) n += in.foot[s] <= x ? 1 : 0;
-    const std::size_t first = n >= W ? n - W : 0;
-    return first < in.last_first ? first : in.last_first;
-  }
-
-  template <typename And>
-  void fast_fire(const Inputs& inputs, Activations& activations) const {
-    if (fast_window_ == 2)
-      fast_fire_window<And, 2>(inputs, activations);
-    else
-      fast_fire_window<And, 3>(inputs, activations);
-  }
-
-  template <typename And, std::size_t W>
-  void fast_fire_window(const Inputs& inputs, Activations& activations) const {
-    const FastInput& in0 = fast_inputs_[0];
-    const FastInput& in1 = fast_inputs_[1];
-    const T x0 = params_.inputs[0].clamp(inputs[0]);
-    const T x1 = params_.inputs[1].clamp(inputs[1]);
-    const std::size_t s0 = fast_first<W>(in0, x0);
-    const std::size_t s1 = fast_first<W>(in1, x1);
-    T m0[W], m1[W];
-    for (std::size_t w = 0; w < W; ++w) {
-      m0[w] = in0.term[s0 + w].membership(x0);
-      m1[w] = in1.term[s1 + w].membership(x1);
-    }
-    const FastCell* cell = &fast_cells_[s0 * MaxTerms + s1];
-    for (std::size_t p = 0; p < W; ++p)
-      for (std::size_t q = 0; q < W; ++q)
-        fast_apply(cell[p * MaxTerms + q], And{}(m0[p], m1[q]), activations);
-  }
-
-  void fast_apply(const FastCell& cell, T strength, Activations& activations) const {
-    const std::size_t outputs = MaxOutputs == 1 ? 1 : params_.output_count;
-    for (std::size_t j = 0; j < outputs; ++j) {
-      const T h = strength * cell.weight[j];
-      T& alpha = activations[j][cell.term[j]];
-      alpha = h > alpha ? h : alpha;
-    }
+    fast_rules_ = partition_rules_.build(params_.inputs[0], params_.inputs[1], params_.rules.data(),
+                                         params_.rule_count, params_.output_count);
   }
 
   Params params_;
@@ -708,9 +569,7 @@ class Engine {
   std::array<std::uint16_t, kCells + 2> bucket_begin_{};
   bool has_negation_ = false;
   bool fast_rules_ = false;
-  std::size_t fast_window_ = 0;
-  std::array<FastInput, 2> fast_inputs_{};
-  std::array<FastCell, kCells> fast_cells_{};
+  PartitionRules<T, MaxInputs, MaxOutputs, MaxTerms> partition_rules_{};
   std::array<PartitionCentroid<T, MaxTerms>, MaxOutputs> fast_centroid_{};
   std::array<bool, MaxOutputs> linear_centroid_{};
   std::array<std::array<TermBounds<T>, MaxTerms>, MaxOutputs> bounds_{};
