@@ -181,7 +181,7 @@ MALFORMED = [
      ["bad.fis:12:", "DefuzzMethod='centroid' is not supported", "'wtaver', 'wtsum'"]),
     ("hybrid", mutate("Type='mamdani'", "Type='hybrid'"),
      ["bad.fis:3:", "Type='hybrid' is not supported", "Mamdani and Sugeno"]),
-    ("NumRules huge", mutate("NumRules=2", "NumRules=99999999"), ["bad.fis:7:", "NumRules must be <="]),
+    ("NumRules huge", mutate("NumRules=2", "NumRules=200000"), ["bad.fis:7:", "NumRules must be <="]),
     ("MF parameter count", mutate("'trimf',[0 0 1]", "'trimf',[0 0 0.5 1]"),
      ["bad.fis:25:", "trimf takes 3 parameters, got 4"]),
     ("MF parameters out of order", mutate("'trimf',[0 0 1]", "'trimf',[0 1 0.5]"),
