@@ -63,6 +63,8 @@ def mf_entries(block):
     """[(type, params or None, line)] of a variable's MFk= keys."""
     out = []
     for k in range(1, int(float(block["NumMFs"][0])) + 1):
+        if f"MF{k}" not in block:  # e.g. two MF2= lines: a duplicate key, rejected
+            continue
         value, line = block[f"MF{k}"]
         m = re.fullmatch(r"'([^']*)'\s*:\s*'([^']*)'\s*,\s*(\[[^\]]*\])", value)
         out.append((m.group(2), numbers(m.group(3)), line))
