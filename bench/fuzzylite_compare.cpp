@@ -5,8 +5,10 @@
 //   B: three Gaussians (ehctl: the certified defuzzifier, bound 1e-9 of the range).
 // fuzzylite defuzzifies at its default resolution (100 samples). Reported: ns per
 // evaluation (mean over 200 000 random inputs, after a warm-up) and each engine's
-// largest error against a reference: ehctl's result for A (exact), and for both a
-// fuzzylite Centroid at 2·10⁶ samples (whose own error is ~1e-10 of the range).
+// largest error against a fuzzylite Centroid at 2·10⁶ samples. (For A that reference
+// itself differs from the exact centroid by ~1.7e-6 of the range, where ehctl agrees
+// with an independent numpy integration to 3e-12: fuzzylite does not count activations
+// it compares equal to 0, i.e. below its 1e-6 tolerance, as fired.)
 // Built and run by bench/build_fuzzylite.sh, which is given a fuzzylite source tree.
 #include <chrono>
 #include <cmath>
@@ -133,6 +135,6 @@ int main() {
     std::printf("%s       fuzzylite 6 (resolution 100) %9.0f   %.2e\n", name, theirs_ns, theirs_err);
     if (sink == 0.123) std::printf(" ");
   }
-  std::printf("(errors against fuzzylite's Centroid at 2e6 samples, itself within ~1e-10)\n");
+  std::printf("(errors against fuzzylite's Centroid at 2e6 samples)\n");
   return 0;
 }
