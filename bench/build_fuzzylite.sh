@@ -16,6 +16,9 @@ cmake -S "$src/fuzzylite" -B "$build/fl" -G Ninja -DCMAKE_BUILD_TYPE=Release \
 cmake --build "$build/fl" -j"${JOBS:-2}"
 lib=$(find "$build/fl" -name 'libfuzzylite-static*.a' | head -1)
 [[ -n "$lib" ]] || { echo "fuzzylite static library not found under $build/fl" >&2; exit 1; }
+# fuzzylite's sources include its console's main(): make it weak so ours links.
+objcopy -W main "$lib" "$build/libfuzzylite-nomain.a"
+lib="$build/libfuzzylite-nomain.a"
 eigen=$(pkg-config --cflags eigen3 2>/dev/null || echo -I/usr/include/eigen3)
 g++ -std=c++17 -O2 -DNDEBUG -I"$repo/include" $eigen -I"$src/fuzzylite" \
   "$repo/bench/fuzzylite_compare.cpp" "$lib" -o "$build/fuzzylite_compare"
