@@ -73,7 +73,15 @@ void register_sim_command(CLI::App& app) {
       ->required()
       ->type_name("SCENARIO");
   add_param_options(*command, options->params);
-  command->add_option("--seed", options->seed, "seed of the sensor noise (default 1)");
+  command->add_option("--seed", options->seed, "seed of the sensor noise (default 1)")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            // CLI11 would read "-1" as 2^64 - 1.
+            return text.find_first_not_of("0123456789") == std::string::npos && !text.empty()
+                       ? std::string()
+                       : "must be a whole number >= 0, got '" + text + "'";
+          },
+          "UINT"));
   command->add_option("--scalar", options->scalar, "controller scalar, as on the DSP: double|float")
       ->check(CLI::IsMember({"double", "float"}));
   command->add_option("--friction-comp", options->friction_comp,

@@ -130,3 +130,46 @@ def test_unusable_fit_data_is_bad_input(ehctl, tmp_path):
     r = ehctl("identify", "four-line", "--data", "in.csv")
     assert r.returncode == 2, (r.returncode, r.stderr)
     assert re.search(r"in\.csv: identify four-line: \S+", r.stderr), r.stderr
+
+
+# ---- issue 13: parameter inputs that were accepted as nonsense -------------------------
+
+@pytest.mark.parametrize("yaml_text, fragments", [
+    # duplicate keys and sections: the last one silently won
+    ("friction:\n  lugre:\n    positive:\n      f_c: 100\n      f_c: 120\n",
+     ["p.yaml:5:", "friction.lugre.positive.f_c", "given twice", "p.yaml:4"]),
+    ("friction:\n  tustin:\n    shape: gaussian\nfriction:\n  lugre: {}\n",
+     ["p.yaml:4:", "friction", "given twice"]),
+])
+def test_duplicate_keys_are_errors(ehctl, tmp_path, yaml_text, fragments):
+    (tmp_path / "p.yaml").write_text(yaml_text)
+    assert_bad_input(ehctl("params", "friction", "--params", "p.yaml"), *fragments)
+
+
+def test_a_directory_as_params_is_an_error(ehctl, tmp_path):
+    (tmp_path / "d").mkdir()
+    assert_bad_input(ehctl("params", "friction", "--params", "d"), "d", "is a directory")
+
+
+@pytest.mark.parametrize("assignment, fragments", [
+    # float-to-int conversion of 1e12 was undefined behaviour
+    ("plant.substeps=1e12", ["plant.substeps", "'1e12' is not an integer"]),
+    ("plant.substeps=99999999999", ["plant.substeps", "out of range for an integer"]),
+    ("sensors.encoder_counts_per_rev=4096.5", ["sensors.encoder_counts_per_rev", "not an integer"]),
+    ("sensors.pressure_bits=1e3", ["sensors.pressure_bits", "not an integer"]),
+    ("sensors.pressure_bits=40", ["--set sensors.pressure_bits=40", "sensors.pressure_bits"]),
+    # the compensator's fit grid is 2*v_max/5 mm points: 1000 hung, 1e6 asked for 6 GB
+    ("controller.compensator.v_max=1000", ["--set controller.compensator.v_max=1000",
+                                           "controller.compensator.v_max", "must be in"]),
+    ("controller.prefill=2", ["controller.prefill", "not true or false"]),
+    # a pedal gain's error used to be named after the active-braking one
+    ("controller.pedal.lambda=0", ["--set controller.pedal.lambda=0: controller.pedal.lambda"]),
+])
+def test_bad_ehb_set_names_the_key_and_where_it_came_from(ehctl, assignment, fragments):
+    assert_bad_input(ehctl("sim", "ehb-rect", "--set", assignment, "--json", "-"), *fragments)
+
+
+def test_negative_seed_is_an_error(ehctl):
+    # CLI11 read -1 as 2^64 - 1
+    assert_bad_input(ehctl("sim", "ehb-rect", "--seed", "-1", "--json", "-"), "--seed")
+
