@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The two kinds of failure the ehctl tool reports, and the exit status each maps to
-/// (DESIGN.md §8): bad usage or bad input → 2, a failure while running → 1.
+/// (docs/interfaces.md): bad usage or bad input → 2, a failure while running → 1.
 ///
 /// Throw `InputError` when the user can fix the problem by changing the command line
 /// or an input file; its message names the file, line and column or the field. Throw

@@ -1,5 +1,5 @@
 // ehctl: the host command-line tool. Subcommands register themselves (commands/);
-// this file owns the exit-status contract of DESIGN.md §8.
+// this file owns the exit-status contract (docs/interfaces.md).
 #include <CLI/CLI.hpp>
 
 #include <exception>

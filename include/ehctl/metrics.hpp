@@ -1,11 +1,11 @@
 #pragma once
 /// @file
-/// Tracking metrics over sampled `(t, reference, actual)`, as DESIGN.md §8 defines
+/// Tracking metrics over sampled `(t, reference, actual)`, as docs/interfaces.md defines
 /// them for `ehctl sim`. Everything is an accumulator: `add()` is O(1), allocates
 /// nothing, and the figures are read at any time. Sums are kept in double whatever
 /// T is, so that a float run and a double run are judged by the same ruler (their
-/// metrics must agree to 1 %). The error is `e = actual − reference` (DESIGN §3.4's
-/// e = p_m − p_des).
+/// metrics must agree to 1 %). The error is `e = actual − reference` (the sliding-mode
+/// controller's e = p_m − p_des).
 ///
 /// - `RmsError`: `sqrt(Σe²/N)` (paper A eq. 53); mergeable, so settled parts of
 ///   several holds pool into one figure.
@@ -256,7 +256,7 @@ class StepResponseMetrics {
   std::size_t steady_count_ = 0;
 };
 
-/// DESIGN §8 step-test figures; divide by 1e6 for the `_mpa` keys.
+/// The step-test figures of docs/interfaces.md; divide by 1e6 for the `_mpa` keys.
 template <typename T>
 struct StepSummary {
   std::size_t steps = 0;

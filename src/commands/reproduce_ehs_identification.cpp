@@ -154,7 +154,7 @@ void reproduce_ehs_identification(const ReproduceOptions& opt, const std::filesy
      << "plant's exact F_ss on the same 5 mm/s grid: paper A §5.2 defines the four lines by "
      << "that fit to the points measured on that grid, so this is what a perfect measurement "
      << "would give, and the error column is the experiment's alone. It is not the curve's "
-     << "geometry (DESIGN §3.2: a line from (0+, F(0+)) to the minimum-friction point): with "
+     << "geometry (paper A Fig. 5: a line from (0+, F(0+)) to the minimum-friction point): with "
      << "only the 5 and 10 mm/s points on the Stribeck flank, f_zero is the extrapolation of "
      << "their secant and v_min a knot, not the minimum. For comparison, the exact curve's "
      << "points:";

@@ -1,5 +1,5 @@
 #pragma once
-// Offline closed-loop EHB scenarios of `ehctl sim` (DESIGN §8): the full plant in
+// Offline closed-loop EHB scenarios of `ehctl sim` (docs/interfaces.md): the full plant in
 // double with the DAQ emulation, and the ECU's controller chain on double or float.
 // The HIL bridge runs the same pieces split over two processes.
 #include <cstdint>
@@ -60,7 +60,7 @@ struct EhbTrace {
   std::vector<int> fault;
 };
 
-/// DESIGN §8 EHB metrics; NaN where a figure is undefined, and the flags say why: the
+/// The EHB metrics of docs/interfaces.md; NaN where a figure is undefined, and the flags say why: the
 /// step figures do not apply to ehb-pedal, and a step whose band (or 90 %) was never
 /// entered has no time to target (rise time). Any other NaN is a failed run.
 struct EhbMetrics {
@@ -93,7 +93,7 @@ double ehb_scenario_duration(const std::string& scenario);
 /// The reference at time t [s] of `scenario` (shared by `ehctl sim` and the HIL plant).
 EhbReference ehb_reference(const std::string& scenario, double t);
 
-/// The DESIGN §8 metrics of a scenario, accumulated one sample at a time: the
+/// The metrics (docs/interfaces.md) of a scenario, accumulated one sample at a time: the
 /// desired pressure the controller computed from the sample at t_k against the true
 /// master pressure at t_k. `ehctl sim` and the HIL plant node both use it.
 class EhbMetricsAccumulator {

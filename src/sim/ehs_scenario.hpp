@@ -1,5 +1,5 @@
 #pragma once
-// Offline closed-loop EHS scenarios of `ehctl sim` (DESIGN §8): the plant in double
+// Offline closed-loop EHS scenarios of `ehctl sim` (docs/interfaces.md): the plant in double
 // with the DAQ emulation, the force controller on double or float.
 #include <cstdint>
 #include <string>

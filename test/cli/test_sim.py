@@ -1,4 +1,4 @@
-"""ehctl params ehb and ehctl sim ehb-*: the interface of DESIGN §8 and paper A's
+"""ehctl params ehb and ehctl sim ehb-*: the interface of docs/interfaces.md and paper A's
 figures as acceptance checks (issue 3). Each scenario runs in well under a second."""
 import json
 import re

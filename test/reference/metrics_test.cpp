@@ -1,6 +1,6 @@
 // Metrics against analytic responses: first order (rise τ·ln 9, 2 % band τ·ln 50, no
 // overshoot), second order underdamped (overshoot e^{−ζπ/√(1−ζ²)}, peak at π/ω_d),
-// RMSE of a sine error (A/√2), staircase bookkeeping as DESIGN §8 defines it.
+// RMSE of a sine error (A/√2), staircase bookkeeping as docs/interfaces.md defines it.
 // (Lives in test/reference/: the test CMake globs no test/metrics/ folder.)
 #include "ehctl/metrics.hpp"
 

@@ -2,8 +2,8 @@
 /// @file
 /// Paper B's two-module fuzzy controller (§4.2) moved onto paper A's EHB: master-cylinder
 /// pressure error → motor torque, with the friction estimate of the four-line
-/// compensator entering module 1. Neither paper has this; it is the cross-comparison
-/// DESIGN §3.4 asks for. The EHB chain (ehb_pressure_controller.hpp) adds the load torque
+/// compensator entering module 1. Neither paper has this; it is a cross-comparison of
+/// the two papers' controllers. The EHB chain (ehb_pressure_controller.hpp) adds the load torque
 /// at the measured pressure, c_p·p, and clamps to the motor's torque limit:
 /// `T_m = sat(c_p·p + T_fz, ±T_max)`.
 ///

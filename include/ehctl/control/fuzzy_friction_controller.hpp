@@ -71,7 +71,7 @@
 /// The derivative is of e, not of m: F̂ switches sign at every reversal, and
 /// differentiating it would kick the valve. No kick on the first call after reset
 /// (ė = 0). `dt == 0` returns the last command; `dt < 0` or a non-finite input holds
-/// the last command and raises State::fault (DESIGN §6). step() allocates nothing.
+/// the last command and raises State::fault (docs/realtime.md). step() allocates nothing.
 ///
 /// @code
 ///   ehctl::control::FuzzyFrictionControllerf::Params p;

@@ -135,7 +135,7 @@ SteadyStateSolution<T, Nx, Ny> steady_state_gain(const KalmanFilterParams<T, Nx,
 }
 
 /// Constant-gain Kalman filter. The gain is computed at construction in double
-/// (design data stays double, DESIGN §2) and cast to T, so a float filter gets the
+/// (design data stays double, docs/architecture.md) and cast to T, so a float filter gets the
 /// double-accurate gain; or it is given explicitly (e.g. a gain from a rig).
 template <typename T, int Nx, int Nu, int Ny>
 class SteadyStateKalmanFilter {
