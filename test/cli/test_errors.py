@@ -157,6 +157,11 @@ def test_a_directory_as_params_is_an_error(ehctl, tmp_path):
     ("plant.substeps=99999999999", ["plant.substeps", "out of range for an integer"]),
     ("sensors.encoder_counts_per_rev=4096.5", ["sensors.encoder_counts_per_rev", "not an integer"]),
     ("sensors.pressure_bits=1e3", ["sensors.pressure_bits", "not an integer"]),
+    # a tick's work and the encoder word stay bounded (2e9 sub-steps ran for hours)
+    ("plant.substeps=2000000000", ["--set plant.substeps=2000000000", "plant.substeps",
+                                   "must be in [1, 100000]"]),
+    ("sensors.encoder_counts_per_rev=33554432", ["sensors.encoder_counts_per_rev",
+                                                 "must be in [1, 2^24]"]),
     ("sensors.pressure_bits=40", ["--set sensors.pressure_bits=40", "sensors.pressure_bits"]),
     # the compensator's fit grid is 2*v_max/5 mm points: 1000 hung, 1e6 asked for 6 GB
     ("controller.compensator.v_max=1000", ["--set controller.compensator.v_max=1000",
@@ -167,6 +172,11 @@ def test_a_directory_as_params_is_an_error(ehctl, tmp_path):
 ])
 def test_bad_ehb_set_names_the_key_and_where_it_came_from(ehctl, assignment, fragments):
     assert_bad_input(ehctl("sim", "ehb-rect", "--set", assignment, "--json", "-"), *fragments)
+
+
+def test_ehs_substeps_are_bounded(ehctl):
+    assert_bad_input(ehctl("sim", "ehs-sine", "--set", "plant.substeps=2000000000", "--json", "-"),
+                     "plant.substeps", "must be in [1, 100000]")
 
 
 def test_negative_seed_is_an_error(ehctl):

@@ -198,8 +198,9 @@ struct EhbParams {
       EHCTL_RETURN_IF_ERROR(circuits[static_cast<std::size_t>(i)].validate());
     EHCTL_RETURN_IF_ERROR(check::positive(pedal_ratio, "pedal_ratio"));
     EHCTL_RETURN_IF_ERROR(check::positive(backup_ratio, "backup_ratio"));
-    if (substeps < 1)
-      return Status::error(StatusCode::kOutOfRange, "substeps", "must be >= 1");
+    // The upper bound keeps a tick's work finite: 1e5 RK4 steps of 10 ns.
+    if (substeps < 1 || substeps > 100000)
+      return Status::error(StatusCode::kOutOfRange, "substeps", "must be in [1, 100000]");
     return Status::ok();
   }
 };

@@ -78,8 +78,9 @@ struct EhbSensorParams {
     if (pedal_bits < 1 || pedal_bits > 24)
       return Status::error(StatusCode::kOutOfRange, "pedal_bits", "must be in 1..24");
     EHCTL_RETURN_IF_ERROR(check::non_negative(pedal_noise_lsb, "pedal_noise_lsb"));
-    if (encoder_counts_per_rev < 1)
-      return Status::error(StatusCode::kOutOfRange, "encoder_counts_per_rev", "must be >= 1");
+    if (encoder_counts_per_rev < 1 || encoder_counts_per_rev > (1 << 24))
+      return Status::error(StatusCode::kOutOfRange, "encoder_counts_per_rev",
+                           "must be in [1, 2^24]");
     EHCTL_RETURN_IF_ERROR(check::positive(pressure_range, "pressure_range"));
     if (pressure_bits < 1 || pressure_bits > 24)
       return Status::error(StatusCode::kOutOfRange, "pressure_bits", "must be in 1..24");

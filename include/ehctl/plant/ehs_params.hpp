@@ -237,7 +237,8 @@ struct EhsParams {
       return Status::error(StatusCode::kOrdering, "spring_stiffness_max",
                            "must be >= spring_stiffness_min");
     EHCTL_RETURN_IF_ERROR(check::positive(spring_full_compression, "spring_full_compression"));
-    if (substeps < 1) return Status::error(StatusCode::kOutOfRange, "substeps", "must be >= 1");
+    if (substeps < 1 || substeps > 100000)  // a tick's work stays finite
+      return Status::error(StatusCode::kOutOfRange, "substeps", "must be in [1, 100000]");
     return Status::ok();
   }
 };
