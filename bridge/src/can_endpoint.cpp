@@ -89,7 +89,7 @@ void CanEndpoint::on_brake_request(const ehctl_lcm::lcmt_ehb_can_frame& f) {
   fallback_.request(target_mpa * 1e6);
 }
 
-double CanEndpoint::pedal_travel_percent(const ehctl_lcm::lcmt_ehctl_sensors& m) const {
+double CanEndpoint::pedal_travel_percent(const ehctl_lcm::lcmt_ehb_sensors& m) const {
   const double angle = std::isfinite(m.pedal_angle_rad) ? m.pedal_angle_rad : 0.0;
   return std::clamp(100.0 * angle / pedal_angle_span_, 0.0, 100.0);
 }
@@ -98,7 +98,7 @@ bool CanEndpoint::request_timed_out() const {
   return !heard_ || now_us_ - last_request_us_ > receiver_.config().timeout_us;
 }
 
-void CanEndpoint::arbitrate(const ehctl_lcm::lcmt_ehctl_sensors& m, sim::EhbReference& ref) {
+void CanEndpoint::arbitrate(const ehctl_lcm::lcmt_ehb_sensors& m, sim::EhbReference& ref) {
   now_us_ = m.utime;
   const bool timed_out = request_timed_out();
   if (heard_ && timed_out && !was_timed_out_) ++counts_.timeouts;
@@ -112,7 +112,7 @@ void CanEndpoint::arbitrate(const ehctl_lcm::lcmt_ehctl_sensors& m, sim::EhbRefe
   ref.pressure_request_pa = fallback_.active() ? request : 0.0;
 }
 
-void CanEndpoint::report(const ehctl_lcm::lcmt_ehctl_sensors& m, bool controller_fault) {
+void CanEndpoint::report(const ehctl_lcm::lcmt_ehb_sensors& m, bool controller_fault) {
   if (controller_fault) faults_ |= kController;
   if (m.utime < next_status_us_) return;
   next_status_us_ = m.utime + kStatusPeriodUs;

@@ -23,7 +23,7 @@
 #include "ehctl/can/brake_request_fallback.hpp"
 #include "ehctl/can/e2e_receiver.hpp"
 #include "ehctl_lcm/lcmt_ehb_can_frame.hpp"
-#include "ehctl_lcm/lcmt_ehctl_sensors.hpp"
+#include "ehctl_lcm/lcmt_ehb_sensors.hpp"
 #include "lcm_interface.hpp"
 #include "sim/ehb_scenario.hpp"
 
@@ -51,9 +51,9 @@ class CanEndpoint {
 
   /// Before the controller's step on sample `m`: the request in force replaces the
   /// scenario's (an external request while one is active, else the driver's pedal).
-  void arbitrate(const ehctl_lcm::lcmt_ehctl_sensors& m, sim::EhbReference& ref);
+  void arbitrate(const ehctl_lcm::lcmt_ehb_sensors& m, sim::EhbReference& ref);
   /// After the step: send EhbStatus when 10 ms of sample time have passed.
-  void report(const ehctl_lcm::lcmt_ehctl_sensors& m, bool controller_fault);
+  void report(const ehctl_lcm::lcmt_ehb_sensors& m, bool controller_fault);
 
   const CanCounts& counts() const { return counts_; }
 
@@ -62,7 +62,7 @@ class CanEndpoint {
   void on_brake_request(const ehctl_lcm::lcmt_ehb_can_frame& f);
   bool request_timed_out() const;
   /// Pedal position as a share of the pedal-angle sensor's span [%], 0..100.
-  double pedal_travel_percent(const ehctl_lcm::lcmt_ehctl_sensors& m) const;
+  double pedal_travel_percent(const ehctl_lcm::lcmt_ehb_sensors& m) const;
 
   /// Fault bits of EhbStatus, gathered between two status frames.
   enum Fault : std::uint8_t {

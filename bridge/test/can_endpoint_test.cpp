@@ -15,7 +15,7 @@ namespace ehctl::bridge {
 namespace {
 
 using ehctl_lcm::lcmt_ehb_can_frame;
-using ehctl_lcm::lcmt_ehctl_sensors;
+using ehctl_lcm::lcmt_ehb_sensors;
 
 void pump(LcmInterface& lcm) {
   while (lcm.handle_until(monotonic_ns()) > 0) {
@@ -63,7 +63,7 @@ struct Rig {
   }
   /// One 1 ms control step: arbitration, then the status report.
   sim::EhbReference step(double pressure_pa = 0) {
-    lcmt_ehctl_sensors m{};
+    lcmt_ehb_sensors m{};
     m.utime = now_us;
     m.master_pressure_pa = pressure_pa;
     sim::EhbReference ref;
