@@ -60,6 +60,14 @@ foreach(node plant_node controller_node)
   install(TARGETS ${node} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()
 
+# The PIL adapter: the ECU image under QEMU as the controller (examples/ecu_m4f; the
+# images are cross-built separately, see the README).
+add_executable(pil_adapter src/pil_adapter_main.cpp src/pil_adapter.cpp src/pil_link_host.cpp)
+target_include_directories(pil_adapter PRIVATE ${PROJECT_SOURCE_DIR}/examples/ecu_m4f)
+target_link_libraries(pil_adapter PRIVATE ehctl_bridge_core)
+target_compile_options(pil_adapter PRIVATE ${EHCTL_WARNINGS})
+install(TARGETS pil_adapter RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
 if(EHCTL_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_executable(bridge_test test/message_gate_test.cpp test/memq_nodes_test.cpp

@@ -21,6 +21,7 @@ add_library(ehctl_cli_core STATIC
   friction_params_yaml.cpp
   commands/params.cpp
   ecu_calibration.cpp
+  pil_hil.cpp
   commands/friction.cpp
   commands/identify.cpp
   fis_parser.cpp

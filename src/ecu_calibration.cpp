@@ -216,16 +216,33 @@ CalibrationHeader ehs_calibration_header(const sim::EhsScenarioOptions& options)
                 "Calibration<Chain> ehs_calibration()", a);
 }
 
+// The images' chains: EHB SMC with compensation, EHS two-module fuzzy with the steady
+// LuGre estimate; every gain and model value as --params/--set leave them.
+constexpr const char* kImageController[2] = {"smc", "fuzzy"};
+constexpr const char* kImageCompensation[2] = {"on", "steady"};
+
+ScenarioChoice pil_scenario_choice(const std::string& scenario, const std::string& friction_comp) {
+  const bool ehs = sim::is_ehs_scenario(scenario);
+  const ScenarioChoice choice =
+      resolve_scenario_choice(scenario, kImageController[ehs], friction_comp);
+  if (choice.friction_comp != kImageCompensation[ehs])
+    throw InputError(std::string("--controller pil: the ") + (ehs ? "ehs_fuzzy" : "ehb_smc") +
+                     " image is built with --friction-comp " + kImageCompensation[ehs] +
+                     ", not " + choice.friction_comp);
+  return choice;
+}
+
+std::string pil_image_file(const ScenarioChoice& choice) {
+  return choice.ehs ? "ehs_fuzzy.elf" : "ehb_smc.elf";
+}
+
 CalibrationHeader ecu_calibration_header(const std::string& set, const ParamOptions& params) {
-  // The images' chains: EHB SMC with compensation, EHS two-module fuzzy with the
-  // steady LuGre estimate (the defaults of `ehctl sim ehb-*` and of paper B's Table 3
-  // best row); every gain and model value as --params/--set leave them.
   if (set == "ehb") {
-    const auto choice = resolve_scenario_choice("ehb-pedal", "smc", "on");
+    const auto choice = pil_scenario_choice("ehb-pedal", "");
     return ehb_calibration_header(ehb_scenario_options(choice, params, 1, sim::Scalar::kFloat));
   }
   if (set == "ehs") {
-    const auto choice = resolve_scenario_choice("ehs-sine", "fuzzy", "steady");
+    const auto choice = pil_scenario_choice("ehs-sine", "");
     return ehs_calibration_header(ehs_scenario_options(choice, params, 1, sim::Scalar::kFloat));
   }
   throw InputError("--emit-c: only the ehb and ehs parameter sets have an ECU image, not '" +

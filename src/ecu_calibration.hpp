@@ -10,6 +10,7 @@
 #include <string>
 
 #include "parameters.hpp"
+#include "scenario_choice.hpp"
 #include "sim/ehb_scenario.hpp"
 #include "sim/ehs_scenario.hpp"
 
@@ -33,6 +34,13 @@ CalibrationHeader ehs_calibration_header(const sim::EhsScenarioOptions& options)
 /// fuzzy controller with the steady LuGre estimate) with --params/--set applied.
 /// Throws InputError (another set, invalid parameters).
 CalibrationHeader ecu_calibration_header(const std::string& set, const ParamOptions& params);
+/// The chain an image runs for `scenario` (ehb-*: smc with compensation on, ehs-*:
+/// fuzzy with the steady estimate), for `ehctl hil --controller pil`; a
+/// `friction_comp` other than the image's is refused (InputError).
+ScenarioChoice pil_scenario_choice(const std::string& scenario, const std::string& friction_comp);
+/// The image's file name for a choice: ehb_smc.elf or ehs_fuzzy.elf.
+std::string pil_image_file(const ScenarioChoice& choice);
+
 /// `ehctl params SET --emit-c FILE`: writes that header to FILE ("-": stdout).
 void write_ecu_calibration(const std::string& set, const ParamOptions& params,
                            const std::string& file);

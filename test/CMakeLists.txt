@@ -17,6 +17,9 @@ target_link_libraries(ehctl_tests PRIVATE ehctl::ehctl GTest::gtest GTest::gtest
 target_compile_options(ehctl_tests PRIVATE ${EHCTL_WARNINGS})
 gtest_discover_tests(ehctl_tests DISCOVERY_TIMEOUT 60)
 
+if(TARGET ehctl_cli_core)
+  add_subdirectory(ecu)
+endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
   add_subdirectory(cli)
 endif()

@@ -14,8 +14,13 @@ ControllerNode::ControllerNode(LcmInterface& lcm, const sim::EhbScenarioOptions&
 }
 
 bool ControllerNode::sample_in_range(const ehctl_lcm::lcmt_ehctl_sensors& m) const {
-  const double range = options_.sensors.pressure_range;
-  const double angle_span = options_.sensors.pedal_angle_span;
+  return ehb_sample_in_range(m, options_.sensors);
+}
+
+bool ehb_sample_in_range(const ehctl_lcm::lcmt_ehctl_sensors& m,
+                         const plant::EhbSensorParams<double>& sensors) {
+  const double range = sensors.pressure_range;
+  const double angle_span = sensors.pedal_angle_span;
   const auto finite_in = [](double x, double lo, double hi) {
     return std::isfinite(x) && x >= lo && x <= hi;
   };

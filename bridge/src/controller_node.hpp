@@ -28,4 +28,8 @@ class ControllerNode final : public ControllerLoop {
   Chain::State state_;
 };
 
+/// The bounds of ControllerNode::sample_in_range (the PIL adapter checks the same).
+bool ehb_sample_in_range(const ehctl_lcm::lcmt_ehctl_sensors& m,
+                         const plant::EhbSensorParams<double>& sensors);
+
 }  // namespace ehctl::bridge

@@ -15,7 +15,12 @@ EhsControllerNode::EhsControllerNode(LcmInterface& lcm, const sim::EhsScenarioOp
 }
 
 bool EhsControllerNode::sample_in_range(const ehctl_lcm::lcmt_ehctl_ehs_sensors& m) const {
-  const double range = options_.sensors.pressure_range;
+  return ehs_sample_in_range(m, options_);
+}
+
+bool ehs_sample_in_range(const ehctl_lcm::lcmt_ehctl_ehs_sensors& m,
+                         const sim::EhsScenarioOptions& options) {
+  const double range = options.sensors.pressure_range;
   const auto finite_in = [](double x, double lo, double hi) {
     return std::isfinite(x) && x >= lo && x <= hi;
   };
@@ -23,7 +28,7 @@ bool EhsControllerNode::sample_in_range(const ehctl_lcm::lcmt_ehctl_ehs_sensors&
     if (!finite_in(p, -0.01 * range, 1.01 * range)) return false;
   // A force command far beyond any the cylinder can exert (A·p_range), its rate beyond
   // a step within one tick, a load cell reading that is not a number: corrupted.
-  const double force_bound = 10 * range * options_.plant.area();
+  const double force_bound = 10 * range * options.plant.area();
   if (!finite_in(m.force_command_n, -force_bound, force_bound)) return false;
   if (!finite_in(m.force_command_rate_n_s, -force_bound / 1e-3, force_bound / 1e-3)) return false;
   if (!std::isfinite(m.load_cell_n)) return false;

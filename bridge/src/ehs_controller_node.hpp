@@ -32,4 +32,8 @@ class EhsControllerNode final : public ControllerLoop {
   Controller::State state_;
 };
 
+/// The bounds of EhsControllerNode::sample_in_range (the PIL adapter checks the same).
+bool ehs_sample_in_range(const ehctl_lcm::lcmt_ehctl_ehs_sensors& m,
+                         const sim::EhsScenarioOptions& options);
+
 }  // namespace ehctl::bridge

@@ -73,3 +73,12 @@ add_executable(malloc_probe EXCLUDE_FROM_ALL tests/malloc_probe.cpp startup.cpp
 set_target_properties(malloc_probe PROPERTIES SUFFIX .elf)
 target_include_directories(malloc_probe PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_options(malloc_probe PRIVATE -T${link_script} ${no_heap_flags})
+
+# Proof that the per-step check bites: double arithmetic in ecu_controller_step,
+# which tests/check_image.py must report.
+add_executable(double_probe EXCLUDE_FROM_ALL tests/double_probe.cpp startup.cpp
+               board_mps2_an386.cpp)
+set_target_properties(double_probe PROPERTIES SUFFIX .elf)
+target_include_directories(double_probe PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(double_probe PRIVATE -Os)
+target_link_options(double_probe PRIVATE -T${link_script} ${no_heap_flags})

@@ -30,6 +30,7 @@
 #include "csv.hpp"
 #include "errors.hpp"
 #include "parameters.hpp"
+#include "pil_hil.hpp"
 #include "scenario_choice.hpp"
 
 namespace ehctl::cli {
@@ -233,10 +234,11 @@ void run_hil(const HilOptions& o) {
   if (!(o.duration >= 0)) throw InputError("--duration must be >= 0");
   // The combination and --params/--set checked as `ehctl sim` checks them: exit 2
   // before anything starts.
-  const ScenarioChoice choice = resolve_scenario_choice(o.scenario, o.controller, o.friction_comp);
+  const HilController hil_ctl = hil_controller(o.scenario, o.controller, o.friction_comp);
+  const ScenarioChoice& choice = hil_ctl.choice;
   load_parameters(o.params, choice.parameter_set());
   const fs::path plant_bin = find_node("plant_node");
-  const fs::path controller_bin = find_node("controller_node");
+  const fs::path controller_bin = find_node(hil_ctl.node);
 
   struct sigaction sa {};
   sa.sa_handler = on_interrupt;
@@ -358,6 +360,7 @@ void run_hil(const HilOptions& o) {
       {"interrupted", interrupted},
       {"metrics", plant["metrics"]}};
   if (!o.log.empty()) summary["log"] = o.log;
+  add_pil_summary(controller, summary, std::cout);
   if (!o.summary.empty()) write_text_file(o.summary, summary.dump(2) + "\n");
   print_metrics(std::cout, summary);
   auto num = [](const nlohmann::json& v) {
@@ -410,7 +413,7 @@ void register_hil_command(CLI::App& app) {
       ->check(CLI::Range(1, 100000));
   command->add_option("--controller", o->controller,
                       "as `ehctl sim`: EHB smc (default) | pid | fuzzy; EHS pid (default) | "
-                      "fuzzy | smc");
+                      "fuzzy | smc; or pil: the ECU image under QEMU (examples/ecu_m4f)");
   command->add_option("--friction-comp", o->friction_comp,
                       "as `ehctl sim`: EHB on (default) | off; EHS none | steady (default) | "
                       "dynamic (off = none)");

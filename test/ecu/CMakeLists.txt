@@ -1,0 +1,19 @@
+# The ECU image's host-side pieces: the calibration headers the firmware compiles
+# (generated here by the tool, as examples/ecu_m4f generates them) checked against the
+# in-process setup, and the PIL link's framing.
+set(gen ${CMAKE_CURRENT_BINARY_DIR}/generated)
+file(MAKE_DIRECTORY ${gen})
+foreach(set ehb ehs)
+  add_custom_command(
+    OUTPUT ${gen}/${set}_calibration.hpp
+    COMMAND ehctl params ${set} --emit-c ${gen}/${set}_calibration.hpp
+    DEPENDS ehctl
+    COMMENT "ehctl params ${set} --emit-c (host test)"
+    VERBATIM)
+endforeach()
+add_executable(ecu_host_tests calibration_test.cpp pil_link_test.cpp
+               ${gen}/ehb_calibration.hpp ${gen}/ehs_calibration.hpp)
+target_include_directories(ecu_host_tests PRIVATE ${gen} ${PROJECT_SOURCE_DIR}/examples/ecu_m4f)
+target_link_libraries(ecu_host_tests PRIVATE ehctl_cli_core GTest::gtest GTest::gtest_main)
+target_compile_options(ecu_host_tests PRIVATE ${EHCTL_WARNINGS})
+gtest_discover_tests(ecu_host_tests DISCOVERY_TIMEOUT 60)
