@@ -22,6 +22,7 @@ apt_packages=(
   libeigen3-dev libgtest-dev googletest libbenchmark-dev
   liblcm-dev liblcm-bin libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
   python3 python3-venv python3-pip iproute2
+  gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
 )
 
 # pip requirement -> module it provides (checked by importing it).

@@ -17,3 +17,11 @@ target_include_directories(ecu_host_tests PRIVATE ${gen} ${PROJECT_SOURCE_DIR}/e
 target_link_libraries(ecu_host_tests PRIVATE ehctl_cli_core GTest::gtest GTest::gtest_main)
 target_compile_options(ecu_host_tests PRIVATE ${EHCTL_WARNINGS})
 gtest_discover_tests(ecu_host_tests DISCOVERY_TIMEOUT 60)
+
+# The images' budgets, no heap/stdio, no double on the per-step path (ELF inspection).
+if(TARGET ecu_m4f_images)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME ecu_image_check
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/ecu_m4f/tests/check_image.py
+                   ${CMAKE_BINARY_DIR}/ecu_m4f --json ${CMAKE_BINARY_DIR}/ecu_m4f/image_check.json)
+endif()
