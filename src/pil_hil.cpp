@@ -8,8 +8,9 @@ namespace ehctl::cli {
 
 HilController hil_controller(const std::string& scenario, const std::string& controller,
                              const std::string& friction_comp) {
-  if (controller == "pil") return {pil_scenario_choice(scenario, friction_comp), "pil_adapter"};
-  return {resolve_scenario_choice(scenario, controller, friction_comp), "controller_node"};
+  if (controller == "pil")
+    return {pil_scenario_choice(scenario, friction_comp), "pil_adapter", {"--lockstep-timeout", "10"}};
+  return {resolve_scenario_choice(scenario, controller, friction_comp), "controller_node", {}};
 }
 
 void add_pil_summary(const nlohmann::json& controller_summary, nlohmann::json& summary,

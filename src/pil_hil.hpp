@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "scenario_choice.hpp"
 
@@ -13,6 +14,9 @@ namespace ehctl::cli {
 struct HilController {
   ScenarioChoice choice;  ///< what the plant is told (pil: the image's chain)
   std::string node;       ///< controller_node, or pil_adapter for --controller pil
+  /// Extra plant_node arguments. pil: a 10 s lockstep timeout instead of 1 s, as one
+  /// step through QEMU on a loaded host took up to 0.4 s (and the adapter waits 5 s).
+  std::vector<std::string> plant_args;
 };
 
 /// The controller process for `--controller` (InputError as `ehctl sim`).

@@ -312,6 +312,7 @@ void run_hil(const HilOptions& o) {
     p.insert(p.end(), {"--mode", o.mode, "--summary", (work / "plant.json").string(), "--progress",
                        "--watchdog-ticks", std::to_string(o.watchdog_ticks)});
     if (pin) p.insert(p.end(), {"--cpu", "0"});
+    p.insert(p.end(), hil_ctl.plant_args.begin(), hil_ctl.plant_args.end());
     if (o.duration > 0) p.insert(p.end(), {"--duration", std::to_string(o.duration)});
     const pid_t plant_pid = children.start(net.exec(p));
     if (!children.wait(plant_pid, plant_rc)) {
