@@ -10,7 +10,7 @@ target_compile_definitions(friction_compensation_task PRIVATE EIGEN_NO_MALLOC)
 # toolchain), built with the host tool's calibration whenever arm-none-eabi-gcc is
 # installed: <build>/ecu_m4f/ehb_smc.elf and ehs_fuzzy.elf.
 find_program(EHCTL_ARM_GCC arm-none-eabi-gcc)
-if(EHCTL_ARM_GCC AND TARGET ehctl)
+if(EHCTL_ARM_GCC AND TARGET ehctl_cli)
   include(ExternalProject)
   ExternalProject_Add(ecu_m4f_images
     SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/ecu_m4f
@@ -18,8 +18,8 @@ if(EHCTL_ARM_GCC AND TARGET ehctl)
     CMAKE_GENERATOR Ninja
     CMAKE_ARGS
       -DCMAKE_TOOLCHAIN_FILE=${PROJECT_SOURCE_DIR}/cmake/toolchains/arm-none-eabi-cortex-m4f.cmake
-      -DEHCTL_TOOL=$<TARGET_FILE:ehctl>
-    DEPENDS ehctl
+      -DEHCTL_TOOL=$<TARGET_FILE:ehctl_cli>
+    DEPENDS ehctl_cli
     BUILD_ALWAYS ON
     INSTALL_COMMAND "")
 else()

@@ -89,7 +89,8 @@ void lugre_branch(Assignments& a, const std::string& p,
   a.f(p + ".sigma2", q.sigma2);
 }
 
-CalibrationHeader header(const char* what, const char* command, const char* includes,
+CalibrationHeader header(const char* what, const char* command, const char* name_space,
+                         const char* includes,
                          const std::string& declarations, const std::string& function_head,
                          const Assignments& values) {
   const std::string& body = values.text();
@@ -102,12 +103,12 @@ CalibrationHeader header(const char* what, const char* command, const char* incl
     << "// Computed on the host (setup in double where the library does it there), so the\n"
     << "// firmware runs no setup. Regenerate instead of editing.\n"
     << "#pragma once\n#include <cstdint>\n#include <limits>\n\n"
-    << includes << "\nnamespace ecu_calibration {\n\n"
+    << includes << "\nnamespace " << name_space << " {\n\n"
     << "/// CRC-16/CCITT of the assignments below.\n"
     << "inline constexpr std::uint16_t kCalibrationId = " << id << ";\n\n"
     << declarations << "\n"
     << function_head << " {\n  Calibration<Chain> c{};\n" << body << "  return c;\n}\n\n"
-    << "}  // namespace ecu_calibration\n";
+    << "}  // namespace " << name_space << "\n";
   out.text = h.str();
   return out;
 }
@@ -158,6 +159,7 @@ CalibrationHeader ehb_calibration_header(const sim::EhbScenarioOptions& options)
   a.f("c.pedal_gain[1]", chain.pedal_filter().gain()(1, 0));
   return header(
       "the EHB pressure controller chain's calibration (float)", "ehctl params ehb --emit-c",
+      "ehb_calibration",
       "#include \"ehctl/control/ehb_pressure_controller.hpp\"\n",
       "/// Everything EhbPressureController's calibration constructor takes; `Chain` is an\n"
       "/// EhbPressureController<float, ...> (with or without the fuzzy controller).\n"
@@ -168,7 +170,7 @@ CalibrationHeader ehb_calibration_header(const sim::EhbScenarioOptions& options)
       "  float pedal_gain[2];  ///< steady Kalman gain [K_s (-), K_v (1/s)]\n"
       "};\n",
       "template <typename Chain = ehctl::control::EhbPressureController<float>>\n"
-      "Calibration<Chain> ehb_calibration()", a);
+      "Calibration<Chain> calibration()", a);
 }
 
 CalibrationHeader ehs_calibration_header(const sim::EhsScenarioOptions& options) {
@@ -205,6 +207,7 @@ CalibrationHeader ehs_calibration_header(const sim::EhsScenarioOptions& options)
   a.f("c.params.smc.boundary_layer", s.boundary_layer);
   a.f("c.sample_time", float(sim::kEhsTick));
   return header("the EHS force controller's calibration (float)", "ehctl params ehs --emit-c",
+                "ehs_calibration",
                 "#include \"ehctl/control/ehs_force_controller.hpp\"\n",
                 "/// EhsForceController's parameters and the loop's constants.\n"
                 "template <typename Chain = ehctl::control::EhsForceController<float>>\n"
@@ -213,7 +216,7 @@ CalibrationHeader ehs_calibration_header(const sim::EhsScenarioOptions& options)
                 "  float sample_time;  ///< dt of each step [s]\n"
                 "};\n",
                 "template <typename Chain = ehctl::control::EhsForceController<float>>\n"
-                "Calibration<Chain> ehs_calibration()", a);
+                "Calibration<Chain> calibration()", a);
 }
 
 // The images' chains: EHB SMC with compensation, EHS two-module fuzzy with the steady

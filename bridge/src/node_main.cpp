@@ -2,10 +2,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
+#include <stdexcept>
 #include <iostream>
 #include <numeric>
 
+#include "controller_loop.hpp"
 #include "errors.hpp"
 
 namespace ehctl::bridge {
@@ -60,6 +63,37 @@ nlohmann::json percentiles_json(std::vector<double>& s) {
   return {{"p50", percentile(s, 50)},   {"p99", percentile(s, 99)},
           {"p999", percentile(s, 99.9)}, {"max", percentile(s, 100)},
           {"mean", mean},               {"count", s.size()}};
+}
+
+nlohmann::json serve_samples(LcmInterface& lcm, ControllerLoop& node, double duration_s,
+                             const nlohmann::json& rt) {
+  const std::int64_t heartbeat_ns = 100000000;
+  const std::int64_t end_ns =
+      duration_s > 0 ? monotonic_ns() + static_cast<std::int64_t>(duration_s * 1e9) : INT64_MAX;
+  std::int64_t next_heartbeat = monotonic_ns();
+  while (!stop_requested() && monotonic_ns() < end_ns) {
+    if (monotonic_ns() >= next_heartbeat) {
+      node.publish_status();
+      next_heartbeat = monotonic_ns() + heartbeat_ns;
+    }
+    if (lcm.handle_until(std::min(next_heartbeat, end_ns)) < 0)
+      throw std::runtime_error("LCM receive failed");
+  }
+  node.publish_status();
+  const auto& r = node.rejected();
+  auto compute_us = node.compute_times_ns();
+  for (auto& x : compute_us) x *= 1e-3;
+  auto interval_us = node.sample_intervals_ns();
+  for (auto& x : interval_us) x *= 1e-3;
+  return {{"commands_sent", node.commands_sent()},
+          {"faults", node.fault_count()},
+          {"rejected_messages", r.total()},
+          {"rejected", {{"garbage", r.garbage}, {"duplicate", r.duplicate},
+                        {"out_of_order", r.stale + r.out_of_order}}},
+          {"compute_us", percentiles_json(compute_us)},
+          {"missed_samples", node.missed_samples()},
+          {"sample_interval_us", percentiles_json(interval_us)},
+          {"rt", rt}};
 }
 
 int run_node(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {

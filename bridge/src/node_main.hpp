@@ -43,6 +43,13 @@ sim::EhsScenarioOptions ehs_scenario_options(const CommonNodeOptions& options);
 nlohmann::json apply_rt(const CommonNodeOptions& options, const char* node);
 /// {"p50","p99","p999","max","mean"} of samples (reordered).
 nlohmann::json percentiles_json(std::vector<double>& samples);
+class ControllerLoop;
+class LcmInterface;
+/// A controller node's main loop: answers samples until SIGINT/SIGTERM or `duration_s`
+/// (> 0; 0 = no limit) with a status heartbeat every 100 ms, and returns its summary
+/// (commands, faults, rejects, compute and sample-interval percentiles, `rt`).
+nlohmann::json serve_samples(LcmInterface& lcm, ControllerLoop& node, double duration_s,
+                             const nlohmann::json& rt);
 /// Parse and run `body`, mapping InputError → 2, anything else → 1.
 int run_node(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
 

@@ -24,4 +24,20 @@ bool image_start();
 /// One sample frame's payload → the reply; false when the payload is malformed.
 bool image_step(const std::uint8_t* payload, std::size_t size, ehctl::pil::Reply& reply);
 
+/// image_step's common part: unpacks a `Sample`, answers with the fault flag (and no
+/// command) when the controller did not build (`ok` false), else calls `step`.
+template <typename Sample, typename Step>
+bool answer_sample(const std::uint8_t* payload, std::size_t size, bool ok,
+                   ehctl::pil::Reply& reply, Step step) {
+  Sample sample;
+  if (!ehctl::pil::unpack(payload, size, sample)) return false;
+  reply.seq = sample.seq;
+  if (!ok) {
+    reply.fault = 1;
+    return true;
+  }
+  step(sample, reply);
+  return true;
+}
+
 }  // namespace ecu

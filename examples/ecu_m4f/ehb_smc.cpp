@@ -14,7 +14,7 @@ using ehctl::pil::EhbSample;
 using ehctl::pil::Reply;
 
 Chain make_chain() {
-  const auto c = ecu_calibration::ehb_calibration<Chain>();
+  const auto c = ehb_calibration::calibration<Chain>();
   return Chain(c.params, ehctl::friction::FourLine<float>(c.compensator),
                Chain::PedalGain(c.pedal_gain[0], c.pedal_gain[1]));
 }
@@ -51,7 +51,7 @@ namespace ecu {
 const ImageInfo& image_info() {
   static constexpr ImageInfo info{ehctl::pil::Image::kEhbSmc, ehctl::pil::FrameType::kEhbSample,
                                   ehctl::pil::FrameType::kEhbReply,
-                                  ecu_calibration::kCalibrationId};
+                                  ehb_calibration::kCalibrationId};
   return info;
 }
 
@@ -62,15 +62,7 @@ bool image_start() {
 }
 
 bool image_step(const std::uint8_t* payload, std::size_t size, Reply& r) {
-  EhbSample s;
-  if (!ehctl::pil::unpack(payload, size, s)) return false;
-  r.seq = s.seq;
-  if (!g_ok) {
-    r.fault = 1;
-    return true;
-  }
-  ecu_controller_step(s, r);
-  return true;
+  return answer_sample<EhbSample>(payload, size, g_ok, r, ecu_controller_step);
 }
 
 }  // namespace ecu

@@ -10,7 +10,7 @@ using Controller = ehctl::control::EhsForceController<float>;
 using ehctl::pil::EhsSample;
 using ehctl::pil::Reply;
 
-const auto g_calibration = ecu_calibration::ehs_calibration<Controller>();
+const auto g_calibration = ehs_calibration::calibration<Controller>();
 const Controller g_controller(g_calibration.params);
 Controller::State g_state{};
 bool g_ok = false;
@@ -42,7 +42,7 @@ namespace ecu {
 const ImageInfo& image_info() {
   static constexpr ImageInfo info{ehctl::pil::Image::kEhsFuzzy, ehctl::pil::FrameType::kEhsSample,
                                   ehctl::pil::FrameType::kEhsReply,
-                                  ecu_calibration::kCalibrationId};
+                                  ehs_calibration::kCalibrationId};
   return info;
 }
 
@@ -53,15 +53,7 @@ bool image_start() {
 }
 
 bool image_step(const std::uint8_t* payload, std::size_t size, Reply& r) {
-  EhsSample s;
-  if (!ehctl::pil::unpack(payload, size, s)) return false;
-  r.seq = s.seq;
-  if (!g_ok) {
-    r.fault = 1;
-    return true;
-  }
-  ecu_controller_step(s, r);
-  return true;
+  return answer_sample<EhsSample>(payload, size, g_ok, r, ecu_controller_step);
 }
 
 }  // namespace ecu

@@ -6,8 +6,8 @@ file(MAKE_DIRECTORY ${gen})
 foreach(set ehb ehs)
   add_custom_command(
     OUTPUT ${gen}/${set}_calibration.hpp
-    COMMAND ehctl params ${set} --emit-c ${gen}/${set}_calibration.hpp
-    DEPENDS ehctl
+    COMMAND ehctl_cli params ${set} --emit-c ${gen}/${set}_calibration.hpp
+    DEPENDS ehctl_cli
     COMMENT "ehctl params ${set} --emit-c (host test)"
     VERBATIM)
 endforeach()

@@ -11,6 +11,7 @@
 #include "ehb_calibration.hpp"
 #include "ehs_calibration.hpp"
 #include "ehctl/core/random.hpp"
+#include "errors.hpp"
 #include "scenario_choice.hpp"
 
 namespace {
@@ -26,7 +27,7 @@ sim::EhbScenarioOptions ehb_options(const std::string& scenario) {
 
 template <typename Chain>
 Chain ehb_from_calibration() {
-  const auto c = ecu_calibration::ehb_calibration<Chain>();
+  const auto c = ehb_calibration::calibration<Chain>();
   return Chain(c.params, friction::FourLine<float>(c.compensator),
                typename Chain::PedalGain(c.pedal_gain[0], c.pedal_gain[1]));
 }
@@ -90,7 +91,7 @@ TEST(EcuCalibration, EhsFuzzySameControllerBitForBit) {
   const auto o = cli::ehs_scenario_options(cli::pil_scenario_choice("ehs-sine", ""), {}, 1,
                                            sim::Scalar::kFloat);
   const auto host = sim::make_ehs_controller<float>(o);
-  const auto c = ecu_calibration::ehs_calibration();
+  const auto c = ehs_calibration::calibration();
   const control::EhsForceController<float> image(c.params);
   ASSERT_TRUE(image.status());
   auto hs = host.initial_state();
@@ -119,7 +120,7 @@ TEST(EcuCalibration, IdFollowsTheParameters) {
   changed.sets.push_back("controller.pedal.lambda=16");
   const auto a = cli::ecu_calibration_header("ehb", {});
   const auto b = cli::ecu_calibration_header("ehb", changed);
-  EXPECT_EQ(a.id, ecu_calibration::kCalibrationId) << "the compiled-in header is the default";
+  EXPECT_EQ(a.id, ehb_calibration::kCalibrationId) << "the compiled-in header is the default";
   EXPECT_NE(a.id, b.id);
   EXPECT_NE(a.text, b.text);
 }

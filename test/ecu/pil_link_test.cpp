@@ -21,10 +21,10 @@ std::vector<std::uint8_t> hello_frame() {
 
 TEST(PilLink, HelloFrameByHand) {
   // sync, length 8, type 1, payload (protocol 1, image 1, id 0x811C LE, 1000 LE), then
-  // the CRC-16/CCITT of [08 01 01 01 1C 81 E8 03 00 00], computed by hand as 0xEABD
-  // with the bitwise rule of ehctl/core/crc.hpp, little-endian.
+  // the CRC-16/CCITT-FALSE of [08 01 01 01 1C 81 E8 03 00 00], 0x7E7C (from an
+  // independent Python implementation of the catalogue algorithm), little-endian.
   const std::vector<std::uint8_t> expected{0xA5, 0x08, 0x01, 0x01, 0x01, 0x1C, 0x81,
-                                           0xE8, 0x03, 0x00, 0x00, 0xBD, 0xEA};
+                                           0xE8, 0x03, 0x00, 0x00, 0x7C, 0x7E};
   EXPECT_EQ(hello_frame(), expected);
 }
 
