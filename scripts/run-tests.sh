@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Install what is missing, configure (Release, Ninja), build everything (library
 # tests, tool, examples, benchmarks: built, not run), then run ctest and every pytest
-# suite. Prints totals; exits non-zero if anything failed.
+# suite. Prints totals; exits non-zero if anything failed. The build includes the
+# Cortex-M4F ECU images (build/ecu_m4f, cross-built when arm-none-eabi-gcc is installed,
+# which install-deps.sh does); ctest checks them (ecu_image_check) and the bridge suite
+# runs them under QEMU (test_pil.py: PIL lockstep of ehb-pedal).
 #
 # Environment: EHCTL_BUILD_DIR (default <repo>/build), EHCTL_JOBS (default 2),
 # EHCTL_SKIP_DEPS=1 to skip scripts/install-deps.sh, EHCTL_CMAKE_ARGS (extra
