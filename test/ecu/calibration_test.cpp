@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "ecu_calibration.hpp"
 #include "ehb_calibration.hpp"
@@ -113,6 +114,30 @@ TEST(EcuCalibration, EhsFuzzySameControllerBitForBit) {
     ASSERT_TRUE(same_bits(uh, ui)) << "tick " << k << ": " << uh << " vs " << ui;
     ASSERT_TRUE(same_bits(hs.friction_estimate, is.friction_estimate)) << "tick " << k;
   }
+}
+
+TEST(EcuCalibration, ChainWithoutFuzzyRefusesTheFuzzyController) {
+  using Image = control::EhbPressureController<float, friction::FourLine<float>,
+                                               control::EhbNoFuzzyPressure<float>>;
+  auto c = ehb_calibration::calibration<Image>();
+  c.params.controller = control::EhbControllerType::kFuzzy;
+  const Image chain(c.params, friction::FourLine<float>(c.compensator),
+                    Image::PedalGain(c.pedal_gain[0], c.pedal_gain[1]));
+  ASSERT_FALSE(chain.status());
+  EXPECT_STREQ(chain.status().field(), "controller");
+  c.params.controller = control::EhbControllerType::kPid;  // PID stays available
+  const Image pid(c.params, friction::FourLine<float>(c.compensator),
+                  Image::PedalGain(c.pedal_gain[0], c.pedal_gain[1]));
+  EXPECT_TRUE(pid.status());
+}
+
+TEST(EcuCalibration, NonFiniteGainIsRefused) {
+  using Chain = control::EhbPressureController<float>;
+  const auto c = ehb_calibration::calibration<Chain>();
+  const Chain chain(c.params, friction::FourLine<float>(c.compensator),
+                    Chain::PedalGain(c.pedal_gain[0], std::numeric_limits<float>::quiet_NaN()));
+  ASSERT_FALSE(chain.status());
+  EXPECT_STREQ(chain.status().field(), "K");
 }
 
 TEST(EcuCalibration, IdFollowsTheParameters) {
