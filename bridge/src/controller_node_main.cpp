@@ -38,7 +38,35 @@ int main(int argc, char** argv) {
       controller = std::make_unique<EhsControllerNode>(lcm, ehs_options);
     else
       controller = std::make_unique<ControllerNode>(lcm, ehb_options);
-    const nlohmann::json summary = serve_samples(lcm, *controller, duration, rt);
+    ControllerLoop& node = *controller;
+    const std::int64_t heartbeat_ns = 100000000;
+    const std::int64_t end_ns =
+        duration > 0 ? monotonic_ns() + static_cast<std::int64_t>(duration * 1e9) : INT64_MAX;
+    std::int64_t next_heartbeat = monotonic_ns();
+    while (!stop_requested() && monotonic_ns() < end_ns) {
+      if (monotonic_ns() >= next_heartbeat) {
+        node.publish_status();
+        next_heartbeat = monotonic_ns() + heartbeat_ns;
+      }
+      if (lcm.handle_until(std::min(next_heartbeat, end_ns)) < 0)
+        throw std::runtime_error("LCM receive failed");
+    }
+    node.publish_status();
+    const auto& r = node.rejected();
+    auto compute_us = node.compute_times_ns();
+    for (auto& x : compute_us) x *= 1e-3;
+    auto interval_us = node.sample_intervals_ns();
+    for (auto& x : interval_us) x *= 1e-3;
+    const nlohmann::json summary = {
+        {"commands_sent", node.commands_sent()},
+        {"faults", node.fault_count()},
+        {"rejected_messages", r.total()},
+        {"rejected", {{"garbage", r.garbage}, {"duplicate", r.duplicate},
+                      {"out_of_order", r.stale + r.out_of_order}}},
+        {"compute_us", percentiles_json(compute_us)},
+        {"missed_samples", node.missed_samples()},
+        {"sample_interval_us", percentiles_json(interval_us)},
+        {"rt", rt}};
     if (!common.summary.empty()) cli::write_text_file(common.summary, summary.dump(2) + "\n");
     return cli::kExitOk;
   });
