@@ -47,37 +47,7 @@ int main(int argc, char** argv) {
           std::make_unique<CanEndpoint>(lcm, scenario_options(common).sensors.pedal_angle_span);
       static_cast<ControllerNode&>(*controller).attach_can(*can_endpoint);
     }
-    ControllerLoop& node = *controller;
-    const std::int64_t heartbeat_ns = 100000000;
-    const std::int64_t end_ns =
-        duration > 0 ? monotonic_ns() + static_cast<std::int64_t>(duration * 1e9) : INT64_MAX;
-    std::int64_t next_heartbeat = monotonic_ns();
-    while (!stop_requested() && monotonic_ns() < end_ns) {
-      if (monotonic_ns() >= next_heartbeat) {
-        node.publish_status();
-        next_heartbeat = monotonic_ns() + heartbeat_ns;
-      }
-      if (lcm.handle_until(std::min(next_heartbeat, end_ns)) < 0)
-        throw std::runtime_error("LCM receive failed");
-    }
-    node.publish_status();
-    const auto& r = node.rejected();
-    auto compute_us = node.compute_times_ns();
-    for (auto& x : compute_us) x *= 1e-3;
-    auto interval_us = node.sample_intervals_ns();
-    for (auto& x : interval_us) x *= 1e-3;
-    nlohmann::json summary = {
-        {"commands_sent", node.commands_sent()},
-        {"commands_resent", node.commands_resent()},
-        {"late_copies", node.late_copies()},
-        {"faults", node.fault_count()},
-        {"rejected_messages", r.total()},
-        {"rejected", rejected_json(r)},
-        {"authenticated", auth.enabled()},
-        {"compute_us", percentiles_json(compute_us)},
-        {"missed_samples", node.missed_samples()},
-        {"sample_interval_us", percentiles_json(interval_us)},
-        {"rt", rt}};
+    nlohmann::json summary = serve_samples(lcm, *controller, auth, duration, rt);
     if (can_endpoint) summary["can"] = can_endpoint->counts().to_json();
     if (!common.summary.empty()) cli::write_text_file(common.summary, summary.dump(2) + "\n");
     return cli::kExitOk;

@@ -35,6 +35,7 @@
 #include "errors.hpp"
 #include "number_format.hpp"
 #include "parameters.hpp"
+#include "pil_hil.hpp"
 #include "scenario_choice.hpp"
 
 namespace ehctl::cli {
@@ -182,15 +183,18 @@ void run_hil(const HilOptions& o) {
   check_run_duration(o.duration);
   // The combination and --params/--set checked as `ehctl sim` checks them: exit 2
   // before anything starts.
-  const ScenarioChoice choice = resolve_scenario_choice(o.scenario, o.controller, o.friction_comp);
+  const HilController hil_ctl = hil_controller(o.scenario, o.controller, o.friction_comp);
+  const ScenarioChoice& choice = hil_ctl.choice;
   load_parameters(o.params, choice.parameter_set());
   check_outputs({{"--summary", o.summary}, {"--log", o.log}});  // before the run, not after
   const fs::path plant_bin = find_node("plant_node");
-  const fs::path controller_bin = find_node("controller_node");
+  const fs::path controller_bin = find_node(hil_ctl.node);
   if (!o.can.empty() && (choice.plant != "ehb" || o.can.find(':') == std::string::npos ||
                          o.can.front() == ':' || o.can.back() == ':'))
     throw InputError("--can " + o.can + ": INTERFACE:CHANNEL (e.g. udp_multicast:239.74.163.2, "
                      "socketcan:can0) with an ehb-* scenario");
+  if (!o.can.empty() && o.controller == "pil")
+    throw InputError("--can: the CAN endpoint is controller_node's, not the PIL adapter's");
 
   install_interrupt_handlers();
   for (const auto& what : remove_stale_runs())
@@ -291,6 +295,7 @@ void run_hil(const HilOptions& o) {
     p.insert(p.end(), {"--mode", o.mode, "--summary", (work / "plant.json").string(), "--progress",
                        "--watchdog-ticks", std::to_string(o.watchdog_ticks)});
     if (pin) p.insert(p.end(), {"--cpu", "0"});
+    p.insert(p.end(), hil_ctl.plant_args.begin(), hil_ctl.plant_args.end());
     if (o.duration > 0) p.insert(p.end(), {"--duration", format_double(o.duration)});
     const pid_t plant_pid = children.start(net.exec(p));
     if (!children.wait(plant_pid, plant_rc)) {
@@ -350,6 +355,7 @@ void run_hil(const HilOptions& o) {
     if (!o.no_auth) summary["log_key"] = o.log + ".key";
   }
   if (controller.contains("can")) summary["can"] = controller["can"];
+  add_pil_summary(controller, summary, std::cout);
   if (!o.summary.empty()) write_text_file(o.summary, summary.dump(2) + "\n");
   print_metrics(std::cout, summary);
   auto num = [](const nlohmann::json& v) {
@@ -405,7 +411,7 @@ void register_hil_command(CLI::App& app) {
       ->check(CLI::Range(1, 100000));
   command->add_option("--controller", o->controller,
                       "as `ehctl sim`: EHB smc (default) | pid | fuzzy; EHS pid (default) | "
-                      "fuzzy | smc");
+                      "fuzzy | smc; or pil: the ECU image under QEMU (examples/ecu_m4f)");
   command->add_option("--friction-comp", o->friction_comp,
                       "as `ehctl sim`: EHB on (default) | off; EHS none | steady (default) | "
                       "dynamic (off = none)");
