@@ -22,6 +22,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <type_traits>
 
 #include "ehctl/control/fuzzy/term.hpp"
@@ -134,10 +135,10 @@ struct TermBounds {
       case TermShape::kGaussian: return gaussian_tail(p(0), p(1), u, v, derivative);
       case TermShape::kGaussian2: {
         const std::array<T, 5> one = {T(1), T(0), T(0), T(0), T(0)};
-        const std::array<T, 5> l = v <= p(1) ? gaussian_tail(p(0), p(1), u, v, gaussian(p(0)))
-                                             : (u >= p(1) ? one : gaussian(p(0)));
-        const std::array<T, 5> r = u >= p(3) ? gaussian_tail(p(2), p(3), u, v, gaussian(p(2)))
-                                             : (v <= p(3) ? one : gaussian(p(2)));
+        const std::array<T, 5> l = v <= p(1) ? gaussian_tail(p(0), p(1), u, v, gaussian<T>(p(0)))
+                                             : (u >= p(1) ? one : gaussian<T>(p(0)));
+        const std::array<T, 5> r = u >= p(3) ? gaussian_tail(p(2), p(3), u, v, gaussian<T>(p(2)))
+                                             : (v <= p(3) ? one : gaussian<T>(p(2)));
         return product(l, r);
       }
       case TermShape::kSigmoid: return logistic_tail(p(0), p(1), u, v);
@@ -154,24 +155,31 @@ struct TermBounds {
   }
 
  private:
-  static Wide distance(Wide c, Wide u, Wide v) { return c < u ? u - c : (c > v ? c - v : Wide(0)); }
+  // The per-step helpers (local() and what it calls) compute in T, so a float engine's
+  // step stays in single precision (an FPU without double); for double they are the
+  // same operations as before. In float, e^(−t²/2) or e^(−t) can underflow to 0 while
+  // the scaled bound is not negligible: the global bound then, still an upper bound.
+  static constexpr bool kNarrow = sizeof(T) < sizeof(double);
+  static T distance(T c, T u, T v) { return c < u ? u - c : (c > v ? c - v : T(0)); }
   static std::array<T, 5> gaussian_tail(T sigma, T c, T u, T v, const std::array<T, 5>& global) {
-    const Wide is = 1 / std::fabs(Wide(sigma));
-    const Wide t = distance(c, u, v) * is;
-    if (t < 3) return global;
-    const Wide g = std::exp(-t * t / 2) * 1.0001;
-    const Wide h[5] = {1, t, t * t - 1, t * t * t - 3 * t, t * t * t * t - 6 * t * t + 3};
+    const T is = T(1) / std::fabs(sigma);
+    const T t = distance(c, u, v) * is;
+    if (t < T(3)) return global;
+    const T g = std::exp(-t * t / T(2)) * T(1.0001);
+    if (kNarrow && !(g >= std::numeric_limits<T>::min())) return global;
+    const T h[5] = {T(1), t, t * t - T(1), t * t * t - T(3) * t, t * t * t * t - T(6) * t * t + T(3)};
     std::array<T, 5> out{};
-    Wide s = 1;
-    for (std::size_t n = 0; n < 5; ++n, s *= is) out[n] = T(std::fabs(h[n]) * g * s);
+    T s = T(1);
+    for (std::size_t n = 0; n < 5; ++n, s *= is) out[n] = std::fabs(h[n]) * g * s;
     return out;
   }
   static std::array<T, 5> logistic_tail(T slope, T c, T u, T v) {
-    const Wide a = std::fabs(Wide(slope));
-    const Wide t = a * distance(c, u, v);
-    if (t < 4) return logistic(slope);
-    const Wide e = 1.33 * std::exp(-t);
-    return {T(1), T(e * a), T(e * a * a), T(e * a * a * a), T(e * a * a * a * a)};
+    const T a = std::fabs(slope);
+    const T t = a * distance(c, u, v);
+    if (t < T(4)) return logistic<T>(slope);
+    const T e = T(1.33) * std::exp(-t);
+    if (kNarrow && !(e >= std::numeric_limits<T>::min())) return logistic<T>(slope);
+    return {T(1), e * a, e * a * a, e * a * a * a, e * a * a * a * a};
   }
 
   void add_kink(T x) {
@@ -181,19 +189,24 @@ struct TermBounds {
     if (peak_count < kMaxPeaks) peaks[peak_count++] = x;
   }
 
-  static std::array<T, 5> scaled(const Wide (&unit)[5], Wide inverse_width) {
+  // W: the precision they are computed in, Wide at setup, T on the step path (the
+  // constants' margins, >= 1e-5 relative, cover float's rounding).
+  template <typename W>
+  static std::array<T, 5> scaled(const W (&unit)[5], W inverse_width) {
     std::array<T, 5> out{};
-    Wide s = 1;
+    W s = 1;
     for (std::size_t n = 0; n < 5; ++n, s *= inverse_width) out[n] = T(unit[n] * s);
     return out;
   }
+  template <typename W = Wide>
   static std::array<T, 5> gaussian(T sigma) {
-    static constexpr Wide kUnit[5] = {1.0, 0.60654, 1.0001, 1.3802, 3.0001};
-    return scaled(kUnit, Wide(1) / std::fabs(Wide(sigma)));
+    static constexpr W kUnit[5] = {W(1.0), W(0.60654), W(1.0001), W(1.3802), W(3.0001)};
+    return scaled<W>(kUnit, W(1) / std::fabs(W(sigma)));
   }
+  template <typename W = Wide>
   static std::array<T, 5> logistic(T slope) {
-    static constexpr Wide kUnit[5] = {1.0, 0.25001, 0.096226, 0.12501, 0.12769};
-    return scaled(kUnit, std::fabs(Wide(slope)));
+    static constexpr W kUnit[5] = {W(1.0), W(0.25001), W(0.096226), W(0.12501), W(0.12769)};
+    return scaled<W>(kUnit, std::fabs(W(slope)));
   }
   static std::array<T, 5> quadratic(T a, T b) {
     if (!(b > a)) return {T(1), T(0), T(0), T(0), T(0)};
