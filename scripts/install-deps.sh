@@ -24,6 +24,7 @@ apt_packages=(
   libsodium-dev
   python3 python3-venv python3-pip iproute2
   clang-14 libclang-rt-14-dev
+  gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
 )
 
 # pip requirement -> module it provides (checked by importing it).

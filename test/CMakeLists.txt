@@ -31,6 +31,9 @@ target_compile_options(ehctl_embedded_float PRIVATE -fno-exceptions -fno-rtti ${
                        -Werror)
 gtest_discover_tests(ehctl_tests DISCOVERY_TIMEOUT 60)
 
+if(TARGET ehctl_cli_core)
+  add_subdirectory(ecu)
+endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
   add_subdirectory(cli)
 endif()

@@ -34,4 +34,7 @@ class ControllerNode final : public ControllerLoop {
   CanEndpoint* can_ = nullptr;
 };
 
+/// The bounds of ControllerNode::sample_in_range (the PIL adapter checks the same).
+bool ehb_sample_in_range(const EhbSensorsMessage& m, const plant::EhbSensorParams<double>& sensors);
+
 }  // namespace ehctl::bridge

@@ -30,4 +30,7 @@ class EhsControllerNode final : public ControllerLoop {
   Controller::State state_;
 };
 
+/// The bounds of EhsControllerNode::sample_in_range (the PIL adapter checks the same).
+bool ehs_sample_in_range(const EhsSensorsMessage& m, const sim::EhsScenarioOptions& options);
+
 }  // namespace ehctl::bridge

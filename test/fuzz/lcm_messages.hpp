@@ -3,22 +3,23 @@
 // harnesses use (rename or add a type here, nowhere else).
 #include <tuple>
 
-#include "ehctl_lcm/lcmt_ehctl_actuator_command.hpp"
-#include "ehctl_lcm/lcmt_ehctl_controller_status.hpp"
-#include "ehctl_lcm/lcmt_ehctl_ehs_command.hpp"
-#include "ehctl_lcm/lcmt_ehctl_ehs_sensors.hpp"
-#include "ehctl_lcm/lcmt_ehctl_plant_status.hpp"
-#include "ehctl_lcm/lcmt_ehctl_sensors.hpp"
+#include "ehctl_lcm/lcmt_controller_status.hpp"
+#include "ehctl_lcm/lcmt_ehb_command.hpp"
+#include "ehctl_lcm/lcmt_ehb_plant_status.hpp"
+#include "ehctl_lcm/lcmt_ehb_sensors.hpp"
+#include "ehctl_lcm/lcmt_ehs_command.hpp"
+#include "ehctl_lcm/lcmt_ehs_plant_status.hpp"
+#include "ehctl_lcm/lcmt_ehs_sensors.hpp"
 
 namespace ehctl::fuzz {
 
 /// What plant_node reads: the two plants' commands and the controller's heartbeat.
 using PlantNodeMessages =
-    std::tuple<ehctl_lcm::lcmt_ehctl_actuator_command, ehctl_lcm::lcmt_ehctl_ehs_command,
-               ehctl_lcm::lcmt_ehctl_controller_status>;
-/// What controller_node reads: the two plants' sensor samples and the plant status.
+    std::tuple<ehctl_lcm::lcmt_ehb_command, ehctl_lcm::lcmt_ehs_command,
+               ehctl_lcm::lcmt_controller_status>;
+/// What controller_node reads: the two plants' sensor samples and plant statuses.
 using ControllerNodeMessages =
-    std::tuple<ehctl_lcm::lcmt_ehctl_sensors, ehctl_lcm::lcmt_ehctl_ehs_sensors,
-               ehctl_lcm::lcmt_ehctl_plant_status>;
+    std::tuple<ehctl_lcm::lcmt_ehb_sensors, ehctl_lcm::lcmt_ehs_sensors,
+               ehctl_lcm::lcmt_ehb_plant_status, ehctl_lcm::lcmt_ehs_plant_status>;
 
 }  // namespace ehctl::fuzz
