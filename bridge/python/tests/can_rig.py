@@ -51,7 +51,8 @@ def run(netns, tmp_path, vehicle_args, plant_seconds=20, lcm_log=None, blf=None)
     _wait_line(gw, "ready")
     # A 4 MiB receive buffer: the flood test sends 10 000 frames/s through LCM.
     ctl = netns.popen(BRIDGE / "controller_node", "--lcm-url", URL + "&recv_buf_size=4194304",
-                      "--scenario", SCENARIO, "--can", "--rt", "--summary", tmp_path / "controller.json")
+                      "--key-file", netns.key_file, "--scenario", SCENARIO, "--can", "--rt",
+                      "--summary", tmp_path / "controller.json")
     vehicle = netns.popen(*prio, sys.executable, VEHICLE, *vehicle_args, "--channel", CHANNEL)
     time.sleep(0.5)  # the vehicle's bus and the controller subscribed
     plant = netns.node("plant_node", "--scenario", SCENARIO, "--mode", "realtime", "--rt",
