@@ -86,6 +86,12 @@ def record(args):
 def compare(args):
     a = json.loads((Path(args.before) / "manifest.json").read_text())
     b = json.loads((Path(args.after) / "manifest.json").read_text())
+    # A record made with --no-reproduce is compared on the sim cases only (said so).
+    for m, other in ((a, b), (b, a)):
+        if not any(k.startswith("reproduce_") for k in m):
+            for k in [k for k in other if k.startswith("reproduce_")]:
+                print(f"not compared: {k} (one record was made with --no-reproduce)")
+                other.pop(k)
     if set(a) != set(b):
         print("case lists differ:", sorted(set(a) ^ set(b)))
         return 2
