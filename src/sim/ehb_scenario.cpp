@@ -177,6 +177,13 @@ EhbMetrics EhbMetricsAccumulator::metrics() const {
     mx.steady_state_error_mpa = s.steady_state_error * 1e-6;
     mx.target_reached = s.all_reached;
     mx.risen = !std::isnan(s.rise_time_10_90);
+    // A run cut short (HIL --duration) before a step began has no step figures.
+    for (std::size_t i = 0; i < steps_.step_count(); ++i) {
+      if (steps_.step(i).samples() == 0) {
+        mx.step_figures = mx.target_reached = mx.risen = false;
+        mx.rmse_mpa = kNaN;
+      }
+    }
   }
   return mx;
 }

@@ -61,8 +61,9 @@ struct EhbTrace {
 };
 
 /// The EHB metrics of docs/interfaces.md; NaN where a figure is undefined, and the flags say why: the
-/// step figures do not apply to ehb-pedal, and a step whose band (or 90 %) was never
-/// entered has no time to target (rise time). Any other NaN is a failed run.
+/// step figures do not apply to ehb-pedal nor to a run cut short before one of its
+/// steps began (HIL --duration), and a step whose band (or 90 %) was never entered has
+/// no time to target (rise time). Any other NaN is a failed run.
 struct EhbMetrics {
   double rmse_mpa, rmse_total_mpa, max_abs_error_mpa, time_to_target_s, rise_time_10_90_s,
       overshoot_mpa, steady_state_error_mpa;

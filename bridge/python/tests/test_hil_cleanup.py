@@ -97,8 +97,7 @@ def test_a_stale_namespace_and_folder_of_a_killed_run_are_removed(tmp_path):
     work.mkdir(exist_ok=True)
     (work / "plant.json").write_text("{}")
     try:
-        # The whole scenario (1.5 s): a run cut before its first step has no step figures.
-        r = subprocess.run([str(EHCTL), "hil", "--scenario", "ehb-rect"],
+        r = subprocess.run([str(EHCTL), "hil", "--scenario", "ehb-rect", "--duration", "0.05"],
                            capture_output=True, text=True, timeout=60)
         assert r.returncode == 0, r.stderr
         assert ns not in namespaces() and not work.exists()
