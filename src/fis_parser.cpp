@@ -112,26 +112,20 @@ class Parser {
   static std::string trim_copy(std::string_view s) { return std::string(trim(s)); }
 
   // Caps that keep the work and memory bounded on any input (a .fis file is a few
-  // kilobytes; MATLAB's own examples are under 100 kB).
-  static constexpr std::size_t kMaxFileBytes = 16u << 20;
+  // kilobytes; MATLAB's own examples are under 100 kB). The file's size is capped
+  // where it is read (read_fis: read_bounded_text).
   static constexpr std::size_t kMaxLineBytes = 64u << 10;
   static constexpr int kMaxVariables = 1000;
   static constexpr int kMaxMembershipFunctions = 1000;
   static constexpr int kMaxRuleLines = 100000;
   static constexpr std::size_t kMaxNumbers = 1000;
 
-  // Read at most kMaxFileBytes, in blocks (a file without newlines is not read whole).
   std::vector<std::string> read_lines(std::istream& in) const {
     std::vector<std::string> lines(1);
-    std::size_t total = 0;
     char block[4096];
     while (in) {
       in.read(block, sizeof block);
       const std::size_t n = static_cast<std::size_t>(in.gcount());
-      total += n;
-      if (total > kMaxFileBytes)
-        fail(lines.size(), "file is larger than " + std::to_string(kMaxFileBytes >> 20) +
-                               " MB (the limit for a .fis file)");
       for (std::size_t i = 0; i < n; ++i) {
         if (block[i] == '\n') {
           lines.emplace_back();
