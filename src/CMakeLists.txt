@@ -41,6 +41,7 @@ add_library(ehctl_cli_core STATIC
   commands/sim_output.cpp
   ehb_params_yaml.cpp
   sim/ehb_scenario.cpp
+  sim/ehb_mode_scenarios.cpp
   ehs_params_yaml.cpp
   sim/ehs_scenario.cpp
   sim/ehs_identification.cpp)

@@ -44,6 +44,11 @@ void register_ehb_parameters(ParamSchema& schema, EhbParameters& params) {
                              "nominal friction the four lines are fitted to (paper A 5.2), "
                              "nominal = plant default");
   register_fields(schema, "controller.compensator", o.compensator);
+
+  schema.add_section_comment("scenario",
+                             "the mode scenarios ehb-boost, ehb-regen, ehb-failsafe "
+                             "(src/sim/ehb_mode_scenarios.cpp)");
+  register_fields(schema, "scenario", o.modes);
 }
 
 }  // namespace ehctl::cli

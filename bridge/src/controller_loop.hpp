@@ -5,6 +5,7 @@
 /// accounting, and the status channel (EHCTL_CONTROLLER_STATUS). A controller node
 /// adds only its message types, its range check and its controller.
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "ehctl_lcm/lcmt_controller_status.hpp"
@@ -48,7 +49,7 @@ class ControllerLoop {
   /// unauthenticated, a copy of an earlier one replayed, one whose seq is not above
   /// the last accepted one stale or duplicate (counted, not answered); otherwise
   /// `fill(sample, command)` sets the command's values and fault flag, and the command
-  /// goes out echoing seq and utime, with its compute time.
+  /// goes out echoing seq and utime, with its compute time (unless `fill` returns false).
   template <typename Sample, typename Command, typename Fill>
   void answer_samples(const char* sensors_channel, const char* command_channel, Fill fill) {
     lcm_.subscribe(sensors_channel, [this, command_channel, fill](const void* data, int size) {
@@ -76,7 +77,15 @@ class ControllerLoop {
       cmd.utime = m.utime;
       cmd.seq = m.seq;
       const std::int64_t t0 = monotonic_ns();
-      fill(m, cmd);
+      // `fill` may return false: no answer to this sample (a scripted dead controller).
+      if constexpr (std::is_same_v<decltype(fill(m, cmd)), bool>) {
+        if (!fill(m, cmd)) {
+          command_size_ = 0;  // nor to a resend of it
+          return;
+        }
+      } else {
+        fill(m, cmd);
+      }
       cmd.compute_time_ns = static_cast<std::int32_t>(monotonic_ns() - t0);
       publish_signed(lcm_, command_channel, cmd, auth_, freshness_, command_buffer_);
       command_size_ = cmd.getEncodedSize();

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "can_endpoint.hpp"
+#include "sim/ehb_mode_scenarios.hpp"
 
 namespace ehctl::bridge {
 
@@ -13,7 +14,8 @@ ControllerNode::ControllerNode(LcmInterface& lcm, const sim::EhbScenarioOptions&
       chain_(sim::make_ehb_controller<float>(options)),
       state_(chain_.initial_state()) {
   answer_samples<EhbSensorsMessage, EhbCommandMessage>(
-      kEhbSensorsChannel, kEhbCommandChannel, [this](const auto& m, auto& cmd) { compute(m, cmd); });
+      kEhbSensorsChannel, kEhbCommandChannel,
+      [this](const auto& m, auto& cmd) { return compute(m, cmd); });
 }
 
 bool ControllerNode::sample_in_range(const EhbSensorsMessage& m) const {
@@ -36,8 +38,7 @@ bool ehb_sample_in_range(const EhbSensorsMessage& m, const plant::EhbSensorParam
   return plausible_encoder_counts(m.encoder_counts);
 }
 
-void ControllerNode::compute(const EhbSensorsMessage& m,
-                             EhbCommandMessage& cmd) {
+bool ControllerNode::compute(const EhbSensorsMessage& m, EhbCommandMessage& cmd) {
   double torque = 0;  // the safe command: no torque
   bool fault = true;
   if (sample_in_range(m)) {  // else the chain's state stays as it was
@@ -52,9 +53,14 @@ void ControllerNode::compute(const EhbSensorsMessage& m,
       fault = true;
     }
   }
+  // ehb-failsafe: the scripted fault at its time (as `ehctl sim` injects it).
+  if (!sim::ehb_inject_controller_fault(options_.modes, options_.scenario, double(m.utime) * 1e-6,
+                                        torque, fault))
+    return false;
   ehb_fill_command(torque, double(state_.pressure_desired), double(state_.friction_estimate), fault,
                    cmd);
   if (can_) can_->report(m, cmd.fault);
+  return true;
 }
 
 }  // namespace ehctl::bridge

@@ -26,7 +26,8 @@ class ControllerNode final : public ControllerLoop {
   void attach_can(CanEndpoint& can) { can_ = &can; }
 
  private:
-  void compute(const EhbSensorsMessage& m, EhbCommandMessage& cmd);
+  /// false: no answer (ehb-failsafe's scripted silent controller).
+  bool compute(const EhbSensorsMessage& m, EhbCommandMessage& cmd);
 
   sim::EhbScenarioOptions options_;
   Chain chain_;

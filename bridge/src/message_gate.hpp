@@ -12,6 +12,8 @@
 /// freshness check (message_auth.hpp): a forged message never reaches a gate.
 #include <cstdint>
 
+#include "ehctl/core/command_watchdog.hpp"
+
 namespace ehctl::bridge {
 
 enum class Verdict {
@@ -136,39 +138,7 @@ class CommandSlot {
 };
 
 /// No valid command for `limit` consecutive ticks → tripped (fail-safe) until the
-/// next valid command.
-class Watchdog {
- public:
-  explicit Watchdog(int limit) : limit_(limit < 1 ? 1 : limit) {}
-  /// One tick ended; `valid_command` whether the tick's command arrived. Returns true
-  /// when this tick changed the tripped state.
-  bool tick(bool valid_command) {
-    if (valid_command) {
-      since_ = 0;
-      if (tripped_) {
-        tripped_ = false;
-        return true;
-      }
-      return false;
-    }
-    ++since_;
-    if (!tripped_ && since_ >= limit_) {
-      tripped_ = true;
-      ++trips_;
-      return true;
-    }
-    return false;
-  }
-  bool tripped() const { return tripped_; }
-  int ticks_since_command() const { return since_; }
-  std::int64_t trips() const { return trips_; }
-  int limit() const { return limit_; }
-
- private:
-  int limit_;
-  int since_ = 0;
-  bool tripped_ = false;
-  std::int64_t trips_ = 0;
-};
+/// next valid command (the library's, shared with the EHB fail-safe supervisor).
+using Watchdog = ::ehctl::CommandWatchdog;
 
 }  // namespace ehctl::bridge

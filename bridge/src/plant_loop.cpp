@@ -26,7 +26,10 @@ bool PlantLoop::admit_command(std::int64_t seq, std::int64_t utime, bool usable,
   // Handled after the tick's deadline (it came late, or the plant was held up before it
   // got to it): too late for [t_k, t_k+1), a miss like one that never came.
   if (v == Verdict::kAccept && received_ns > accept_until_ns_) v = Verdict::kStale;
-  if (v == Verdict::kAccept && !usable) v = Verdict::kInvalid;
+  if (v == Verdict::kAccept && !usable) {
+    v = Verdict::kInvalid;
+    answered_unusable_ = true;  // lockstep: the answer came, the tick need not wait on
+  }
   // The controller's answer to a sample sent twice may come twice: the later copy is
   // expected, not a rejection.
   if ((v == Verdict::kDuplicate || v == Verdict::kStale) &&
@@ -51,8 +54,8 @@ void PlantLoop::finish_tick(std::int64_t k) {
   const bool fresh = slot_.received();
   if (!fresh) ++stats_.deadline_misses;
   if (fresh) ++stats_.commands_applied;
-  if (watchdog_.tick(fresh)) {
-    watchdog_changed(watchdog_.tripped());
+  if (supervise(k, fresh)) {
+    watchdog_changed(watchdog().tripped());
     publish_status(k);
   }
   apply_tick(k, fresh);
@@ -98,6 +101,9 @@ bool PlantLoop::run(std::string& error) {
   const bool realtime = o.mode == TimingMode::kRealtime;
   const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / o.rate_hz));
   const auto lockstep_timeout_ns = static_cast<std::int64_t>(o.lockstep_timeout_s * 1e9);
+  const auto after_miss_ns = static_cast<std::int64_t>(
+      std::min(o.lockstep_after_miss_s, o.lockstep_timeout_s) * 1e9);
+  bool missed_last = false;
   const std::int64_t progress_every = std::max<std::int64_t>(1, stats_.ticks / 10);
   const auto spin_ns = static_cast<std::int64_t>(o.spin_us * 1e3);
   const std::int64_t start_ns = monotonic_ns() + 2 * period_ns;
@@ -127,16 +133,21 @@ bool PlantLoop::run(std::string& error) {
       sleep_until_spinning(deadline, spin_ns);
       stats_.jitter_us.push_back(double(monotonic_ns() - deadline) * 1e-3);
     } else {
-      // A lost datagram (sample or command) costs a resend, not the tick.
-      const std::int64_t give_up = monotonic_ns() + lockstep_timeout_ns;
+      // A lost datagram (sample or command) costs a resend, not the tick. After a miss
+      // the controller is presumed dead: the run goes on at the short wait until it
+      // answers again.
+      const std::int64_t give_up =
+          monotonic_ns() + (missed_last ? after_miss_ns : lockstep_timeout_ns);
       std::int64_t resend_at = monotonic_ns() + kLockstepResendNs;
-      while (!slot_.received() && monotonic_ns() < give_up && !stop_requested()) {
+      while (!slot_.received() && !answered_unusable_ && monotonic_ns() < give_up &&
+             !stop_requested()) {
         lcm_.handle_until(std::min(give_up, resend_at));
         if (!slot_.received() && monotonic_ns() >= resend_at && monotonic_ns() < give_up) {
           resend_sample();
           resend_at = monotonic_ns() + kLockstepResendNs;
         }
       }
+      missed_last = !slot_.received() && !answered_unusable_;
       finish_tick(k);
     }
     if (o.progress && ((k + 1) % progress_every == 0 || k + 1 == stats_.ticks)) {
@@ -147,7 +158,7 @@ bool PlantLoop::run(std::string& error) {
     }
   }
   publish_status(stats_.ticks);
-  stats_.watchdog_trips = watchdog_.trips();
+  stats_.watchdog_trips = watchdog().trips();
   stats_.final_mode = mode_name();
   return true;
 }

@@ -34,6 +34,9 @@ struct PlantLoopOptions {
   double rate_hz = 1000;            ///< wall-clock tick rate (the model's tick stays 1 ms)
   int watchdog_ticks = 5;           ///< ticks without a valid command → the fail-safe
   double lockstep_timeout_s = 1.0;  ///< lockstep: wait this long for a command, then miss
+  /// lockstep, after a missed tick: wait only this long until a command comes again (a
+  /// dead controller costs this per tick, not lockstep_timeout_s)
+  double lockstep_after_miss_s = 0.005;
   double wait_controller_s = 10;    ///< wait for a controller heartbeat first (0: don't)
   bool progress = false;            ///< progress lines on stderr
   double spin_us = 80;              ///< realtime: busy-wait the last spin_us before a deadline
@@ -104,6 +107,14 @@ class PlantLoop {
   }
   /// The watchdog tripped (true: go to the fail-safe) or a valid command ended it.
   virtual void watchdog_changed(bool tripped) = 0;
+  /// Run the fail-safe's count for tick k (`fresh`: its command came and was usable);
+  /// true when the tripped state changed. The default counts fresh commands only; a
+  /// plant with its own supervisor (the EHB) overrides this and watchdog().
+  virtual bool supervise(std::int64_t /*k*/, bool fresh) { return watchdog_.tick(fresh); }
+  /// The count the status channel and the summary report.
+  virtual const Watchdog& watchdog() const { return watchdog_; }
+  /// Tick k's echo came, authentic and in time, but with values usable() refused.
+  bool answered_unusable() const { return answered_unusable_; }
   /// Score tick k and step the plant over [t_k, t_k+1) (`fresh`: tick k's command came).
   virtual void apply_tick(std::int64_t k, bool fresh) = 0;
   /// The plant's mode by name (progress lines, summary).
@@ -113,6 +124,7 @@ class PlantLoop {
   template <typename Message>
   void send_sample(std::int64_t k, std::int64_t utime, const char* channel, Message& msg) {
     slot_.expect(k, utime);
+    answered_unusable_ = false;
     publish_ns_ = monotonic_ns();  // before the send: the round trip includes it
     publish_signed(lcm_, channel, msg, loop_options_.auth, freshness_, sample_buffer_);
     sample_channel_ = channel;
@@ -124,9 +136,9 @@ class PlantLoop {
   void send_status(std::int64_t k, const char* channel, Status& s) {
     s.utime = static_cast<std::int64_t>(std::llround(double(k) * kPlantTick * 1e6));
     s.seq = k;
-    s.watchdog_tripped = watchdog_.tripped();
-    s.ticks_since_command = watchdog_.ticks_since_command();
-    s.watchdog_trips = watchdog_.trips();
+    s.watchdog_tripped = watchdog().tripped();
+    s.ticks_since_command = watchdog().ticks_since_command();
+    s.watchdog_trips = watchdog().trips();
     s.commands_applied = stats_.commands_applied;
     s.rejected_garbage = stats_.rejected.garbage;
     s.rejected_unauthenticated = stats_.rejected.unauthenticated;
@@ -157,6 +169,7 @@ class PlantLoop {
   /// realtime: a command handled after this instant (tick k's deadline) is stale.
   std::int64_t accept_until_ns_ = std::numeric_limits<std::int64_t>::max();
   bool controller_seen_ = false;
+  bool answered_unusable_ = false;
   double last_rtt_us_ = 0;
   FreshnessSource freshness_;
   FreshnessCheck command_freshness_, heartbeat_freshness_;

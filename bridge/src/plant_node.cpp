@@ -1,6 +1,9 @@
 #include "plant_node.hpp"
 
 #include <cmath>
+#include <string>
+
+#include "errors.hpp"
 
 namespace ehctl::bridge {
 namespace {
@@ -18,7 +21,16 @@ PlantNode::PlantNode(LcmInterface& lcm, const PlantNodeOptions& options)
       plant_(sim::make_ehb_plant(options.scenario)),
       state_(plant_.initial_state()),
       sensors_(options.scenario.sensors, options.scenario.seed),
-      scoring_(options.scenario.scenario) {
+      scoring_(options.scenario.scenario),
+      failsafe_(plant::EhbFailSafeParams{options.watchdog_ticks}),
+      failsafe_state_(failsafe_.initial_state()),
+      working_mode_(sim::ehb_working_mode(options.scenario.scenario)),
+      failsafe_scoring_(options.scenario.plant, options.scenario.modes) {
+  if (const Status s = failsafe_.status(); !s)
+    throw cli::InputError(std::string("--watchdog-ticks: ") + s.rule());
+  if (const Status s = options.scenario.modes.validate(); !s)
+    throw cli::InputError(std::string("scenario.") + s.field() + ": " + s.rule());
+  plant_.set_mode(state_, working_mode_);
   using Command = EhbCommandMessage;
   subscribe_commands<Command>(
       kEhbCommandChannel,
@@ -26,7 +38,7 @@ PlantNode::PlantNode(LcmInterface& lcm, const PlantNodeOptions& options)
       [this](const Command& c) {
         torque_ = c.motor_torque_nm;
         p_des_ = c.pressure_desired_pa;
-        have_command_ = true;
+        fault_flag_ = c.fault;
       });
   scenario_ticks_ = static_cast<std::int64_t>(
       std::llround(sim::ehb_scenario_duration(options.scenario.scenario) / sim::kEhbTick));
@@ -51,21 +63,42 @@ void PlantNode::publish_status(std::int64_t k) {
   send_status(k, kEhbPlantStatusChannel, status_);
 }
 
-// The fail-safe: motor off, the driver brakes through the backup path.
-void PlantNode::watchdog_changed(bool tripped) {
-  plant_.set_mode(state_, tripped ? plant::EhbMode::kBackup : plant::EhbMode::kActive);
-  if (tripped) {
-    torque_ = 0;
-    have_command_ = false;
-  }
+sim::EhbMetrics PlantNode::metrics() const {
+  sim::EhbMetrics m = scoring_.metrics();
+  if (options_.scenario.scenario == "ehb-failsafe")
+    m.mode = failsafe_scoring_.metrics();
+  return m;
 }
 
-// Apply tick k's command (or hold the last one; none in backup) over [t_k, t_k+1).
-void PlantNode::apply_tick(std::int64_t k, bool fresh) {
-  if (fresh && k < scenario_ticks_) scoring_.add(t_sample_, p_des_, p_true_at_sample_);
+// Tick k's command through the fail-safe supervisor (ehctl/plant/ehb_failsafe.hpp), as
+// `ehctl sim` does: a rejected non-finite or out-of-range answer is unusable, a
+// flagged one a fault, none at all missing.
+bool PlantNode::supervise(std::int64_t /*k*/, bool fresh) {
+  plant::EhbCommandHealth health = plant::EhbCommandHealth::kMissing;
+  if (fresh)
+    health = fault_flag_ ? plant::EhbCommandHealth::kFaultFlag : plant::EhbCommandHealth::kHealthy;
+  else if (answered_unusable())
+    health = plant::EhbCommandHealth::kUnusable;
+  supervised_ = failsafe_.step(failsafe_state_, health, torque_);
+  return supervised_.changed;
+}
+
+// The fail-safe (backup: valves to the driver, motor off) or back to the working mode.
+void PlantNode::watchdog_changed(bool /*tripped*/) {
+  failsafe_.apply(plant_, state_, supervised_, working_mode_);
+}
+
+// Apply what the supervisor let through (tick k's command, the last healthy one held,
+// or nothing in backup) over [t_k, t_k+1).
+void PlantNode::apply_tick(std::int64_t k, bool /*fresh*/) {
+  const bool healthy = supervised_.health == plant::EhbCommandHealth::kHealthy;
+  if (healthy && k < scenario_ticks_) scoring_.add(t_sample_, p_des_, p_true_at_sample_);
+  if (options_.scenario.scenario == "ehb-failsafe" && k < scenario_ticks_)
+    failsafe_scoring_.add(k, t_sample_, supervised_.health, supervised_.backup,
+                          reference_.pedal_stroke_m, p_true_at_sample_);
 
   plant::EhbInput<double> u;
-  u.motor_torque = watchdog_.tripped() ? 0.0 : torque_;
+  u.motor_torque = supervised_.motor_torque;
   u.push_rod_stroke = plant_.params().push_rod_stroke(reference_.pedal_stroke_m);
   plant_.step(state_, u, sim::kEhbTick);
 }

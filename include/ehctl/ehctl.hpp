@@ -9,4 +9,5 @@
 #include "ehctl/metrics.hpp"
 #include "ehctl/plant/plant.hpp"
 #include "ehctl/reference/reference.hpp"
+#include "ehctl/vehicle/vehicle.hpp"
 #include "ehctl/version.hpp"

@@ -23,13 +23,17 @@ nlohmann::json metric(const char* key, double x, bool undefined_ok) {
 
 nlohmann::json ehb_metrics_json(const sim::EhbMetrics& m) {
   const bool na = !m.step_figures;
-  return {{"rmse_mpa", metric("rmse_mpa", m.rmse_mpa, !m.target_reached)},
+  nlohmann::json j = {{"rmse_mpa", metric("rmse_mpa", m.rmse_mpa, !m.target_reached)},
           {"rmse_total_mpa", metric("rmse_total_mpa", m.rmse_total_mpa, false)},
           {"max_abs_error_mpa", metric("max_abs_error_mpa", m.max_abs_error_mpa, false)},
           {"time_to_target_s", metric("time_to_target_s", m.time_to_target_s, na || !m.target_reached)},
           {"rise_time_10_90_s", metric("rise_time_10_90_s", m.rise_time_10_90_s, na || !m.risen)},
           {"overshoot_mpa", metric("overshoot_mpa", m.overshoot_mpa, na)},
           {"steady_state_error_mpa", metric("steady_state_error_mpa", m.steady_state_error_mpa, na)}};
+  // The mode scenarios' figures: NaN means "does not apply to this run" (never went
+  // to backup, no pedal simulator), so null; an infinity is a failed run.
+  for (const auto& x : m.mode) j[x.key] = metric(x.key.c_str(), x.value, true);
+  return j;
 }
 
 void write_ehb_trace_csv(const std::string& path, const sim::EhbTrace& tr) {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "errors.hpp"
+#include "sim/ehb_mode_scenarios.hpp"
 #include "ehctl/identification/four_line_fit.hpp"
 #include "ehctl/metrics.hpp"
 #include "ehctl/plant/ehb_plant.hpp"
@@ -122,6 +123,7 @@ double ehb_scenario_duration(const std::string& scenario) {
   if (scenario == "ehb-rect") return 1.5;
   if (scenario == "ehb-step") return 5.0;
   if (scenario == "ehb-can-aeb") return kAebDuration;
+  if (is_ehb_mode_scenario(scenario)) return ehb_mode_scenario_duration(scenario);
   return 4.5;
 }
 
@@ -133,6 +135,10 @@ EhbReference ehb_reference(const std::string& scenario, double t) {
   if (scenario == "ehb-rect") ref.pressure_request_pa = kRect.value(t);
   if (scenario == "ehb-step") ref.pressure_request_pa = t < kPrefillTime ? 0.0 : kStairs.value(t);
   if (scenario == "ehb-can-aeb") ref.pressure_request_pa = aeb_request(t);
+  if (scenario == "ehb-failsafe") {  // the driver's pedal, brake-by-wire
+    ref.pedal = true;
+    ref.pedal_stroke_m = ehb_failsafe_pedal_stroke(t);
+  }
   return ref;
 }
 
@@ -161,7 +167,7 @@ void EhbMetricsAccumulator::add(double t, double p_des, double p_true) {
 
 EhbMetrics EhbMetricsAccumulator::metrics() const {
   EhbMetrics mx;
-  if (scenario_ == "ehb-pedal") {
+  if (scenario_ == "ehb-pedal" || is_ehb_mode_scenario(scenario_)) {
     mx = {whole_run_.rmse() * 1e-6, whole_run_.rmse() * 1e-6, whole_run_.max_abs_error() * 1e-6,
           kNaN, kNaN, kNaN, kNaN};
     mx.step_figures = false;
@@ -225,8 +231,9 @@ template control::EhbPressureController<float> make_ehb_controller<float>(
 
 
 const std::vector<std::string>& ehb_scenarios() {
-  static const std::vector<std::string> names{"ehb-rect", "ehb-step", "ehb-pedal",
-                                              "ehb-can-aeb"};
+  static const std::vector<std::string> names{"ehb-rect",  "ehb-step",  "ehb-pedal",
+                                              "ehb-can-aeb", "ehb-boost", "ehb-regen",
+                                              "ehb-failsafe"};
   return names;
 }
 
@@ -245,6 +252,7 @@ control::EhbControllerType ehb_controller_type(const std::string& name) {
 EhbRunResult run_ehb_scenario(const EhbScenarioOptions& options) {
   if (!is_ehb_scenario(options.scenario))
     throw cli::InputError("unknown EHB scenario '" + options.scenario + "'");
+  if (is_ehb_mode_scenario(options.scenario)) return run_ehb_mode_scenario(options);
   return options.scalar == Scalar::kFloat ? run<float>(options) : run<double>(options);
 }
 

@@ -12,6 +12,7 @@
 #include "ehctl/plant/ehb_plant.hpp"
 #include "ehctl/plant/ehb_params.hpp"
 #include "ehctl/plant/ehb_sensors.hpp"
+#include "sim/ehb_mode_params.hpp"
 
 namespace ehctl::sim {
 
@@ -50,6 +51,7 @@ struct EhbScenarioOptions {
   /// from `plant` and `sensors` when the chain is built (Params::set_plant_model).
   EhbChainParams controller = EhbChainParams::from_plant({}, {});
   EhbCompensatorDesign compensator{};
+  EhbModeScenarioParams modes{};  // ehb-boost, ehb-regen, ehb-failsafe (ehb_mode_scenarios.hpp)
 };
 
 /// One sample per 1 ms tick.
@@ -64,12 +66,19 @@ struct EhbTrace {
 /// step figures do not apply to ehb-pedal nor to a run cut short before one of its
 /// steps began (HIL --duration), and a step whose band (or 90 %) was never entered has
 /// no time to target (rise time). Any other NaN is a failed run.
+/// A figure of the mode scenarios by its JSON key (docs/interfaces.md); NaN: undefined (null).
+struct EhbNamedMetric {
+  std::string key;
+  double value;
+};
+
 struct EhbMetrics {
   double rmse_mpa, rmse_total_mpa, max_abs_error_mpa, time_to_target_s, rise_time_10_90_s,
       overshoot_mpa, steady_state_error_mpa;
   bool step_figures = true;    ///< false: time_to_target .. steady_state_error do not apply
   bool target_reached = true;  ///< every step entered its band (else no time to target)
   bool risen = true;           ///< every step reached 90 % (else no rise time)
+  std::vector<EhbNamedMetric> mode{};  ///< ehb-boost / ehb-regen / ehb-failsafe figures
 };
 
 struct EhbRunResult {
@@ -89,7 +98,8 @@ struct EhbReference {
   double pressure_request_pa = 0;   ///< [Pa]
 };
 
-/// Length of a scenario [s] (ehb-rect 1.5, ehb-step 5, ehb-pedal 4.5).
+/// Length of a scenario [s] (ehb-rect 1.5, ehb-step 5, ehb-pedal 4.5; the mode scenarios:
+/// ehb_mode_scenarios.hpp).
 double ehb_scenario_duration(const std::string& scenario);
 /// The reference at time t [s] of `scenario` (shared by `ehctl sim` and the HIL plant).
 EhbReference ehb_reference(const std::string& scenario, double t);

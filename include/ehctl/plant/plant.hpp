@@ -3,6 +3,7 @@
 /// their parameter sets and sensor models, and the EHB's control-oriented model.
 #include "ehctl/plant/adc.hpp"
 #include "ehctl/plant/ehb_control_model.hpp"
+#include "ehctl/plant/ehb_failsafe.hpp"
 #include "ehctl/plant/ehb_params.hpp"
 #include "ehctl/plant/ehb_plant.hpp"
 #include "ehctl/plant/ehb_sensors.hpp"
