@@ -41,6 +41,8 @@ add_library(ehctl_cli_core STATIC
   commands/sim_output.cpp
   ehb_params_yaml.cpp
   sim/ehb_scenario.cpp
+  sim/ehb_ps_curve.cpp
+  commands/identify_ps_curve.cpp
   ehs_params_yaml.cpp
   sim/ehs_scenario.cpp
   sim/ehs_identification.cpp)

@@ -1,5 +1,6 @@
 // ehctl identify four-line|lugre-steady|lugre-dynamic --data IN.csv [--params F] [--set K=V]...
 //                [--out FILE.yaml]
+// ehctl identify ps-curve [--params F] [--set K=V]... [--out FILE.yaml]
 #include <CLI/CLI.hpp>
 
 #include <memory>
@@ -7,6 +8,7 @@
 #include <vector>
 
 #include "commands/commands.hpp"
+#include "commands/identify_ps_curve.hpp"
 #include "csv.hpp"
 #include "ehctl/identification/identification.hpp"
 #include "errors.hpp"
@@ -182,6 +184,8 @@ void run_lugre_dynamic(const IdentifyOptions& options, ParameterStore& store) {
 
 void run_identify(const IdentifyOptions& options) {
   check_outputs({{"--out", options.out}});
+  if (options.method == "ps-curve") return run_identify_ps_curve(options.params, options.out);
+  if (options.data.empty()) throw InputError("identify " + options.method + ": --data is required");
   static const std::vector<
       std::pair<std::string, void (*)(const IdentifyOptions&, ParameterStore&)>>
       methods = {{"four-line", &run_four_line},
@@ -194,7 +198,7 @@ void run_identify(const IdentifyOptions& options) {
     return;
   }
   throw InputError("unknown identification '" + options.method +
-                   "' (valid: four-line, lugre-steady, lugre-dynamic)");
+                   "' (valid: four-line, lugre-steady, lugre-dynamic, ps-curve)");
 }
 
 }  // namespace
@@ -202,14 +206,16 @@ void run_identify(const IdentifyOptions& options) {
 void register_identify_command(CLI::App& app) {
   auto options = std::make_shared<IdentifyOptions>();
   CLI::App* command = app.add_subcommand(
-      "identify", "Fit friction parameters to measurements; print them as a YAML parameter file");
+      "identify",
+      "Fit friction parameters to measurements, or measure the EHB's P-S curve; print them as "
+      "a YAML parameter file");
   command
       ->add_option("method", options->method,
-                   "what to fit: four-line | lugre-steady | lugre-dynamic")
+                   "what to fit: four-line | lugre-steady | lugre-dynamic | ps-curve")
       ->required()
       ->type_name("METHOD");
-  command->add_option("--data", options->data, "input CSV (columns below); '-' = standard input")
-      ->required()
+  command->add_option("--data", options->data,
+                      "input CSV (columns below); '-' = standard input; not for ps-curve")
       ->type_name("IN.csv");
   command->add_option("--out", options->out, "write the YAML here instead of standard output")
       ->type_name("FILE.yaml");
@@ -222,6 +228,10 @@ void register_identify_command(CLI::App& app) {
       "  lugre-dynamic run,t,v,F  constant-acceleration start-up runs: run index (integer),\n"
       "                           t [s] increasing within a run, v [m/s], F [N]; fits sigma0,\n"
       "                           sigma1 with f_c, f_s, v_s, sigma2 from --params/defaults\n"
+      "  ps-curve      (no data)  runs paper A 4.2's P-S experiment on the simulated brake\n"
+      "                           (--params/--set plant.*): backup braking, slow push-rod\n"
+      "                           ramp; fits the idle stroke and the quadratic of\n"
+      "                           controller.map (the map the controller uses)\n"
       "Output: only the fitted model's block (friction.four_line or friction.lugre) in the\n"
       "parameter-file format, with the RMS residuals as comments; usable as --params.\n"
       "Exit status: 2 for bad input (file, columns, cells, or data a fit cannot use, e.g. no\n"

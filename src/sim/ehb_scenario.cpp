@@ -13,6 +13,7 @@
 #include "ehctl/reference/pedal_profile.hpp"
 #include "ehctl/reference/rectangular_pulse.hpp"
 #include "ehctl/reference/staircase.hpp"
+#include "sim/ehb_ps_curve.hpp"
 
 namespace ehctl::sim {
 namespace {
@@ -74,6 +75,11 @@ EhbRunResult run(const EhbScenarioOptions& o) {
   const auto chain = make_ehb_controller<T>(o);
   auto plant_state = ehb.initial_state();
   auto chain_state = chain.initial_state();
+  // Under the driver's pedal the EHB runs brake-by-wire: the simulator takes the pedal.
+  if (o.scenario == "ehb-pedal") {
+    ehb.set_mode(plant_state, plant::EhbMode::kBrakeByWire);
+    ehb.settle_valves(plant_state);
+  }
 
   const double duration = duration_of(o.scenario);
   const auto ticks = static_cast<std::size_t>(std::llround(duration / kTick));
@@ -208,6 +214,15 @@ control::EhbPressureController<T> make_ehb_controller(const EhbScenarioOptions& 
   using Chain = control::EhbPressureController<T>;
   auto p = field_cast<typename Chain::Params>(o.controller);
   p.set_plant_model(cast<T>(o.plant), cast<T>(o.sensors));
+  if (o.identify_map) {
+    auto base = o.controller.map;
+    base.pedal_ratio = o.plant.pedal_ratio;
+    const auto measured = measure_ps_curve(make_ehb_plant(o), base);
+    if (!measured.fit.status)
+      throw cli::RunError(std::string("controller.map: the P-S identification failed: ") +
+                          measured.fit.status.field() + ": " + measured.fit.status.rule());
+    p.map = cast<T>(measured.fit.params);
+  }
   p.sample_time = T(kTick);
   const auto& c = o.compensator;
   if (const Status s = c.validate(); !s) bad("controller.compensator", s);

@@ -50,6 +50,9 @@ struct EhbScenarioOptions {
   /// from `plant` and `sensors` when the chain is built (Params::set_plant_model).
   EhbChainParams controller = EhbChainParams::from_plant({}, {});
   EhbCompensatorDesign compensator{};
+  /// The controller's desired-pressure map is measured on the plant (ehb_ps_curve.hpp,
+  /// `ehctl identify ps-curve`); false: controller.map as given (a stored fit).
+  bool identify_map = true;
 };
 
 /// One sample per 1 ms tick.
@@ -114,7 +117,8 @@ class EhbMetricsAccumulator {
 /// plant, sensor and friction parameters first (InputError naming the field).
 plant::EhbPlant<double> make_ehb_plant(const EhbScenarioOptions& options);
 /// The ECU's controller chain on T (double or float), compensator identified as in
-/// paper A §5.2. Throws InputError for invalid controller parameters.
+/// paper A §5.2, pressure map measured on the plant (identify_map). Throws InputError
+/// for invalid controller parameters.
 template <typename T>
 control::EhbPressureController<T> make_ehb_controller(const EhbScenarioOptions& options);
 /// The controller's input for one DAQ sample, cast to the controller's scalar.

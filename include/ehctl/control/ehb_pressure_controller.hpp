@@ -90,7 +90,7 @@ class EhbPressureController {
     /// First-order filter on the encoder speed [s]: one count per tick is 1.5 rad/s of
     /// quantisation noise, which the SMC's J·(λ+η) and K·K_h/Φ terms turn into torque.
     T speed_filter_time_constant = T(2e-3);
-    T idle_stroke = T(2.8e-3);             ///< piston idle stroke [m] (plant's idle_stroke)
+    T idle_stroke = T(2.6e-3);             ///< piston stroke where the pads bite [m] (plant's)
     T prefill_push_rod = T(1e-3);          ///< push-rod stroke that counts as "pedal touched" [m]
     T home_tolerance = T(2e-4);            ///< released and within this of home: motor off [m]
 
@@ -146,7 +146,7 @@ class EhbPressureController {
       load_torque_per_pa = plant.load_torque(T(1));
       pid.output_min = -plant.torque_limit;
       pid.output_max = plant.torque_limit;
-      idle_stroke = plant.idle_stroke;
+      idle_stroke = plant.pressure_onset_stroke();
       map.pedal_ratio = plant.pedal_ratio;
       radians_per_count = sensors.radians_per_count();
       pedal_arm_radius = sensors.pedal_arm_radius;

@@ -11,16 +11,13 @@
 /// there, so the map is monotone non-decreasing even when b < 0 (validate() demands
 /// that a b < 0 curve reach p_max before its vertex).
 ///
-/// Defaults. The paper's fitted coefficients (eq. 28, Fig. 7) are lost; these are
-/// chosen for a passenger-car pedal feel, not fitted:
-/// - a = 1e8 Pa/m (0.1 MPa per mm of push rod): gentle initial bite, ~0.03 MPa per
-///   mm of pedal, so light decelerations can be modulated;
-/// - b = 8e9 Pa/m² (progressive): 10 MPa (≈ 0.8–1 g for a typical passenger car)
-///   at d = 29.7 mm, i.e. 32.5 mm push rod and 110 mm pedal travel, within the
-///   100–130 mm a driver expects for a full stop;
-/// - p_max = 15 MPa: a usual upper limit of passenger-car brake circuits; reached
-///   exactly at d = 37.5 mm (8e9·d² + 1e8·d = 1.5e7), 137 mm pedal.
-/// Users with a measured P–S curve fit a, b with fit_pressure_map().
+/// The map is a brake's measured P–S characteristic. Paper A measured its own on the
+/// vehicle (§4.2, Fig. 7; the fitted numbers are lost); `ehctl` measures the plant's
+/// with `ehctl identify ps-curve` (slow push-rod ramp in backup braking) and
+/// fit_pressure_map_with_idle(), which finds the idle stroke from the data too, and
+/// the controller uses that fit. The defaults below are only a placeholder of the
+/// same shape (a gentle bite a = 1e8 Pa/m, progressive b = 8e9 Pa/m², clamp p_max =
+/// 15 MPa, a usual upper limit of passenger-car brake circuits).
 ///
 /// Non-finite strokes give NaN, on purpose: the controller's non-finite guard then
 /// holds a safe output and flags the fault, instead of a silent 0 releasing the brake.
@@ -189,6 +186,115 @@ PressureMapFit<T> fit_pressure_map(const T* push_rod_stroke, const T* pressure, 
   }
   fit.params.a = T(a);
   fit.params.b = T(b);
+  fit.rms_residual = T(std::sqrt(sse / double(used)));
+  fit.status = fit.params.validate();
+  return fit;
+}
+
+/// Result of fit_pressure_map_with_idle().
+template <typename T>
+struct PressureMapIdleFit {
+  Status status;                ///< ok, bad input, or the fitted params' validation error
+  PressureMapParams<T> params;  ///< `base` with idle_stroke, a, b replaced by the fit
+  T rms_residual = T(0);        ///< RMS of the quadratic's residual over the points used [Pa]
+  std::size_t points_used = 0;  ///< samples with pressure in [p_min, p_fit_max]
+};
+
+/// Fit of a measured P–S characteristic whose idle stroke is unknown (paper A
+/// §4.2: "after the idle stroke is compensated, the data fit a quadratic"): a
+/// quadratic `p = c0 + c1·x + c2·x²` by least squares over the samples whose
+/// pressure lies in [p_min, p_fit_max] (above the pad-contact knee, below where the
+/// driver's push ran out), the idle stroke its root x_0 on the low side of the data,
+/// and a = c1 + 2·c2·x_0, b = c2 (the same curve written as a·d + b·d², d = x − x_0).
+/// Setup-time code: no allocation, 3×3 normal equations in double with x centred
+/// and scaled.
+template <typename T>
+PressureMapIdleFit<T> fit_pressure_map_with_idle(
+    const T* push_rod_stroke, const T* pressure, std::size_t n, T p_min, T p_fit_max,
+    const PressureMapParams<T>& base = PressureMapParams<T>{}) {
+  PressureMapIdleFit<T> fit;
+  fit.params = base;
+  if (push_rod_stroke == nullptr || pressure == nullptr) {
+    fit.status = Status::error(StatusCode::kInvalidInput, "push_rod_stroke", "null data pointer");
+    return fit;
+  }
+  double x_lo = 0, x_hi = 0, mean = 0;
+  std::size_t used = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(push_rod_stroke[i]) || !std::isfinite(pressure[i])) {
+      fit.status = Status::error(StatusCode::kNotFinite, "push_rod_stroke",
+                                 "every sample must be finite");
+      return fit;
+    }
+    if (!(pressure[i] >= p_min && pressure[i] <= p_fit_max)) continue;
+    const double x = double(push_rod_stroke[i]);
+    x_lo = used == 0 ? x : std::fmin(x_lo, x);
+    x_hi = used == 0 ? x : std::fmax(x_hi, x);
+    mean += x;
+    ++used;
+  }
+  fit.points_used = used;
+  if (used < 3 || !(x_hi > x_lo)) {
+    fit.status = Status::error(StatusCode::kInvalidInput, "pressure",
+                               "need three distinct strokes with pressure in [p_min, p_fit_max]");
+    return fit;
+  }
+  mean /= double(used);
+  const double scale = x_hi - x_lo;
+  // Normal equations in s = (x − mean)/scale: M·c = r, M_jk = Σ s^(j+k).
+  double m[5] = {0, 0, 0, 0, 0}, r[3] = {0, 0, 0};
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(pressure[i] >= p_min && pressure[i] <= p_fit_max)) continue;
+    const double sv = (double(push_rod_stroke[i]) - mean) / scale, p = double(pressure[i]);
+    double pw = 1;
+    for (int k = 0; k < 5; ++k) {
+      m[k] += pw;
+      if (k < 3) r[k] += p * pw;
+      pw *= sv;
+    }
+  }
+  // Cramer's rule on the symmetric 3×3 [[m0 m1 m2][m1 m2 m3][m2 m3 m4]].
+  auto det3 = [](double a, double b, double c, double d, double e, double f, double g, double h,
+                 double k) { return a * (e * k - f * h) - b * (d * k - f * g) + c * (d * h - e * g); };
+  const double det = det3(m[0], m[1], m[2], m[1], m[2], m[3], m[2], m[3], m[4]);
+  if (!(std::fabs(det) > 1e-14 * m[0] * m[2] * m[4])) {
+    fit.status = Status::error(StatusCode::kInvalidInput, "push_rod_stroke",
+                               "strokes too close together for a quadratic");
+    return fit;
+  }
+  const double e0 = det3(r[0], m[1], m[2], r[1], m[2], m[3], r[2], m[3], m[4]) / det;
+  const double e1 = det3(m[0], r[0], m[2], m[1], r[1], m[3], m[2], r[2], m[4]) / det;
+  const double e2 = det3(m[0], m[1], r[0], m[1], m[2], r[1], m[2], m[3], r[2]) / det;
+  // Back to x: p = c0 + c1·x + c2·x².
+  const double c2 = e2 / (scale * scale);
+  const double c1 = e1 / scale - 2.0 * c2 * mean;
+  const double c0 = e0 - e1 * mean / scale + e2 * mean * mean / (scale * scale);
+  // Root on the low side: where the curve, followed down from the data, reaches 0.
+  double x0;
+  if (std::fabs(c2) * scale * scale < 1e-12 * std::fabs(c1 * scale)) {
+    x0 = -c0 / c1;
+  } else {
+    const double disc = c1 * c1 - 4.0 * c2 * c0;
+    if (!(disc >= 0.0)) {
+      fit.status = Status::error(StatusCode::kInvalidInput, "pressure",
+                                 "the fitted quadratic never reaches 0: no idle stroke");
+      return fit;
+    }
+    const double q = -0.5 * (c1 + (c1 >= 0 ? 1.0 : -1.0) * std::sqrt(disc));
+    const double r1 = q / c2, r2 = c0 / q;
+    // The root where the slope is positive (the curve rises out of it).
+    x0 = (c1 + 2.0 * c2 * r1) > 0.0 ? r1 : r2;
+  }
+  double sse = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(pressure[i] >= p_min && pressure[i] <= p_fit_max)) continue;
+    const double x = double(push_rod_stroke[i]);
+    const double res = double(pressure[i]) - (c0 + x * (c1 + c2 * x));
+    sse += res * res;
+  }
+  fit.params.idle_stroke = T(x0);
+  fit.params.a = T(c1 + 2.0 * c2 * x0);
+  fit.params.b = T(c2);
   fit.rms_residual = T(std::sqrt(sse / double(used)));
   fit.status = fit.params.validate();
   return fit;

@@ -60,7 +60,7 @@ class EhbControlModel {
     m.damping = p.motor_damping;
     m.load_torque_per_pa = p.load_torque(T(1));
     m.hydraulic_gain = p.hydraulic_gain();
-    m.idle_angle = p.idle_stroke / p.stroke_per_rad();
+    m.idle_angle = p.pressure_onset_stroke() / p.stroke_per_rad();
     return EhbControlModel(m);
   }
 
