@@ -161,3 +161,33 @@ TEST(PressureMapFitTest, RejectsUnusableData) {
 }
 
 }  // namespace
+
+namespace {
+
+// A P–S curve with a known idle stroke and quadratic, and a knee below p_min that the
+// fit must leave out: recovered to round-off.
+TEST(PressureMapIdleFit, RecoversIdleStrokeAndQuadraticFromData) {
+  const double idle = 2.8e-3, a = 9e8, b = 2e10;
+  std::vector<double> x, p;
+  for (int i = 0; i <= 400; ++i) {
+    const double xi = 1e-3 + 12e-3 * i / 400.0;
+    const double d = xi - idle;
+    x.push_back(xi);
+    p.push_back(d <= 0 ? 2e4 * xi / idle : d * (a + b * d));  // knee below idle
+  }
+  const auto fit = ehctl::control::fit_pressure_map_with_idle(x.data(), p.data(), x.size(), 0.5e6,
+                                                              1e9);
+  ASSERT_TRUE(fit.status) << fit.status.field() << ": " << fit.status.rule();
+  EXPECT_NEAR(fit.params.idle_stroke, idle, 1e-9);
+  EXPECT_NEAR(fit.params.a / a, 1.0, 1e-6);
+  EXPECT_NEAR(fit.params.b / b, 1.0, 1e-5);
+  EXPECT_LT(fit.rms_residual, 1.0);
+}
+
+TEST(PressureMapIdleFit, TooFewPointsInTheRangeIsBadInput) {
+  const double x[] = {1e-3, 2e-3, 3e-3}, p[] = {0.0, 0.0, 1e6};
+  const auto fit = ehctl::control::fit_pressure_map_with_idle(x, p, 3, 0.5e6, 1e9);
+  EXPECT_EQ(fit.status.code(), ehctl::StatusCode::kInvalidInput);
+}
+
+}  // namespace

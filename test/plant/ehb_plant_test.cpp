@@ -1,6 +1,7 @@
 // EHB plant against physics that does not come from the plant code: fluid volume
 // conservation, static torque balance, the stiction threshold, the dead zone, the
-// lumped pressure/angle gain, and the backup (fail-safe) path.
+// lumped pressure/angle gain. The circuit's modes and the energy balance are in
+// ehb_circuit_test.cpp.
 #include "ehctl/plant/ehb_plant.hpp"
 
 #include <gtest/gtest.h>
@@ -30,6 +31,12 @@ TEST(EhbParamsTest, DefaultsAreConsistentForAPassengerCar) {
   EXPECT_LT(p.load_torque(10e6), 0.5 * p.torque_limit);
   // Caliper volume at 10 MPa: 3.6 cm³ (catalogue-level), i.e. 9.3 mm of piston stroke.
   EXPECT_NEAR(p.wheel_compliance(0) * 10e6, 3.6e-6, 1e-8);
+  // The brake's idle stroke, paper A §4.2's 2.8 mm, from the parts: 0.2 mm of pedal
+  // cylinder port, 0.8 mm of master port, 0.1019 mm of pad clearance × A_w / A_m.
+  EXPECT_NEAR(p.push_rod_idle_stroke(), 0.2e-3 + 0.8e-3 + 1.0191e-4 * 6.8487e-3 / 3.8777e-4, 1e-12);
+  EXPECT_NEAR(p.push_rod_idle_stroke(), 2.8e-3, 1e-6);
+  // Back-drive efficiency from the catalogue rule 2 − 1/η.
+  EXPECT_NEAR(p.back_drive_efficiency, 2.0 - 1.0 / p.screw_efficiency, 1e-4);
   // Line time constant C_w/K_mw about a millisecond: pressure at the wheel lags by ~1 ms.
   const double tau_line = p.wheel_compliance(0) / p.laminar_coefficient(0);
   EXPECT_GT(tau_line, 2e-4);
@@ -46,6 +53,18 @@ TEST(EhbParamsTest, ValidationNamesTheField) {
   p = {};
   p.screw_efficiency = 1.2;
   EXPECT_STREQ(p.validate().field(), "screw_efficiency");
+  p = {};
+  p.back_drive_efficiency = 1.1;
+  EXPECT_STREQ(p.validate().field(), "back_drive_efficiency");
+  p = {};
+  p.nc_valve.switching_time = 0.0;
+  EXPECT_STREQ(p.validate().field(), "nc_valve.switching_time");
+  p = {};
+  p.simulator.soft_stiffness = -1.0;
+  EXPECT_STREQ(p.validate().field(), "simulator.soft_stiffness");
+  p = {};
+  p.pedal_cylinder.port_stroke = 0.05;
+  EXPECT_STREQ(p.validate().field(), "pedal_cylinder.port_stroke");
 }
 
 TYPED_TEST(EhbPlantTest, TorqueBelowBreakawayDoesNotMoveThePiston) {
@@ -89,7 +108,7 @@ TEST(EhbPlantConservation, DisplacedVolumeEqualsCompressedPlusCaliperVolume) {
                   (s.master_pressure - p_before);
   }
   const double displaced = (s.piston_stroke - p.idle_stroke) * p.piston_area;
-  const double stored = p.wheel_compliance(0) * s.wheel_pressure[0] + compressed;
+  const double stored = p.circuits[0].volume(s.wheel_pressure[0]) + compressed;
   EXPECT_GT(s.master_pressure, 5e6);
   EXPECT_NEAR(stored / displaced, 1.0, 2e-4);
 }
@@ -101,10 +120,16 @@ TEST(EhbPlantStatics, AtRestTheTorqueBalancesPressureWithinTheStictionBand) {
   const double torque = 1.2;
   for (int k = 0; k < 3000; ++k) plant.step(s, EhbInput<double>{torque}, 1e-3);
   ASSERT_EQ(s.omega, 0.0);
-  // T_m − T_p(p) lies within ±breakaway: p within torque ∓ f_s over dT_p/dp.
-  const double dT_dp = p.load_torque(1.0);
-  const double band = plant.friction().breakaway_force(1.0) / dT_dp;
-  EXPECT_NEAR(s.master_pressure, torque / dT_dp, band);
+  // The piston's thrust F = p·A_m + return spring (low chamber vented) holds the rotor
+  // within the breakaway band in both directions, each with its own efficiency:
+  // T_m − k·F/η_f <= f_s(+) and T_m − k·F·η_b >= −f_s(−).
+  const double k = p.stroke_per_rad();
+  const double thrust = s.master_pressure * p.piston_area + p.return_preload +
+                        p.return_stiffness * s.piston_stroke;
+  EXPECT_LE(torque - k * thrust / p.screw_efficiency, plant.friction().breakaway_force(1.0) + 1e-9);
+  EXPECT_GE(torque - k * thrust * p.back_drive_efficiency,
+            -plant.friction().breakaway_force(-1.0) - 1e-9);
+  EXPECT_NEAR(s.contact_force, thrust, 1.0);                  // piston at rest on the nut
   EXPECT_NEAR(s.wheel_pressure[0], s.master_pressure, 1.0);  // no flow at rest
 }
 
@@ -125,25 +150,6 @@ TEST(EhbPlantKinematics, PressurePerMotorAngleMatchesTheLumpedGain) {
   ASSERT_GT(p1, 0);
   const double gain = (s.master_pressure - p1) / (s.theta - th1);
   EXPECT_NEAR(gain / p.hydraulic_gain(), 1.0, 0.02);
-}
-
-TEST(EhbPlantModes, BackupModeBuildsPressureFromThePedalWithTheMotorOff) {
-  const EhbPlant<double> plant;
-  auto s = plant.initial_state();
-  plant.set_mode(s, EhbMode::kBackup);
-  EhbInput<double> in;
-  for (int k = 0; k < 600; ++k) {
-    in.push_rod_stroke = std::min(0.010, 2e-5 * k);  // driver pushes 10 mm in 0.5 s
-    plant.step(s, in, 1e-3);
-  }
-  for (int k = 0; k < 200; ++k) plant.step(s, in, 1e-3);
-  EXPECT_NEAR(s.piston_stroke, 0.010, 1e-9);
-  EXPECT_EQ(s.theta, 0.0);  // nut stays home
-  // Pressure from volume: (10 − 2.8) mm × A_m over the total compliance.
-  const auto& p = plant.params();
-  const double compliance =
-      p.wheel_compliance(0) + ((p.max_stroke - 0.010) * p.piston_area + p.dead_volume) / p.bulk_modulus;
-  EXPECT_NEAR(s.master_pressure, (0.010 - p.idle_stroke) * p.piston_area / compliance, 5e4);
 }
 
 TYPED_TEST(EhbPlantTest, TorqueIsSaturatedAndNaNCommandsAreIgnored) {

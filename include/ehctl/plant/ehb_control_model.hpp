@@ -5,7 +5,8 @@
 /// `x1 = θ` [rad], `x2 = ω` [rad/s], `x3 = p_m` [Pa],
 ///
 ///   `dx1/dt = x2`,
-///   `dx2/dt = (T_m − T_f − c_p·x3 − B_m·x2)/J_e`,   c_p = P_h·A_m/(2π·η_h),
+///   `dx2/dt = (T_m − T_f − c_p·x3 − B_m·x2)/J_e`,   c_p = P_h·A_m/(2π·η_f) while the
+///   motor drives (x2 >= 0), c_b = P_h·A_m·η_b/2π while the pressure back-drives it,
 ///   `dx3/dt = K_h·x2` past the idle stroke (0 inside it),
 ///   `K_h = (A_m·P_h/2π)/(V_m/β + Σ A_w²/k_w)`,
 ///
@@ -37,7 +38,8 @@ class EhbControlModel {
   struct Params {
     T inertia = T(1.8e-4);               ///< J_e [kg·m²]
     T damping = T(1e-4);                 ///< B_m [N·m·s/rad]
-    T load_torque_per_pa = T(1.3715e-7);  ///< c_p [N·m/Pa]
+    T load_torque_per_pa = T(1.3715e-7);  ///< c_p [N·m/Pa], driving
+    T back_drive_torque_per_pa = T(1.0971e-7);  ///< c_b [N·m/Pa], back-driven
     T hydraulic_gain = T(3.3145e5);      ///< K_h [Pa/rad]
     T idle_angle = T(8.796);             ///< θ at the end of the idle stroke [rad]
 
@@ -45,6 +47,7 @@ class EhbControlModel {
       EHCTL_RETURN_IF_ERROR(check::positive(inertia, "inertia"));
       EHCTL_RETURN_IF_ERROR(check::non_negative(damping, "damping"));
       EHCTL_RETURN_IF_ERROR(check::non_negative(load_torque_per_pa, "load_torque_per_pa"));
+      EHCTL_RETURN_IF_ERROR(check::non_negative(back_drive_torque_per_pa, "back_drive_torque_per_pa"));
       EHCTL_RETURN_IF_ERROR(check::positive(hydraulic_gain, "hydraulic_gain"));
       return check::non_negative(idle_angle, "idle_angle");
     }
@@ -59,6 +62,7 @@ class EhbControlModel {
     m.inertia = p.inertia;
     m.damping = p.motor_damping;
     m.load_torque_per_pa = p.load_torque(T(1));
+    m.back_drive_torque_per_pa = p.stroke_per_rad() * p.piston_area * p.back_drive_efficiency;
     m.hydraulic_gain = p.hydraulic_gain();
     m.idle_angle = p.pressure_onset_stroke() / p.stroke_per_rad();
     return EhbControlModel(m);
@@ -73,7 +77,8 @@ class EhbControlModel {
     const Params& p = params_;
     Vector dx;
     dx(0) = x(1);
-    dx(1) = (motor - friction - p.load_torque_per_pa * x(2) - p.damping * x(1)) / p.inertia;
+    const T c = x(1) < T(0) ? p.back_drive_torque_per_pa : p.load_torque_per_pa;
+    dx(1) = (motor - friction - c * x(2) - p.damping * x(1)) / p.inertia;
     dx(2) = x(0) >= p.idle_angle ? p.hydraulic_gain * x(1) : T(0);
     return dx;
   }
