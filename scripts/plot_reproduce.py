@@ -140,6 +140,64 @@ def ehs_figures(out, made):
         made.append("ehs_identification.png")
 
 
+def regen_figure(trace, out):
+    """ehb-regen: demanded against achieved deceleration, the machine's and the
+    brakes' shares, the speed."""
+    t = trace["t_s"]
+    fig, axes = plt.subplots(3, 1, figsize=(9, 8.5), sharex=True)
+    a, b, c = axes
+    a.plot(t, trace["demand_decel_m_s2"], "k--", lw=1.2, label="demanded (pedal)")
+    a.plot(t, trace["decel_m_s2"], "C0", lw=1.2, label="vehicle")
+    a.set_ylabel("deceleration [m/s²]")
+    a.set_title("Regenerative blending, brake-by-wire (paper A §2, mode 4)")
+    a.legend(loc="upper right")
+    b.plot(t, trace["regen_torque_nm"], "C2", lw=1.2, label="regenerative torque")
+    b.set_ylabel("wheel torque [N·m]")
+    b2 = b.twinx()
+    b2.plot(t, trace["p_w_mpa"], "C1", lw=1.0, label="friction: wheel pressure")
+    b2.plot(t, trace["p_des_mpa"], "C1", ls=":", lw=1.0, label="requested pressure")
+    b2.set_ylabel("pressure [MPa]")
+    lines = b.get_legend_handles_labels()[0] + b2.get_legend_handles_labels()[0]
+    labels = b.get_legend_handles_labels()[1] + b2.get_legend_handles_labels()[1]
+    b.legend(lines, labels, loc="upper right", fontsize=8)
+    c.plot(t, [v * 3.6 for v in trace["speed_m_s"]], "C4", lw=1.2)
+    c.set_ylabel("speed [km/h]")
+    c.set_xlabel("time [s]")
+    for ax, tag in zip(axes, "abc"):
+        ax.grid(alpha=0.3)
+        ax.text(0.01, 0.92, f"({tag})", transform=ax.transAxes)
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+
+
+def failsafe_figure(trace, out):
+    """ehb-failsafe: pressure against the backup relation at the driver's force, and
+    the plant's mode."""
+    t = trace["t_s"]
+    fig, axes = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True)
+    a, b = axes
+    a.plot(t, trace["p_m_mpa"], "C0", lw=1.3, label="master $p_m$")
+    a.plot(t, trace["p_des_mpa"], "k--", lw=1.0, label="controller's $p_{des}$")
+    a.plot(t, trace["backup_pressure_mpa"], "C3", ls=":", lw=1.4,
+           label="backup relation at the driver's force")
+    a.set_ylabel("pressure [MPa]")
+    a.set_title("Fail-safe: the controller dies mid-pedal, the driver brakes on")
+    a.legend(loc="upper right", fontsize=8)
+    b.plot(t, trace["mode"], "C2", lw=1.2, label="plant mode (1 brake-by-wire, 3 backup)")
+    b.plot(t, trace["unhealthy"], "C3", lw=0.8, label="command unhealthy")
+    b.plot(t, [f / 1000 for f in trace["push_rod_force_n"]], "C1", lw=1.0,
+           label="push-rod force [kN]")
+    b.set_xlabel("time [s]")
+    b.legend(loc="upper right", fontsize=8)
+    for ax, tag in zip(axes, "ab"):
+        ax.grid(alpha=0.3)
+        ax.text(0.01, 0.92, f"({tag})", transform=ax.transAxes)
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+
+
 def main(argv):
     if len(argv) != 2:
         print(__doc__, file=sys.stderr)
@@ -165,6 +223,12 @@ def main(argv):
                      "Driver pedal test, friction compensation off",
                      out / "fig18_pedal_nocomp.png")
         made.append("fig18_pedal_nocomp.png")
+    if (out / "ehb-regen.csv").exists():
+        regen_figure(read(out / "ehb-regen.csv"), out / "modes_regen.png")
+        made.append("modes_regen.png")
+    if (out / "ehb-failsafe.csv").exists():
+        failsafe_figure(read(out / "ehb-failsafe.csv"), out / "modes_failsafe.png")
+        made.append("modes_failsafe.png")
     ehs_figures(out, made)
     print("plots:", ", ".join(made))
     return 0

@@ -11,7 +11,8 @@ file(GLOB EHCTL_LIBRARY_TESTS CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/estimation/*_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/control/*_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/plant/*_test.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/reference/*_test.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/reference/*_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/vehicle/*_test.cpp)
 add_executable(ehctl_tests ${EHCTL_LIBRARY_TESTS} support/malloc_counter.cpp
                support/eigen_assert_hook.cpp)
 target_include_directories(ehctl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)

@@ -71,6 +71,8 @@ class PlantLoop {
 
   const PlantRunStats& stats() const { return stats_; }
   const CommandSlot& slot() const { return slot_; }
+  /// The fail-safe's count the status channel and the summary report.
+  virtual const Watchdog& watchdog() const { return watchdog_; }
 
   /// One tick's parts, public for the memq tests. Sample at t_k and send seq k.
   virtual void publish_sample(std::int64_t k) = 0;
@@ -109,10 +111,8 @@ class PlantLoop {
   virtual void watchdog_changed(bool tripped) = 0;
   /// Run the fail-safe's count for tick k (`fresh`: its command came and was usable);
   /// true when the tripped state changed. The default counts fresh commands only; a
-  /// plant with its own supervisor (the EHB) overrides this and watchdog().
+  /// plant with its own supervisor (the EHB) overrides this and watchdog() (above).
   virtual bool supervise(std::int64_t /*k*/, bool fresh) { return watchdog_.tick(fresh); }
-  /// The count the status channel and the summary report.
-  virtual const Watchdog& watchdog() const { return watchdog_; }
   /// Tick k's echo came, authentic and in time, but with values usable() refused.
   bool answered_unusable() const { return answered_unusable_; }
   /// Score tick k and step the plant over [t_k, t_k+1) (`fresh`: tick k's command came).

@@ -30,7 +30,8 @@ PlantNode::PlantNode(LcmInterface& lcm, const PlantNodeOptions& options)
     throw cli::InputError(std::string("--watchdog-ticks: ") + s.rule());
   if (const Status s = options.scenario.modes.validate(); !s)
     throw cli::InputError(std::string("scenario.") + s.field() + ": " + s.rule());
-  plant_.set_mode(state_, working_mode_);
+  plant_.set_mode(state_, working_mode_);  // as `ehctl sim` starts it
+  plant_.settle_valves(state_);
   using Command = EhbCommandMessage;
   subscribe_commands<Command>(
       kEhbCommandChannel,
@@ -51,6 +52,7 @@ void PlantNode::publish_sample(std::int64_t k) {
   t_sample_ = double(k_ref) * sim::kEhbTick;
   reference_ = sim::ehb_reference(options_.scenario.scenario, t_sample_);
   p_true_at_sample_ = state_.master_pressure;
+  rod_force_at_sample_ = state_.driver_force;
   const auto m = sensors_.sample(state_, reference_.pedal_stroke_m,
                                  options_.scenario.plant.circuit_count);
   auto msg = ehb_sensors_message(k, reference_, m, options_.scenario.plant.circuit_count);
@@ -95,7 +97,7 @@ void PlantNode::apply_tick(std::int64_t k, bool /*fresh*/) {
   if (healthy && k < scenario_ticks_) scoring_.add(t_sample_, p_des_, p_true_at_sample_);
   if (options_.scenario.scenario == "ehb-failsafe" && k < scenario_ticks_)
     failsafe_scoring_.add(k, t_sample_, supervised_.health, supervised_.backup,
-                          reference_.pedal_stroke_m, p_true_at_sample_);
+                          rod_force_at_sample_, p_true_at_sample_);
 
   plant::EhbInput<double> u;
   u.motor_torque = supervised_.motor_torque;

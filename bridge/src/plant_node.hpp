@@ -28,12 +28,12 @@ class PlantNode final : public PlantLoop {
 
   void publish_sample(std::int64_t k) override;
   void publish_status(std::int64_t k) override;
+  const Watchdog& watchdog() const override { return failsafe_state_.watchdog; }
 
  private:
   void watchdog_changed(bool tripped) override;
   /// The EHB's fail-safe supervisor: a flagged or unusable command counts as none.
   bool supervise(std::int64_t k, bool fresh) override;
-  const Watchdog& watchdog() const override { return failsafe_state_.watchdog; }
   void apply_tick(std::int64_t k, bool fresh) override;
   const char* mode_name() const override { return plant::to_string(state_.mode); }
 
@@ -51,7 +51,7 @@ class PlantNode final : public PlantLoop {
   std::int64_t scenario_ticks_ = 0;
   // The tick in flight: its reference, true pressure at t_k.
   sim::EhbReference reference_{};
-  double t_sample_ = 0, p_true_at_sample_ = 0;
+  double t_sample_ = 0, p_true_at_sample_ = 0, rod_force_at_sample_ = 0;
   // Newest valid command.
   double torque_ = 0, p_des_ = 0;
   bool fault_flag_ = false;  // the newest command's fault flag

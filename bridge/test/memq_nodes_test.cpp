@@ -242,6 +242,51 @@ TEST(PlantNode, WatchdogFallsBackToBackupAndRecovers) {
   EXPECT_EQ(plant.mode(), plant::EhbMode::kActive);
 }
 
+// Issue 11: commands that arrive but must not be applied trip the fail-safe as missing
+// ones do. Before the supervisor, 50 zero-torque commands with fault = true kept the
+// plant active and the watchdog never tripped.
+void expect_backup_from_commands(const lcmt_ehb_command& bad, std::int64_t rejected_invalid) {
+  Lcm lcm("memq://");
+  PlantNodeOptions po;
+  po.scenario = rect();
+  po.watchdog_ticks = 5;
+  PlantNode plant(lcm, po);
+  for (std::int64_t k = 0; k < 50; ++k) {
+    plant.publish_sample(k);
+    lcmt_ehb_command c = bad;
+    c.seq = k;
+    c.utime = k * 1000;
+    publish(lcm, kEhbCommandChannel, c);
+    pump(lcm);
+    plant.finish_tick(k);
+    EXPECT_EQ(plant.mode(), k < 4 ? plant::EhbMode::kActive : plant::EhbMode::kBackup) << k;
+  }
+  EXPECT_EQ(plant.stats().rejected.invalid, rejected_invalid);
+  // A healthy command ends it.
+  plant.publish_sample(50);
+  lcmt_ehb_command good{};
+  good.seq = 50;
+  good.utime = 50000;
+  publish(lcm, kEhbCommandChannel, good);
+  pump(lcm);
+  plant.finish_tick(50);
+  EXPECT_EQ(plant.mode(), plant::EhbMode::kActive);
+  EXPECT_EQ(plant.watchdog().trips(), 1);
+}
+
+TEST(PlantNode, FaultFlaggedCommandsPutThePlantIntoBackupWithin5Ticks) {
+  lcmt_ehb_command c{};
+  c.motor_torque_nm = 0.0;
+  c.fault = true;
+  expect_backup_from_commands(c, 0);  // accepted, then refused by the supervisor
+}
+
+TEST(PlantNode, NonFiniteCommandsPutThePlantIntoBackupWithin5Ticks) {
+  lcmt_ehb_command c{};
+  c.motor_torque_nm = std::numeric_limits<double>::quiet_NaN();
+  expect_backup_from_commands(c, 50);
+}
+
 TEST(Lockstep, BothNodesOverMemqEqualTheOfflineSimulation) {
   Lcm lcm("memq://");
   PlantNodeOptions po;

@@ -203,6 +203,8 @@ void reproduce_ehb(const ReproduceOptions& opt, const std::filesystem::path& dir
 
   reproduce_ehb_float(base, md);
 
+  reproduce_ehb_modes(base, dir, md);
+
   // Robustness: the plant's true friction scaled, the compensator left nominal.
   md << "### Robustness: true friction × scale, compensator nominal\n\n"
      << "| scale | pedal RMSE comp [MPa] | pedal RMSE no comp [MPa] | reduction | "

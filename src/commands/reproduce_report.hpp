@@ -39,6 +39,9 @@ void reproduce_ehb(const ReproduceOptions& opt, const std::filesystem::path& dir
 /// metrics' own sensitivity (double with the plant perturbed at float's resolution)
 /// and the same comparison with a DAQ that does not quantise.
 void reproduce_ehb_float(const sim::EhbScenarioOptions& base, std::ostream& md);
+/// Paper A §2: the operating modes (regenerative blending, booster, fail-safe).
+void reproduce_ehb_modes(const sim::EhbScenarioOptions& base, const std::filesystem::path& dir,
+                         std::ostream& md);
 /// Paper B (EHS): the identification section, Table 3 and the conclusions.
 void reproduce_ehs(const ReproduceOptions& opt, const std::filesystem::path& dir, std::ostream& md);
 /// Paper B §3.2 / paper A §5.2 identification on the simulated rig.

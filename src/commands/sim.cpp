@@ -72,6 +72,10 @@ void register_sim_command(CLI::App& app) {
                    "ehb-pedal: paper A Fig. 18 driver test, pedal ramps with reversals (4.5 s)\n"
                    "ehb-can-aeb: emergency-braking requests 3 MPa at 0.2 s, 9 MPa at 0.5 s, "
                    "released at 1.3 s (1.8 s); over CAN with `ehctl hil --can`\n"
+                   "ehb-boost: booster mode, pedal force 150 then 250 N, scenario.boost_ratio (3.5 s)\n"
+                   "ehb-regen: brake-by-wire blended with regeneration, 72 km/h to a stop (8 s)\n"
+                   "ehb-failsafe: the controller fails mid-pedal (scenario.fault), backup, "
+                   "release (2.6 s)\n"
                    "ehs-sine: paper B force command 300-3000 N sine, period 6 s (12 s)\n"
                    "ehs-square: paper B 300/3000 N square wave, period 6 s, starts low (12 s)")
       ->required()

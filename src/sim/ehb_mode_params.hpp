@@ -24,8 +24,10 @@ struct EhbModeScenarioParams {
   EhbControllerFault fault = EhbControllerFault::kSilent;
   double fault_time = 1.0;  ///< [s] into ehb-failsafe, mid-pedal
   /// ehb-failsafe: the backup relation is judged from this long after the switch on
-  /// (the valves' switching and the pedal cylinder taking over) [s]
-  double backup_settle_time = 0.05;
+  /// [s]: the valves switch in 5 ms, but the unpowered rotor takes about 0.1 s to be
+  /// back-driven out of the piston's way (its inertia against the screw's back-drive
+  /// torque less friction); until then the nut still holds the piston.
+  double backup_settle_time = 0.1;
   /// Booster ratio (pedal feel): master force p_m·A_m over the driver's push-rod force [-].
   double boost_ratio = 4.0;
   double initial_speed = 20.0;  ///< ehb-regen: speed at the start [m/s] (72 km/h)
@@ -40,7 +42,7 @@ struct EhbModeScenarioParams {
                 "mid-pedal (ehb_mode_scenarios.cpp)");
     EHCTL_FIELD(v, self, backup_settle_time,
                 "ehb-failsafe: backup relation judged from this long after the switch", "s",
-                "chosen: valve switching (tens of ms)");
+                "the unpowered rotor back-driven clear, ~0.1 s");
     EHCTL_FIELD(v, self, boost_ratio, "ehb-boost: booster ratio, master force / push-rod force",
                 "-", "chosen: a vacuum booster's servo ratio is 4-8");
     EHCTL_FIELD(v, self, initial_speed, "ehb-regen: vehicle speed at the start", "m/s",

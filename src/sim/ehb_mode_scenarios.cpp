@@ -8,6 +8,7 @@
 #include "ehctl/control/brake_blending.hpp"
 #include "ehctl/control/ehb_booster.hpp"
 #include "ehctl/control/pressure_map.hpp"
+#include "ehctl/plant/ehb_backup_relation.hpp"
 #include "ehctl/reference/pedal_profile.hpp"
 #include "errors.hpp"
 #include "sim/ehb_scenario.hpp"
@@ -94,6 +95,7 @@ EhbModeRunResult run(const EhbScenarioOptions& o) {
   auto plant_state = ehb.initial_state();
   const plant::EhbMode working = ehb_working_mode(o.scenario);
   ehb.set_mode(plant_state, working);
+  ehb.settle_valves(plant_state);
   auto chain_state = chain.initial_state();
   auto sup = supervisor.initial_state();
   auto car_state = car.initial_state(o.scenario == "ehb-regen" ? mp.initial_speed : 0.0);
@@ -105,7 +107,7 @@ EhbModeRunResult run(const EhbScenarioOptions& o) {
   const auto ticks = static_cast<std::size_t>(std::llround(duration / kTick));
   EhbMetricsAccumulator scoring(o.scenario);
   EhbFailSafeScoring failsafe(o.plant, mp);
-  metrics::ErrorStatistics<double> decel, ratio;
+  metrics::ErrorStatistics<double> decel, ratio, feel;
 
   EhbModeRunResult run;
   auto& tr = run.result.trace;
@@ -146,7 +148,11 @@ EhbModeRunResult run(const EhbScenarioOptions& o) {
     const double p_true = plant_state.master_pressure;
     if (health == plant::EhbCommandHealth::kHealthy) scoring.add(t, p_des, p_true);
     if (failsafe_run)
-      failsafe.add(std::int64_t(k), t, health, out.backup, ref.pedal_stroke_m, p_true);
+      failsafe.add(std::int64_t(k), t, health, out.backup, plant_state.driver_force, p_true);
+    // Pedal feel at the pad [N] while the pedal is pressed past its port.
+    if (regen_run && plant_state.push_rod_stroke > o.plant.pedal_cylinder.port_stroke)
+      feel.add(t, ehb_simulator_rod_force(o.plant, plant_state.push_rod_stroke) / o.plant.pedal_ratio,
+               plant_state.driver_force / o.plant.pedal_ratio);
     if (boost_run && in_windows(t) && rod_force > 0)
       ratio.add(t, mp.boost_ratio, p_true * o.plant.piston_area / rod_force);
 
@@ -162,11 +168,11 @@ EhbModeRunResult run(const EhbScenarioOptions& o) {
     tr.friction_compensation_nm.push_back(double(chain_state.friction_estimate));
     tr.fault.push_back(health == plant::EhbCommandHealth::kHealthy ? 0 : 1);
     mt.mode.push_back(static_cast<int>(plant_state.mode));
-    mt.push_rod_force_n.push_back(rod_force);
-    mt.backup_pressure_pa.push_back(
-        failsafe_run ? ehb_backup_pressure(o.plant, o.plant.push_rod_stroke(ref.pedal_stroke_m))
-                     : kNaN);
+    mt.push_rod_force_n.push_back(plant_state.driver_force);
+    mt.backup_pressure_pa.push_back(failsafe_run ? failsafe.backup_pressure(plant_state.driver_force)
+                                                 : kNaN);
 
+    // The driver: a stroke profile (the foot follows it), or in ehb-boost a force.
     plant::EhbInput<double> u;
     u.motor_torque = out.motor_torque;
     u.push_rod_stroke = o.plant.push_rod_stroke(ref.pedal_stroke_m);
@@ -197,7 +203,7 @@ EhbModeRunResult run(const EhbScenarioOptions& o) {
     mx.mode.push_back({"decel_rmse_mps2", decel.count() > 0 ? decel.rmse() : kNaN});
     mx.mode.push_back({"regen_energy_j", car_state.regen_energy});
     mx.mode.push_back({"friction_energy_j", car_state.friction_energy});
-    mx.mode.push_back({"pedal_feel_error_n", kNaN});
+    mx.mode.push_back({"pedal_feel_error_n", feel.count() > 0 ? feel.rmse() : kNaN});
   }
   run.result.metrics = mx;
   run.result.duration_s = duration;
@@ -218,7 +224,8 @@ double ehb_mode_scenario_duration(const std::string& s) {
 
 plant::EhbMode ehb_working_mode(const std::string& s) {
   if (s == "ehb-boost") return plant::EhbMode::kBoost;
-  if (s == "ehb-regen" || s == "ehb-failsafe") return plant::EhbMode::kBrakeByWire;
+  // Under the driver's pedal the EHB runs brake-by-wire: the simulator takes the pedal.
+  if (s == "ehb-regen" || s == "ehb-failsafe" || s == "ehb-pedal") return plant::EhbMode::kBrakeByWire;
   return plant::EhbMode::kActive;
 }
 
@@ -242,34 +249,56 @@ bool ehb_inject_controller_fault(const EhbModeScenarioParams& p, const std::stri
   return true;
 }
 
-double ehb_backup_pressure(const plant::EhbParams<double>& p, double push_rod_stroke) {
-  // Piston at backup_ratio·x_rod; past the idle stroke the displaced volume
-  // A_m·(x − x_idle) fills the chamber's fluid compliance V_m(x)/β and the calipers'.
-  const double x = std::min(p.backup_ratio * push_rod_stroke, p.max_stroke);
-  if (!(x > p.idle_stroke)) return 0.0;
-  double compliance = ((p.max_stroke - x) * p.piston_area + p.dead_volume) / p.bulk_modulus;
-  for (int i = 0; i < p.circuit_count; ++i) compliance += p.wheel_compliance(i);
-  return p.piston_area * (x - p.idle_stroke) / compliance;
+double ehb_simulator_rod_force(const plant::EhbParams<double>& p, double x_r) {
+  const auto& pc = p.pedal_cylinder;
+  double f = pc.return_force(x_r);
+  if (x_r > pc.port_stroke) {
+    // The pedal's fluid past the port fills the simulator (its chamber stiff, the
+    // pedal cylinder's compression neglected beside the springs).
+    const double travel = (x_r - pc.port_stroke) * pc.area / p.simulator.area;
+    f += p.simulator.spring_force(travel) * pc.area / p.simulator.area;
+  }
+  return f;
 }
 
 EhbFailSafeScoring::EhbFailSafeScoring(const plant::EhbParams<double>& plant,
                                        const EhbModeScenarioParams& p)
-    : plant_(plant), settle_s_(p.backup_settle_time) {}
+    : settle_s_(p.backup_settle_time) {
+  // The relation on a 0.05 MPa grid up to 30 MPa (0.1 % of a 5 MPa reading between
+  // points: the curve is smooth).
+  const plant::EhbBackupRelation<double> relation(plant);
+  for (int i = 0; i <= 600; ++i) {
+    const double p_m = 0.05e6 * i;
+    force_n_.push_back(relation.at_pressure(p_m).push_rod_force);
+    pressure_pa_.push_back(p_m);
+  }
+}
+
+double EhbFailSafeScoring::backup_pressure(double f) const {
+  if (!(f > force_n_.front())) return 0.0;
+  if (!(f < force_n_.back())) return pressure_pa_.back();
+  const auto hi = std::upper_bound(force_n_.begin(), force_n_.end(), f);
+  const std::size_t i = static_cast<std::size_t>(hi - force_n_.begin());
+  const double w = (f - force_n_[i - 1]) / (force_n_[i] - force_n_[i - 1]);
+  return pressure_pa_[i - 1] + w * (pressure_pa_[i] - pressure_pa_[i - 1]);
+}
 
 void EhbFailSafeScoring::add(std::int64_t k, double t, plant::EhbCommandHealth health,
-                             bool backup, double pedal_stroke_m, double p_m) {
+                             bool backup, double push_rod_force_n, double p_m) {
   if (health == plant::EhbCommandHealth::kHealthy)
     first_unhealthy_ = -1;
   else if (first_unhealthy_ < 0)
     first_unhealthy_ = k;
-  if (backup && !backup_ && trip_tick_ < 0) {
+  // The last entry into backup counts (a realtime run on a stalled host may have
+  // tripped and recovered before the fault that matters).
+  if (backup && !backup_) {
     trip_tick_ = k;
     trip_time_ = t;
     ticks_to_backup_ = double(k - first_unhealthy_ + 1);
   }
   backup_ = backup;
   if (backup) ++backup_ticks_;
-  const double relation = ehb_backup_pressure(plant_, plant_.push_rod_stroke(pedal_stroke_m));
+  const double relation = backup_pressure(push_rod_force_n);
   if (backup && t >= trip_time_ + settle_s_ && t < kFailSafeReleaseStart &&
       relation >= kBackupJudgedFrom)
     max_rel_error_ = std::max(max_rel_error_, std::abs(p_m - relation) / relation);

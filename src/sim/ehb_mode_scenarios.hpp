@@ -45,22 +45,29 @@ double ehb_failsafe_release_time();
 bool ehb_inject_controller_fault(const EhbModeScenarioParams& p, const std::string& scenario,
                                  double t, double& torque, bool& fault);
 
-/// The backup hydraulic relation: master pressure [Pa] the driver's push-rod stroke
-/// [m] gives in backup, at rest (pedal cylinder → low-pressure chamber → piston, the
-/// fluid's and calipers' compliance taking the displaced volume).
-double ehb_backup_pressure(const plant::EhbParams<double>& plant, double push_rod_stroke);
+/// The simulator's pedal-feel curve: the push-rod force [N] the driver needs to hold
+/// the rod at `push_rod_stroke` [m] in brake-by-wire at rest (pedal-cylinder return
+/// spring plus the simulator spring through the pedal fluid, A_c/A_s).
+double ehb_simulator_rod_force(const plant::EhbParams<double>& plant, double push_rod_stroke);
 
 /// ehb-failsafe's figures, accumulated one tick at a time by `ehctl sim` and the HIL
-/// plant node: ticks from the first unhealthy command to backup, the largest relative
-/// deviation of p_m from the backup relation while the driver brakes (from
-/// backup_settle_time after the switch until the release begins, where the relation
-/// gives at least 0.5 MPa), and the largest p_m from 300 ms after the release on.
+/// plant node: ticks from the first unhealthy command to backup (its last entry); the largest relative
+/// deviation of p_m from the backup relation at the driver's push-rod force
+/// (plant/ehb_backup_relation.hpp: the unboosted brake, force → pressure) while the
+/// driver brakes (from backup_settle_time after the switch until the release begins,
+/// where the relation gives at least 0.5 MPa); the largest p_m from 300 ms after the
+/// release on. The force, not the stroke: the fluid the simulator took before the
+/// fault stays behind its closed valve, so the pedal sits deeper than the stroke
+/// relation says, while force → pressure is the circuit's statics whatever the history.
 class EhbFailSafeScoring {
  public:
   EhbFailSafeScoring(const plant::EhbParams<double>& plant, const EhbModeScenarioParams& p);
-  /// Tick k at t [s]: the supervisor's verdict, the true pedal stroke [m] and p_m [Pa].
+  /// Tick k at t [s]: the supervisor's verdict, the driver's push-rod force [N] and p_m [Pa].
   void add(std::int64_t k, double t, plant::EhbCommandHealth health, bool backup,
-           double pedal_stroke_m, double master_pressure_pa);
+           double push_rod_force_n, double master_pressure_pa);
+  /// The backup relation: settled p_m [Pa] for a push-rod force [N] (a table of the
+  /// relation, interpolated: allocation-free per tick).
+  double backup_pressure(double push_rod_force_n) const;
   double ticks_to_backup() const;            ///< NaN: never went to backup
   double backup_pressure_error_pct() const;  ///< NaN: no backup sample while braking
   double residual_pressure_mpa() const;      ///< NaN: the run ended too early
@@ -69,7 +76,7 @@ class EhbFailSafeScoring {
   std::vector<EhbNamedMetric> metrics() const;
 
  private:
-  plant::EhbParams<double> plant_;
+  std::vector<double> force_n_, pressure_pa_;  // the relation, force increasing
   double settle_s_ = 0;
   std::int64_t first_unhealthy_ = -1, trip_tick_ = -1, backup_ticks_ = 0;
   double trip_time_ = 0, ticks_to_backup_ = 0;

@@ -52,6 +52,9 @@ struct EhbScenarioOptions {
   EhbChainParams controller = EhbChainParams::from_plant({}, {});
   EhbCompensatorDesign compensator{};
   EhbModeScenarioParams modes{};  // ehb-boost, ehb-regen, ehb-failsafe (ehb_mode_scenarios.hpp)
+  /// The controller's desired-pressure map is measured on the plant (ehb_ps_curve.hpp,
+  /// `ehctl identify ps-curve`); false: controller.map as given (a stored fit).
+  bool identify_map = true;
 };
 
 /// One sample per 1 ms tick.
@@ -124,7 +127,8 @@ class EhbMetricsAccumulator {
 /// plant, sensor and friction parameters first (InputError naming the field).
 plant::EhbPlant<double> make_ehb_plant(const EhbScenarioOptions& options);
 /// The ECU's controller chain on T (double or float), compensator identified as in
-/// paper A §5.2. Throws InputError for invalid controller parameters.
+/// paper A §5.2, pressure map measured on the plant (identify_map). Throws InputError
+/// for invalid controller parameters.
 template <typename T>
 control::EhbPressureController<T> make_ehb_controller(const EhbScenarioOptions& options);
 /// The controller's input for one DAQ sample, cast to the controller's scalar.

@@ -20,11 +20,16 @@ def test_reproduce_ehb_writes_report_tables_and_plots(ehctl, tmp_path):
     for scale in ("0.5", "1.0", "1.5", "2.0"):
         assert re.search(rf"^\| {re.escape(scale)} \|", report, re.M), scale
     assert "float" in report
-    for name in ("fig16_rect.png", "fig17_step.png", "fig18_pedal.png", "fig18_pedal_nocomp.png"):
+    # the operating modes (issue 11): regenerative blending's figures, the fail-safe table
+    assert "deceleration RMSE" in report and "energy recovered at the wheels [kJ]" in report
+    assert re.search(r"^\| silent \| 5 \|", report, re.M)
+    for name in ("fig16_rect.png", "fig17_step.png", "fig18_pedal.png", "fig18_pedal_nocomp.png",
+                 "modes_regen.png", "modes_failsafe.png"):
         png = out / name
         assert png.stat().st_size > 20_000, name  # a blank figure compresses to far less
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    for name in ("ehb-rect.csv", "ehb-step.csv", "ehb-pedal.csv"):
+    for name in ("ehb-rect.csv", "ehb-step.csv", "ehb-pedal.csv", "ehb-regen.csv",
+                 "ehb-failsafe.csv", "ehb-boost.csv"):
         assert (out / name).stat().st_size > 0
 
 

@@ -24,7 +24,7 @@ def summary(tmp_path):
 def test_params_ehb_has_a_unit_on_every_leaf_and_round_trips(ehctl, tmp_path):
     text = ehctl("params", "ehb").stdout
     doc = yaml.safe_load(text)
-    assert set(doc) == {"plant", "sensors", "controller"}
+    assert set(doc) == {"plant", "sensors", "controller", "scenario"}
     leaves = [line for line in text.splitlines()
               if not line.lstrip().startswith("#") and re.match(r"^\s*\w+:\s*[^\s#]", line)]
     assert len(leaves) > 40

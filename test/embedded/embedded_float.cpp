@@ -163,3 +163,10 @@ extern "C" float ehctl_embedded_can_task(const unsigned char* frame, unsigned ch
   if (ehctl::can::usable(receiver.check(frame, dlc, now_us))) fallback.request(frame[2] * 1e5f);
   return fallback.update(now_us, receiver.timed_out(now_us));
 }
+
+// The fail-safe supervisor, the booster and blending laws, and the vehicle (issue 11).
+template class ehctl::plant::EhbFailSafe<float>;
+template class ehctl::control::EhbBooster<float>;
+template class ehctl::vehicle::LongitudinalVehicle<float>;
+template class ehctl::vehicle::RegenLimit<float>;
+template ehctl::control::BrakeSplit<float> ehctl::control::blend_brakes<float>(float, float, float);
