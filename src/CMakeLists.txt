@@ -32,6 +32,7 @@ add_library(ehctl_cli_core STATIC
   commands/reproduce.cpp
   commands/reproduce_ehb.cpp
   commands/reproduce_ehb_float.cpp
+  commands/reproduce_ehb_modes.cpp
   commands/reproduce_ehs.cpp
   commands/reproduce_ehs_identification.cpp
   commands/sim.cpp
@@ -42,6 +43,9 @@ add_library(ehctl_cli_core STATIC
   commands/sim_output.cpp
   ehb_params_yaml.cpp
   sim/ehb_scenario.cpp
+  sim/ehb_mode_scenarios.cpp
+  sim/ehb_ps_curve.cpp
+  commands/identify_ps_curve.cpp
   ehs_params_yaml.cpp
   sim/ehs_scenario.cpp
   sim/ehs_identification.cpp

@@ -7,12 +7,14 @@
 #include <string>
 
 #include "errors.hpp"
+#include "sim/ehb_mode_scenarios.hpp"
 #include "ehctl/identification/four_line_fit.hpp"
 #include "ehctl/metrics.hpp"
 #include "ehctl/plant/ehb_plant.hpp"
 #include "ehctl/reference/pedal_profile.hpp"
 #include "ehctl/reference/rectangular_pulse.hpp"
 #include "ehctl/reference/staircase.hpp"
+#include "sim/ehb_ps_curve.hpp"
 
 namespace ehctl::sim {
 namespace {
@@ -74,6 +76,11 @@ EhbRunResult run(const EhbScenarioOptions& o) {
   const auto chain = make_ehb_controller<T>(o);
   auto plant_state = ehb.initial_state();
   auto chain_state = chain.initial_state();
+  // Under the driver's pedal the EHB runs brake-by-wire: the simulator takes the pedal.
+  if (o.scenario == "ehb-pedal") {
+    ehb.set_mode(plant_state, plant::EhbMode::kBrakeByWire);
+    ehb.settle_valves(plant_state);
+  }
 
   const double duration = duration_of(o.scenario);
   const auto ticks = static_cast<std::size_t>(std::llround(duration / kTick));
@@ -123,6 +130,7 @@ double ehb_scenario_duration(const std::string& scenario) {
   if (scenario == "ehb-rect") return 1.5;
   if (scenario == "ehb-step") return 5.0;
   if (scenario == "ehb-can-aeb") return kAebDuration;
+  if (is_ehb_mode_scenario(scenario)) return ehb_mode_scenario_duration(scenario);
   return 4.5;
 }
 
@@ -134,6 +142,10 @@ EhbReference ehb_reference(const std::string& scenario, double t) {
   if (scenario == "ehb-rect") ref.pressure_request_pa = kRect.value(t);
   if (scenario == "ehb-step") ref.pressure_request_pa = t < kPrefillTime ? 0.0 : kStairs.value(t);
   if (scenario == "ehb-can-aeb") ref.pressure_request_pa = aeb_request(t);
+  if (scenario == "ehb-failsafe") {  // the driver's pedal, brake-by-wire
+    ref.pedal = true;
+    ref.pedal_stroke_m = ehb_failsafe_pedal_stroke(t);
+  }
   return ref;
 }
 
@@ -162,7 +174,7 @@ void EhbMetricsAccumulator::add(double t, double p_des, double p_true) {
 
 EhbMetrics EhbMetricsAccumulator::metrics() const {
   EhbMetrics mx;
-  if (scenario_ == "ehb-pedal") {
+  if (scenario_ == "ehb-pedal" || is_ehb_mode_scenario(scenario_)) {
     mx = {whole_run_.rmse() * 1e-6, whole_run_.rmse() * 1e-6, whole_run_.max_abs_error() * 1e-6,
           kNaN, kNaN, kNaN, kNaN};
     mx.step_figures = false;
@@ -209,6 +221,15 @@ control::EhbPressureController<T> make_ehb_controller(const EhbScenarioOptions& 
   using Chain = control::EhbPressureController<T>;
   auto p = field_cast<typename Chain::Params>(o.controller);
   p.set_plant_model(cast<T>(o.plant), cast<T>(o.sensors));
+  if (o.identify_map) {
+    auto base = o.controller.map;
+    base.pedal_ratio = o.plant.pedal_ratio;
+    const auto measured = measure_ps_curve(make_ehb_plant(o), base);
+    if (!measured.fit.status)
+      throw cli::RunError(std::string("controller.map: the P-S identification failed: ") +
+                          measured.fit.status.field() + ": " + measured.fit.status.rule());
+    p.map = cast<T>(measured.fit.params);
+  }
   p.sample_time = T(kTick);
   const auto& c = o.compensator;
   if (const Status s = c.validate(); !s) bad("controller.compensator", s);
@@ -226,8 +247,9 @@ template control::EhbPressureController<float> make_ehb_controller<float>(
 
 
 const std::vector<std::string>& ehb_scenarios() {
-  static const std::vector<std::string> names{"ehb-rect", "ehb-step", "ehb-pedal",
-                                              "ehb-can-aeb"};
+  static const std::vector<std::string> names{"ehb-rect",  "ehb-step",  "ehb-pedal",
+                                              "ehb-can-aeb", "ehb-boost", "ehb-regen",
+                                              "ehb-failsafe"};
   return names;
 }
 
@@ -246,6 +268,7 @@ control::EhbControllerType ehb_controller_type(const std::string& name) {
 EhbRunResult run_ehb_scenario(const EhbScenarioOptions& options) {
   if (!is_ehb_scenario(options.scenario))
     throw cli::InputError("unknown EHB scenario '" + options.scenario + "'");
+  if (is_ehb_mode_scenario(options.scenario)) return run_ehb_mode_scenario(options);
   return options.scalar == Scalar::kFloat ? run<float>(options) : run<double>(options);
 }
 
