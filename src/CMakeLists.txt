@@ -27,6 +27,8 @@ add_library(ehctl_cli_core STATIC
   pil_hil.cpp
   commands/friction.cpp
   commands/identify.cpp
+  commands/identify_rig_ehb.cpp
+  commands/identify_rig_ehs.cpp
   fis_parser.cpp
   commands/fuzzy.cpp
   commands/reproduce.cpp
@@ -42,6 +44,7 @@ add_library(ehctl_cli_core STATIC
   commands/sim_output.cpp
   ehb_params_yaml.cpp
   sim/ehb_scenario.cpp
+  sim/ehb_rig_identification.cpp
   ehs_params_yaml.cpp
   sim/ehs_scenario.cpp
   sim/ehs_identification.cpp

@@ -5,6 +5,7 @@
 
 #include "errors.hpp"
 #include "number_format.hpp"
+#include "sim/ehb_rig_identification.hpp"
 
 namespace ehctl::cli {
 
@@ -69,8 +70,13 @@ Options base_options(const ScenarioChoice& c, const ParamOptions& params, std::u
 }  // namespace
 
 sim::EhbScenarioOptions ehb_scenario_options(const ScenarioChoice& c, const ParamOptions& params,
-                                             std::uint64_t seed, sim::Scalar scalar) {
+                                             std::uint64_t seed, sim::Scalar scalar,
+                                             const std::string& compensator_file) {
   auto options = base_options<sim::EhbScenarioOptions>(c, params, seed, scalar);
+  if (!compensator_file.empty()) {
+    options.compensator = sim::read_ehb_compensator_file(compensator_file);
+    options.compensator_source = "file " + compensator_file;
+  }
   options.controller.friction_compensation = c.friction_comp == "on";
   options.controller.controller = sim::ehb_controller_type(c.controller);
   return options;

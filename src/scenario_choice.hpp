@@ -34,9 +34,12 @@ void check_run_duration(double duration_s, const char* option = "--duration");
 
 /// The EHB scenario's options: the `ehb` parameter set with --params/--set applied,
 /// then the choice, seed and scalar. Throws InputError.
+/// `compensator_file` (--compensator): the four lines to use; empty: identified on the
+/// simulated rig when the controller is built (sim/ehb_rig_identification.hpp).
 sim::EhbScenarioOptions ehb_scenario_options(const ScenarioChoice& choice,
                                              const ParamOptions& params, std::uint64_t seed,
-                                             sim::Scalar scalar);
+                                             sim::Scalar scalar,
+                                             const std::string& compensator_file = "");
 /// The same for an EHS scenario (the `ehs` parameter set).
 sim::EhsScenarioOptions ehs_scenario_options(const ScenarioChoice& choice,
                                              const ParamOptions& params, std::uint64_t seed,

@@ -42,6 +42,10 @@ void add_common_options(CLI::App& app, CommonNodeOptions& o) {
                  "message is signed, and one failing its MAC or freshness is dropped")
       ->type_name("FILE");
   app.add_flag("--no-auth", o.no_auth, "sign and check nothing (an unauthenticated bus)");
+  app.add_option("--compensator", o.compensator,
+                 "EHB: the four lines (a file of `ehctl identify rig ehb --out`); default: "
+                 "identified on the simulated rig first, cached")
+      ->type_name("FILE");
 }
 
 MessageAuth node_auth(const CommonNodeOptions& o) {
@@ -67,7 +71,8 @@ cli::ScenarioChoice scenario_choice(const CommonNodeOptions& o) {
 }
 
 sim::EhbScenarioOptions scenario_options(const CommonNodeOptions& o) {
-  return cli::ehb_scenario_options(scenario_choice(o), o.params, o.seed, sim::Scalar::kFloat);
+  return cli::ehb_scenario_options(scenario_choice(o), o.params, o.seed, sim::Scalar::kFloat,
+                                   o.compensator);
 }
 
 sim::EhsScenarioOptions ehs_scenario_options(const CommonNodeOptions& o) {

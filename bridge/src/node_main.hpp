@@ -33,6 +33,7 @@ struct CommonNodeOptions {
   std::string friction_comp;  ///< as `ehctl sim` (empty: the scenario's default)
   std::string key_file;       ///< the run's MAC key (message_auth.hpp)
   bool no_auth = false;       ///< --no-auth: sign and check nothing
+  std::string compensator;    ///< EHB: the four lines (`ehctl hil` always passes them)
 };
 
 void add_common_options(CLI::App& app, CommonNodeOptions& options);

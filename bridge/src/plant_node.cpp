@@ -41,6 +41,7 @@ void PlantNode::publish_sample(std::int64_t k) {
   p_true_at_sample_ = state_.master_pressure;
   const auto m = sensors_.sample(state_, reference_.pedal_stroke_m,
                                  options_.scenario.plant.circuit_count);
+  p_measured_at_sample_ = m.master_pressure;
   auto msg = ehb_sensors_message(k, reference_, m, options_.scenario.plant.circuit_count);
   send_sample(k, msg.utime, kEhbSensorsChannel, msg);
 }
@@ -62,7 +63,7 @@ void PlantNode::watchdog_changed(bool tripped) {
 
 // Apply tick k's command (or hold the last one; none in backup) over [t_k, t_k+1).
 void PlantNode::apply_tick(std::int64_t k, bool fresh) {
-  if (fresh && k < scenario_ticks_) scoring_.add(t_sample_, p_des_, p_true_at_sample_);
+  if (fresh && k < scenario_ticks_) scoring_.add(t_sample_, p_des_, p_true_at_sample_, p_measured_at_sample_);
 
   plant::EhbInput<double> u;
   u.motor_torque = watchdog_.tripped() ? 0.0 : torque_;

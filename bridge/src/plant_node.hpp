@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The DAQ side of the bridge: EhbPlant<double> with the DAQ emulation (EhbSensors,
+/// The DAQ side of the bridge: the simulated EHB plant (sim::EhbSimPlant) with the DAQ emulation (EhbSensors,
 /// seeded) behind LCM. Per tick k: sample at t_k, publish seq k, apply the command
 /// echoing k over [t_k, t_k+1). The loop of `ehctl sim` split at the wire, so that
 /// lockstep reproduces it to the last digit.
@@ -33,15 +33,15 @@ class PlantNode final : public PlantLoop {
   const char* mode_name() const override { return plant::to_string(state_.mode); }
 
   PlantNodeOptions options_;
-  plant::EhbPlant<double> plant_;
-  plant::EhbPlant<double>::State state_;
+  sim::EhbSimPlant plant_;
+  sim::EhbSimPlant::State state_;
   plant::EhbSensors<double> sensors_;
   sim::EhbMetricsAccumulator scoring_;
   EhbPlantStatusMessage status_{};
   std::int64_t scenario_ticks_ = 0;
   // The tick in flight: its reference, true pressure at t_k.
   sim::EhbReference reference_{};
-  double t_sample_ = 0, p_true_at_sample_ = 0;
+  double t_sample_ = 0, p_true_at_sample_ = 0, p_measured_at_sample_ = 0;
   // Newest valid command.
   double torque_ = 0, p_des_ = 0;
   bool have_command_ = false;

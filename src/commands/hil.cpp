@@ -37,6 +37,7 @@
 #include "parameters.hpp"
 #include "pil_hil.hpp"
 #include "scenario_choice.hpp"
+#include "sim/ehb_rig_identification.hpp"
 
 namespace ehctl::cli {
 namespace {
@@ -60,6 +61,7 @@ struct HilOptions {
   bool no_auth = false;       // --no-auth: an unauthenticated bus (benchmark baseline)
   ParamOptions params;
   std::string can;  // INTERFACE:CHANNEL of ehctl-can-gateway; empty: no CAN
+  std::string compensator;  // EHB four lines; empty: identified on the simulated rig, cached
 };
 
 constexpr std::size_t kKeyBytes = 32;  // bridge/src/message_auth.hpp
@@ -233,6 +235,20 @@ void run_hil(const HilOptions& o) {
   std::vector<std::string> common{"--scenario", o.scenario, "--seed", std::to_string(o.seed),
                                   "--lcm-url", kHilLcmUrl, "--controller", choice.controller,
                                   "--friction-comp", choice.friction_comp};
+  // The EHB controller's four lines, resolved here once (identified on the simulated
+  // rig, cached, unless --compensator names a file) so that no node identifies.
+  std::string compensator_source;
+  if (choice.plant == "ehb") {
+    std::string file = o.compensator;
+    const auto options = ehb_scenario_options(choice, o.params, o.seed, sim::Scalar::kFloat, file);
+    compensator_source = sim::ehb_compensator_source(options);
+    if (file.empty()) {
+      file = (work / "compensator.yaml").string();
+      write_text_file(file, sim::ehb_compensator_yaml(sim::ehb_compensator(options),
+                                                      {"ehctl hil: " + compensator_source}));
+    }
+    common.insert(common.end(), {"--compensator", file});
+  }
   if (!o.params.file.empty()) common.insert(common.end(), {"--params", o.params.file});
   for (const auto& s : o.params.sets) common.insert(common.end(), {"--set", s});
   if (o.rt) common.push_back("--rt");
@@ -326,6 +342,7 @@ void run_hil(const HilOptions& o) {
       {"scenario", o.scenario},
       {"controller", choice.controller},
       {"friction_comp", choice.friction_comp},
+      {"compensator_source", compensator_source},
       {"scalar", "float"},
       {"seed", o.seed},
       {"mode", o.mode},
@@ -412,6 +429,10 @@ void register_hil_command(CLI::App& app) {
   command->add_option("--controller", o->controller,
                       "as `ehctl sim`: EHB smc (default) | pid | fuzzy; EHS pid (default) | "
                       "fuzzy | smc; or pil: the ECU image under QEMU (examples/ecu_m4f)");
+  command->add_option("--compensator", o->compensator,
+                      "EHB: the four lines to compensate with (`ehctl identify rig ehb --out`); "
+                      "default: that identification run first on this plant, cached")
+      ->type_name("FILE");
   command->add_option("--friction-comp", o->friction_comp,
                       "as `ehctl sim`: EHB on (default) | off; EHS none | steady (default) | "
                       "dynamic (off = none)");

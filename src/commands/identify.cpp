@@ -1,5 +1,6 @@
 // ehctl identify four-line|lugre-steady|lugre-dynamic --data IN.csv [--params F] [--set K=V]...
 //                [--out FILE.yaml]
+// ehctl identify rig ehb|ehs [--params F] [--set K=V]... --out FILE.yaml
 #include <CLI/CLI.hpp>
 
 #include <memory>
@@ -7,6 +8,7 @@
 #include <vector>
 
 #include "commands/commands.hpp"
+#include "commands/identify_rig.hpp"
 #include "csv.hpp"
 #include "ehctl/identification/identification.hpp"
 #include "errors.hpp"
@@ -18,6 +20,7 @@ namespace {
 
 struct IdentifyOptions {
   std::string method;
+  std::string plant;  // identify rig ehb|ehs
   std::string data;
   std::string out = "-";
   ParamOptions params;
@@ -180,8 +183,23 @@ void run_lugre_dynamic(const IdentifyOptions& options, ParameterStore& store) {
           }));
 }
 
+// The rig experiments of one plant; each writes the compensator's parameter file.
+void run_identify_rig(const IdentifyOptions& options) {
+  if (!options.data.empty())
+    throw InputError("identify rig: --data does not apply (the rig experiments are simulated)");
+  if (options.out == "-" || options.out.empty())
+    throw InputError("identify rig " + options.plant + ": needs --out FILE");
+  if (options.plant == "ehb") return identify_rig_ehb(options.params, options.out);
+  if (options.plant == "ehs") return identify_rig_ehs(options.params, options.out);
+  throw InputError("identify rig '" + options.plant + "': the rigs are ehb, ehs");
+}
+
 void run_identify(const IdentifyOptions& options) {
   check_outputs({{"--out", options.out}});
+  if (options.method == "rig") return run_identify_rig(options);
+  if (!options.plant.empty())
+    throw InputError("identify " + options.method + ": unexpected argument '" + options.plant + "'");
+  if (options.data.empty()) throw InputError("identify " + options.method + ": needs --data IN.csv");
   static const std::vector<
       std::pair<std::string, void (*)(const IdentifyOptions&, ParameterStore&)>>
       methods = {{"four-line", &run_four_line},
@@ -194,7 +212,7 @@ void run_identify(const IdentifyOptions& options) {
     return;
   }
   throw InputError("unknown identification '" + options.method +
-                   "' (valid: four-line, lugre-steady, lugre-dynamic)");
+                   "' (valid: four-line, lugre-steady, lugre-dynamic, rig)");
 }
 
 }  // namespace
@@ -205,11 +223,13 @@ void register_identify_command(CLI::App& app) {
       "identify", "Fit friction parameters to measurements; print them as a YAML parameter file");
   command
       ->add_option("method", options->method,
-                   "what to fit: four-line | lugre-steady | lugre-dynamic")
+                   "what to fit: four-line | lugre-steady | lugre-dynamic (from --data), or rig "
+                   "(the simulated rig's experiments, then ehb | ehs)")
       ->required()
       ->type_name("METHOD");
+  command->add_option("plant", options->plant, "with rig: ehb (paper A 5.2) | ehs (paper B 3.2)")
+      ->type_name("PLANT");
   command->add_option("--data", options->data, "input CSV (columns below); '-' = standard input")
-      ->required()
       ->type_name("IN.csv");
   command->add_option("--out", options->out, "write the YAML here instead of standard output")
       ->type_name("FILE.yaml");
@@ -222,6 +242,10 @@ void register_identify_command(CLI::App& app) {
       "  lugre-dynamic run,t,v,F  constant-acceleration start-up runs: run index (integer),\n"
       "                           t [s] increasing within a run, v [m/s], F [N]; fits sigma0,\n"
       "                           sigma1 with f_c, f_s, v_s, sigma2 from --params/defaults\n"
+      "  rig ehb       no data: paper A 5.2's sweep on the simulated EHB rig (master cylinder\n"
+      "                vented, PI velocity loop, +-5..100 mm/s, 5 runs each; identification.*\n"
+      "                keys), four lines fitted; --out gets controller.compensator.*, the file\n"
+      "                `ehctl sim|hil --compensator` takes\n"
       "Output: only the fitted model's block (friction.four_line or friction.lugre) in the\n"
       "parameter-file format, with the RMS residuals as comments; usable as --params.\n"
       "Exit status: 2 for bad input (file, columns, cells, or data a fit cannot use, e.g. no\n"

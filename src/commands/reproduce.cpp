@@ -91,6 +91,11 @@ void register_reproduce_command(CLI::App& app) {
                        : "must be a whole number >= 0, got '" + text + "'";
           },
           "UINT"));
+  command->add_option("--seeds", options->seeds,
+                      "EHB: every closed-loop figure as mean ± standard error over these seeds "
+                      "(default 1-20; parallel over $EHCTL_JOBS threads); traces are the first "
+                      "seed's")
+      ->type_name("A-B");
   command->add_flag("!--no-plots", options->plots, "skip the PNGs (no matplotlib needed)");
   add_param_options(*command, options->params);
   command->footer(

@@ -17,6 +17,7 @@ struct ReproduceOptions {
   std::string out;
   ParamOptions params;
   std::uint64_t seed = 1;
+  std::string seeds = "1-20";  ///< EHB: the figures are mean ± SE over these seeds
   bool plots = true;
 };
 

@@ -1,5 +1,6 @@
-// ehctl sim SCENARIO [--params F] [--set K=V]... [--seed N] [--scalar double|float]
-//   [--friction-comp on|off] [--controller smc|pid|fuzzy] [--csv OUT.csv] [--json OUT.json]
+// ehctl sim SCENARIO [--params F] [--set K=V]... [--seed N | --seeds A-B] [--scalar double|float]
+//   [--friction-comp on|off] [--controller smc|pid|fuzzy] [--compensator FILE]
+//   [--csv OUT.csv] [--json OUT.json]
 #include <CLI/CLI.hpp>
 
 #include <cmath>
@@ -7,7 +8,9 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "commands/commands.hpp"
 #include "commands/sim_output.hpp"
@@ -15,6 +18,8 @@
 #include "errors.hpp"
 #include "parameters.hpp"
 #include "scenario_choice.hpp"
+#include "sim/ehb_rig_identification.hpp"
+#include "sim/seed_statistics.hpp"
 
 namespace ehctl::cli {
 namespace {
@@ -26,6 +31,8 @@ struct SimOptions {
   std::string scalar = "double";
   std::string friction_comp;  // empty: the scenario's default (EHB on, EHS steady)
   std::string controller;     // empty: the scenario's default (EHB smc, EHS pid)
+  std::string seeds;        // "A-B": the metrics as mean ± standard error over the seeds
+  std::string compensator;  // EHB: the four lines to use (`ehctl identify rig ehb --out`)
   std::string csv;
   std::string json;
 };
@@ -36,14 +43,97 @@ sim::Scalar scalar_of(const SimOptions& o) {
 
 // EHB: --friction-comp on|off, --controller smc|pid|fuzzy; EHS (paper B):
 // --friction-comp none|steady|dynamic (off = none), --controller pid|fuzzy|smc.
+// The compensator a run used, and where it came from (EHB only).
+nlohmann::json compensator_json(const sim::EhbScenarioOptions& options) {
+  const auto c = sim::ehb_compensator(options);
+  auto branch = [](const friction::FourLineBranch<double>& b) {
+    return nlohmann::json{{"f_zero", b.f_zero}, {"v_min", b.v_min}, {"f_min", b.f_min},
+                          {"v_max", b.v_max}, {"f_max", b.f_max}};
+  };
+  return {{"source", sim::ehb_compensator_source(options)},
+          {"positive", branch(c.positive)},
+          {"negative", branch(c.negative)}};
+}
+
+// One seed's metrics as `ehctl sim --json` writes them.
+nlohmann::json seed_metrics(const ScenarioChoice& choice, const SimOptions& o, std::uint64_t seed,
+                            const sim::EhbScenarioOptions* ehb_base) {
+  if (choice.plant == "ehs") {
+    return ehs_metrics_json(
+        sim::run_ehs_scenario(ehs_scenario_options(choice, o.params, seed, scalar_of(o))).metrics);
+  }
+  auto options = *ehb_base;
+  options.seed = seed;
+  return ehb_metrics_json(sim::run_ehb_scenario(options).metrics);
+}
+
+// {key: {"mean", "se", "n"}} over the seeds' metrics; a figure undefined (null) in some
+// seeds is averaged over the others and "undefined" counts them.
+nlohmann::json seed_table(const std::vector<nlohmann::json>& runs) {
+  nlohmann::json table = nlohmann::json::object();
+  for (const auto& [key, first] : runs.front().items()) {
+    std::vector<double> values;
+    std::size_t undefined = 0;
+    for (const auto& r : runs) {
+      if (r[key].is_null())
+        ++undefined;
+      else
+        values.push_back(r[key].get<double>());
+    }
+    nlohmann::json entry;
+    if (values.empty()) {
+      entry = {{"mean", nullptr}, {"se", nullptr}, {"n", 0}};
+    } else {
+      const sim::SeedStatistic st = sim::seed_statistic(values);
+      entry = {{"mean", st.mean}, {"se", st.std_error}, {"n", st.count}};
+    }
+    if (undefined) entry["undefined"] = undefined;
+    table[key] = entry;
+  }
+  return table;
+}
+
+// EHB: --friction-comp on|off, --controller smc|pid|fuzzy; EHS (paper B):
+// --friction-comp none|steady|dynamic (off = none), --controller pid|fuzzy|smc.
 void run_sim(const SimOptions& o) {
   const ScenarioChoice choice = resolve_scenario_choice(o.scenario, o.controller, o.friction_comp);
   check_outputs({{"--csv", o.csv}, {"--json", o.json}});
+  if (!o.compensator.empty() && choice.plant != "ehb")
+    throw InputError("--compensator: the EHB scenarios' four lines; " + o.scenario +
+                     " takes its LuGre compensator from the parameter set");
   nlohmann::json summary = {{"scenario", o.scenario},
                             {"seed", o.seed},
                             {"scalar", o.scalar},
                             {"controller", choice.controller},
                             {"friction_comp", choice.friction_comp}};
+  std::optional<sim::EhbScenarioOptions> ehb;
+  if (choice.plant == "ehb") {
+    ehb = ehb_scenario_options(choice, o.params, o.seed, scalar_of(o), o.compensator);
+    summary["compensator"] = compensator_json(*ehb);  // identifies first if needed
+  }
+  if (!o.seeds.empty()) {
+    if (!o.csv.empty()) throw InputError("--csv: one trace per run; not with --seeds");
+    const sim::SeedRange range = sim::parse_seed_range(o.seeds);
+    const auto runs = sim::run_seeds<nlohmann::json>(
+        range, [&](std::uint64_t seed) { return seed_metrics(choice, o, seed, ehb ? &*ehb : nullptr); });
+    summary.erase("seed");
+    summary["seeds"] = {{"first", range.first}, {"last", range.last}, {"count", range.count()}};
+    summary["metrics"] = seed_table(runs);
+    if (!o.json.empty()) write_text_file(o.json, summary.dump(2) + "\n");
+    for (const char* key : {"scenario", "controller", "friction_comp", "scalar"})
+      std::cout << key << ' ' << summary[key].get<std::string>() << '\n';
+    std::cout << "seeds " << range.first << "-" << range.last << '\n';
+    for (const auto& [key, e] : summary["metrics"].items()) {
+      char text[96];
+      if (e["mean"].is_null())
+        std::snprintf(text, sizeof text, "n/a");
+      else
+        std::snprintf(text, sizeof text, "%.6g ± %.2g (n=%zu)", e["mean"].get<double>(),
+                      e["se"].get<double>(), e["n"].get<std::size_t>());
+      std::cout << key << ' ' << text << '\n';
+    }
+    return;
+  }
   if (choice.plant == "ehs") {
     const sim::EhsRunResult result =
         sim::run_ehs_scenario(ehs_scenario_options(choice, o.params, o.seed, scalar_of(o)));
@@ -51,8 +141,7 @@ void run_sim(const SimOptions& o) {
     if (!o.csv.empty()) write_ehs_trace_csv(o.csv, result.trace);
     summary["metrics"] = ehs_metrics_json(result.metrics);
   } else {
-    const sim::EhbRunResult result =
-        sim::run_ehb_scenario(ehb_scenario_options(choice, o.params, o.seed, scalar_of(o)));
+    const sim::EhbRunResult result = sim::run_ehb_scenario(*ehb);
     if (!o.csv.empty()) write_ehb_trace_csv(o.csv, result.trace);
     summary["metrics"] = ehb_metrics_json(result.metrics);
   }
@@ -77,7 +166,9 @@ void register_sim_command(CLI::App& app) {
       ->required()
       ->type_name("SCENARIO");
   add_param_options(*command, options->params);
-  command->add_option("--seed", options->seed, "seed of the sensor noise (default 1)")
+  CLI::Option* seed_option =
+      command->add_option("--seed", options->seed, "seed of the sensor noise (default 1)");
+  seed_option
       ->check(CLI::Validator(
           [](std::string& text) {
             // CLI11 would read "-1" as 2^64 - 1.
@@ -86,6 +177,15 @@ void register_sim_command(CLI::App& app) {
                        : "must be a whole number >= 0, got '" + text + "'";
           },
           "UINT"));
+  command->add_option("--seeds", options->seeds,
+                      "run every seed of A-B (in parallel, $EHCTL_JOBS threads) and report each "
+                      "metric as mean, standard error and count over them")
+      ->type_name("A-B")
+      ->excludes("--seed");
+  command->add_option("--compensator", options->compensator,
+                      "EHB: the four lines to compensate with (a file of `ehctl identify rig ehb "
+                      "--out`); default: that identification run first on this plant, cached")
+      ->type_name("FILE");
   command->add_option("--scalar", options->scalar, "controller scalar, as on the DSP: double|float")
       ->check(CLI::IsMember({"double", "float"}));
   command->add_option("--friction-comp", options->friction_comp,

@@ -29,7 +29,13 @@ nlohmann::json ehb_metrics_json(const sim::EhbMetrics& m) {
           {"time_to_target_s", metric("time_to_target_s", m.time_to_target_s, na || !m.target_reached)},
           {"rise_time_10_90_s", metric("rise_time_10_90_s", m.rise_time_10_90_s, na || !m.risen)},
           {"overshoot_mpa", metric("overshoot_mpa", m.overshoot_mpa, na)},
-          {"steady_state_error_mpa", metric("steady_state_error_mpa", m.steady_state_error_mpa, na)}};
+          {"steady_state_error_mpa", metric("steady_state_error_mpa", m.steady_state_error_mpa, na)},
+          {"rmse_measured_mpa", metric("rmse_measured_mpa", m.rmse_measured_mpa, !m.target_reached)},
+          {"rmse_total_measured_mpa",
+           metric("rmse_total_measured_mpa", m.rmse_total_measured_mpa, false)},
+          {"rmse_settled_mpa", metric("rmse_settled_mpa", m.rmse_settled_mpa, na || !m.target_reached)},
+          {"rmse_settled_measured_mpa",
+           metric("rmse_settled_measured_mpa", m.rmse_settled_measured_mpa, na || !m.target_reached)}};
 }
 
 void write_ehb_trace_csv(const std::string& path, const sim::EhbTrace& tr) {

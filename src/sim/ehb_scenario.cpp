@@ -5,11 +5,12 @@
 #include <iterator>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "errors.hpp"
-#include "ehctl/identification/four_line_fit.hpp"
 #include "ehctl/metrics.hpp"
 #include "ehctl/plant/ehb_plant.hpp"
+#include "sim/ehb_rig_identification.hpp"
 #include "ehctl/reference/pedal_profile.hpp"
 #include "ehctl/reference/rectangular_pulse.hpp"
 #include "ehctl/reference/staircase.hpp"
@@ -47,29 +48,11 @@ double aeb_request(double t) {
   throw cli::InputError(what + "." + s.field() + ": " + s.rule());
 }
 
-// Paper A §5.2: the compensator's four lines are a least-squares fit to friction
-// measured on a 5 mm/s grid over ±v_max (the controller's nominal Tustin stands in
-// for the rig measurements here; `ehctl identify four-line` does the same from data).
-template <typename T>
-typename friction::FourLine<T>::Params identified_four_line(const EhbCompensatorDesign& c) {
-  const friction::Tustin<double> nominal(c.nominal);
-  std::vector<double> v, f;
-  const int n = static_cast<int>(std::lround(c.v_max / 0.005));
-  for (int i = -n; i <= n; ++i) {
-    if (i == 0) continue;
-    v.push_back(0.005 * i);
-    f.push_back(nominal.force({}, v.back()));
-  }
-  const auto fit = identification::fit_four_line(v.data(), f.data(), v.size());
-  if (!fit.status) bad("controller.compensator", fit.status);
-  return cast<T>(fit.params);
-}
-
 double duration_of(const std::string& scenario) { return ehb_scenario_duration(scenario); }
 
 template <typename T>
 EhbRunResult run(const EhbScenarioOptions& o) {
-  const plant::EhbPlant<double> ehb = make_ehb_plant(o);
+  const EhbSimPlant ehb = make_ehb_plant(o);
   plant::EhbSensors<double> sensors(o.sensors, o.seed);
   const auto chain = make_ehb_controller<T>(o);
   auto plant_state = ehb.initial_state();
@@ -91,7 +74,7 @@ EhbRunResult run(const EhbScenarioOptions& o) {
     // The error is judged at the sampling instant t_k, where the DSP sees it: the
     // true pressure then against the desired pressure computed from that sample.
     const double p_des = double(chain_state.pressure_desired);
-    scoring.add(t, p_des, plant_state.master_pressure);
+    scoring.add(t, p_des, plant_state.master_pressure, m.master_pressure);
     tr.t_s.push_back(t);
     tr.pedal_stroke_m.push_back(ref.pedal_stroke_m);
     tr.p_des_pa.push_back(p_des);
@@ -138,69 +121,109 @@ EhbReference ehb_reference(const std::string& scenario, double t) {
 
 EhbMetricsAccumulator::EhbMetricsAccumulator(const std::string& scenario) : scenario_(scenario) {
   const double duration = ehb_scenario_duration(scenario);
-  if (scenario == "ehb-rect") {
-    steps_.add_step({kRect.t_start, 0.0, kRect.amplitude, kRect.t_start + kRect.duration});
-    steps_.add_step({kRect.t_start + kRect.duration, kRect.amplitude, 0.0, duration});
-  } else if (scenario == "ehb-step") {
-    metrics::add_staircase_steps(steps_, kStairs, duration);
-  } else if (scenario == "ehb-can-aeb") {
-    double from = 0.0;
-    for (std::size_t i = 0; i < std::size(kAeb); ++i) {
-      const double end = i + 1 < std::size(kAeb) ? kAeb[i + 1].t : duration;
-      steps_.add_step({kAeb[i].t, from, kAeb[i].pressure_pa, end});
-      from = kAeb[i].pressure_pa;
+  for (auto* steps : {&truth_.steps, &measured_.steps}) {
+    if (scenario == "ehb-rect") {
+      steps->add_step({kRect.t_start, 0.0, kRect.amplitude, kRect.t_start + kRect.duration});
+      steps->add_step({kRect.t_start + kRect.duration, kRect.amplitude, 0.0, duration});
+    } else if (scenario == "ehb-step") {
+      metrics::add_staircase_steps(*steps, kStairs, duration);
+    } else if (scenario == "ehb-can-aeb") {
+      double from = 0.0;
+      for (std::size_t i = 0; i < std::size(kAeb); ++i) {
+        const double end = i + 1 < std::size(kAeb) ? kAeb[i + 1].t : duration;
+        steps->add_step({kAeb[i].t, from, kAeb[i].pressure_pa, end});
+        from = kAeb[i].pressure_pa;
+      }
     }
   }
 }
 
-void EhbMetricsAccumulator::add(double t, double p_des, double p_true) {
-  steps_.add(t, p_des, p_true);
-  whole_run_.add(t, p_des, p_true);
-  if (t >= kStairs.t_start) scored_.add(t, p_des, p_true);
+void EhbMetricsAccumulator::add(double t, double p_des, double p_true, double p_measured) {
+  for (auto [scoring, p] : {std::pair{&truth_, p_true}, std::pair{&measured_, p_measured}}) {
+    scoring->steps.add(t, p_des, p);
+    scoring->whole_run.add(t, p_des, p);
+    if (t >= kStairs.t_start) scoring->scored.add(t, p_des, p);
+  }
 }
 
 EhbMetrics EhbMetricsAccumulator::metrics() const {
   EhbMetrics mx;
-  if (scenario_ == "ehb-pedal") {
-    mx = {whole_run_.rmse() * 1e-6, whole_run_.rmse() * 1e-6, whole_run_.max_abs_error() * 1e-6,
-          kNaN, kNaN, kNaN, kNaN};
+  const bool pedal = scenario_ == "ehb-pedal";
+  const bool stairs = scenario_ == "ehb-step";
+  // rmse_mpa's and rmse_total_mpa's windows of one scoring.
+  auto rmse_pair = [&](const Scoring& sc, double& rmse, double& total) {
+    if (pedal) {
+      rmse = total = sc.whole_run.rmse() * 1e-6;
+      return;
+    }
+    const auto s = sc.steps.summary();
+    rmse = s.rmse_settled * 1e-6;
+    total = (stairs ? sc.scored.rmse() : s.rmse_total) * 1e-6;
+  };
+  if (pedal) {
+    mx = {truth_.whole_run.rmse() * 1e-6, truth_.whole_run.rmse() * 1e-6,
+          truth_.whole_run.max_abs_error() * 1e-6, kNaN, kNaN, kNaN, kNaN};
     mx.step_figures = false;
   } else {
-    const auto s = steps_.summary();
-    const bool stairs = scenario_ == "ehb-step";
+    const auto s = truth_.steps.summary();
     mx.rmse_mpa = s.rmse_settled * 1e-6;
-    mx.rmse_total_mpa = (stairs ? scored_.rmse() : s.rmse_total) * 1e-6;
-    mx.max_abs_error_mpa = (stairs ? scored_.max_abs_error() : s.max_abs_error) * 1e-6;
+    mx.rmse_total_mpa = (stairs ? truth_.scored.rmse() : s.rmse_total) * 1e-6;
+    mx.max_abs_error_mpa = (stairs ? truth_.scored.max_abs_error() : s.max_abs_error) * 1e-6;
     mx.time_to_target_s = s.time_to_target;
     mx.rise_time_10_90_s = s.rise_time_10_90;
     mx.overshoot_mpa = s.overshoot * 1e-6;
     mx.steady_state_error_mpa = s.steady_state_error * 1e-6;
     mx.target_reached = s.all_reached;
     mx.risen = !std::isnan(s.rise_time_10_90);
+  }
+  rmse_pair(measured_, mx.rmse_measured_mpa, mx.rmse_total_measured_mpa);
+  mx.rmse_settled_mpa = pedal ? kNaN : mx.rmse_mpa;
+  mx.rmse_settled_measured_mpa = pedal ? kNaN : mx.rmse_measured_mpa;
+  if (!pedal) {
     // A run cut short (HIL --duration) before a step began has no step figures.
-    for (std::size_t i = 0; i < steps_.step_count(); ++i) {
-      if (steps_.step(i).samples() == 0) {
+    for (std::size_t i = 0; i < truth_.steps.step_count(); ++i) {
+      if (truth_.steps.step(i).samples() == 0) {
         mx.step_figures = mx.target_reached = mx.risen = false;
-        mx.rmse_mpa = kNaN;
+        mx.rmse_mpa = mx.rmse_measured_mpa = mx.rmse_settled_mpa = kNaN;
+        mx.rmse_settled_measured_mpa = kNaN;
       }
     }
   }
   return mx;
 }
 
-plant::EhbPlant<double> make_ehb_plant(const EhbScenarioOptions& o) {
+EhbSimPlant make_ehb_plant(const EhbScenarioOptions& o) {
   if (const Status s = o.plant.validate(); !s) bad("plant", s);
   if (const Status s = o.sensors.validate(); !s) bad("sensors", s);
   if (!(std::isfinite(o.friction_scale) && o.friction_scale >= 0))
     throw cli::InputError("plant.friction.scale: must be a finite number >= 0");
-  auto true_friction = o.plant_friction;
-  for (auto* b : {&true_friction.positive, &true_friction.negative}) {
-    b->f_c *= o.friction_scale;
-    b->f_s *= o.friction_scale;
-    b->f_v *= o.friction_scale;
+  const double k = o.friction_scale;
+  plant::EhbTrueFriction<double>::Params truth;
+  truth.use_second = o.friction_model == EhbFrictionModel::kTustin;
+  truth.second = o.plant_friction;
+  for (auto* b : {&truth.second.positive, &truth.second.negative}) {
+    b->f_c *= k;
+    b->f_s *= k;
+    b->f_v *= k;
   }
-  if (const Status s = true_friction.validate(); !s) bad("plant.friction", s);
-  return plant::EhbPlant<double>(o.plant, friction::Tustin<double>(true_friction));
+  // The structured model scales as a whole; σ0 with it keeps the pre-sliding distance.
+  truth.first = o.actuator_friction;
+  for (auto* b : {&truth.first.lugre.positive, &truth.first.lugre.negative}) {
+    b->f_c *= k;
+    b->f_s *= k;
+    b->sigma0 *= k;
+    b->sigma1 *= k;
+    b->sigma2 *= k;
+  }
+  truth.first.load_coefficient_positive *= k;
+  truth.first.load_coefficient_negative *= k;
+  truth.first.ripple_amplitude *= k;
+  if (truth.use_second) {
+    if (const Status s = truth.second.validate(); !s) bad("plant.friction", s);
+  } else if (const Status s = truth.first.validate(); !s) {
+    bad("plant.friction.loaded_lugre", s);
+  }
+  return EhbSimPlant(o.plant, plant::EhbTrueFriction<double>(truth));
 }
 
 template <typename T>
@@ -209,10 +232,7 @@ control::EhbPressureController<T> make_ehb_controller(const EhbScenarioOptions& 
   auto p = field_cast<typename Chain::Params>(o.controller);
   p.set_plant_model(cast<T>(o.plant), cast<T>(o.sensors));
   p.sample_time = T(kTick);
-  const auto& c = o.compensator;
-  if (const Status s = c.validate(); !s) bad("controller.compensator", s);
-  if (const Status s = c.nominal.validate(); !s) bad("controller.compensator", s);
-  const friction::FourLine<T> compensator(identified_four_line<T>(c));
+  const friction::FourLine<T> compensator(cast<T>(ehb_compensator(o)));
   Chain chain(p, compensator);
   if (const Status s = chain.status(); !s) bad("controller", s);
   return chain;

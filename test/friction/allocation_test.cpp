@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "ehctl/friction/friction.hpp"
+#include "ehctl/plant/ehb_actuator_friction.hpp"
 #include "malloc_counter.hpp"
 
 namespace {
@@ -43,6 +44,26 @@ TYPED_TEST(FrictionAllocationTest, TenThousandStepsOfEveryModelAllocateNothing) 
   EXPECT_EQ(allocations_over_steps(FourLine<T>{}, 10000), 0u);
   EXPECT_EQ(allocations_over_steps(Lugre<T>{}, 10000), 0u);
   EXPECT_EQ(allocations_over_steps(LugreSteady<T>{}, 10000), 0u);
+  EXPECT_EQ(allocations_over_steps(LoadedLugre<T>{}, 10000), 0u);
+  EXPECT_EQ(allocations_over_steps(EitherFriction<LoadedLugre<T>, Tustin<T>>{}, 10000), 0u);
+}
+
+// The EHB plant's default true friction, with the context the plant passes.
+TYPED_TEST(FrictionAllocationTest, LoadedLugreWithContextAllocatesNothing) {
+  using T = TypeParam;
+  using namespace ehctl::friction;
+  const EitherFriction<LoadedLugre<T>, Tustin<T>> model(
+      {false, ehctl::plant::default_ehb_actuator_friction<T>(), {}});
+  auto state = model.initial_state();
+  volatile T sink = T(0);
+  ehctl::test::AllocationCounter counter;
+  for (int k = 0; k < 10000; ++k) {
+    const T v = T(0.05) * std::sin(T(k) * T(0.01));
+    const FrictionContext<T> at{T(0.01) + v * T(0.1), T(5e6) * (T(1) + std::sin(T(k)))};
+    sink = sink + model.force(state, v, at);
+    model.step(state, v, T(1e-3), at);
+  }
+  EXPECT_EQ(counter.count(), 0u);
 }
 
 }  // namespace

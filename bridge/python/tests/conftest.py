@@ -13,6 +13,15 @@ from pathlib import Path
 
 import pytest
 
+# The EHB runs identify their compensator on the simulated rig first and cache it
+# (sim/ehb_rig_identification.hpp): one cache per test session, shared by its runs.
+if not os.environ.get("EHCTL_CACHE_DIR"):
+    import atexit as _atexit
+    import shutil as _shutil
+    import tempfile as _tempfile
+    os.environ["EHCTL_CACHE_DIR"] = _tempfile.mkdtemp(prefix="ehctl-cache-")
+    _atexit.register(_shutil.rmtree, os.environ["EHCTL_CACHE_DIR"], True)
+
 REPO = Path(os.environ.get("EHCTL_REPO_ROOT", Path(__file__).resolve().parents[3]))
 BUILD = Path(os.environ.get("EHCTL_BUILD_DIR", REPO / "build"))
 BRIDGE = BUILD / "bridge"

@@ -16,12 +16,10 @@
 /// the filter. The motor speed is the backward difference of the encoder counts.
 /// Units: m, Pa, rad, rad/s, N·m, s.
 ///
-/// Two SMC gain sets, by request source. Active braking (ACC/AEB/ESC pressure
-/// requests, paper A Figs. 16–17) must be fast: `smc`. Brake-by-wire under the
-/// driver's pedal (Fig. 18) follows a slow, smooth reference; its gains `pedal_smc` are
-/// soft — less torque ripple in the holds, the motor quiet under the driver's
-/// foot — and leave the friction to the compensator, which is why paper A's pedal test
-/// shows the compensation's effect so clearly.
+/// Two SMC gain sets, by request source, both from design_smc (smc_design.hpp): active
+/// braking (ACC/AEB/ESC pressure requests, paper A Figs. 16–17) `smc`, specified for
+/// pressure modulation up to ~10 Hz; brake-by-wire under the driver's pedal (Fig. 18)
+/// `pedal_smc`, specified for a pedal moved at up to ~2.5 Hz and a quieter motor.
 ///
 /// Idle stroke (pre-fill): inside the master cylinder's idle stroke the pressure
 /// sensor reads 0 whatever the piston does, so a pressure loop alone would start to
@@ -47,6 +45,7 @@
 #include "ehctl/control/pid.hpp"
 #include "ehctl/control/pressure_map.hpp"
 #include "ehctl/control/sliding_mode.hpp"
+#include "ehctl/control/smc_design.hpp"
 #include "ehctl/core/fields.hpp"
 #include "ehctl/core/status.hpp"
 #include "ehctl/estimation/pedal_stroke_filter.hpp"
@@ -94,21 +93,50 @@ class EhbPressureController {
     T prefill_push_rod = T(1e-3);          ///< push-rod stroke that counts as "pedal touched" [m]
     T home_tolerance = T(2e-4);            ///< released and within this of home: motor off [m]
 
-    /// SMC tuned on the default plant under a torque-noise budget (README, "EHB").
-    static typename Smc::Params default_smc() {
-      typename Smc::Params p;
-      p.lambda = T(80);
-      return p;
-    }
+    /// The two gain sets come from design_smc (smc_design.hpp) on the default plant
+    /// and sensors; they differ only by their specifications (below).
+    static typename Smc::Params default_smc() { return designed(active_braking_spec()); }
+    static typename Smc::Params default_pedal_smc() { return designed(pedal_spec()); }
 
-    /// Soft pedal gains, from a grid search on the default plant over 3 seeds:
-    /// pedal RMSE ≤ 0.14 MPa and ≥ 81 % lower than uncompensated (README, "EHB").
-    static typename Smc::Params default_pedal_smc() {
+    /// Active braking (ACC/AEB/ESC requests): pressure modulation at wheel-slip
+    /// frequencies up to ~10 Hz (λ = 2π·10 rad/s); torque noise 0.05 N·m rms (1.7 % of
+    /// the 3 N·m peak torque).
+    static SmcDesignSpec<T> active_braking_spec() {
+      SmcDesignSpec<T> s = default_sensor_noise();
+      s.bandwidth = T(2 * 3.14159265358979323846 * 10);
+      s.torque_noise_limit = T(0.05);
+      return s;
+    }
+    /// Brake-by-wire under the driver's foot: a pedal moved at up to ~2.5 Hz
+    /// (λ = 2π·2.5 rad/s), and a quieter motor: 0.02 N·m rms.
+    static SmcDesignSpec<T> pedal_spec() {
+      SmcDesignSpec<T> s = default_sensor_noise();
+      s.bandwidth = T(2 * 3.14159265358979323846 * 2.5);
+      s.torque_noise_limit = T(0.02);
+      return s;
+    }
+    /// Γ0 = 0.3 N·m for both: what a no-load four-line fit misses at up to 10 MPa by
+    /// datasheet figures (seals +0.018 N·m, a back-driven screw's efficiency 0.27 N·m,
+    /// preload ripple ±0.004 N·m; plant/ehb_actuator_friction.hpp); the noise of the
+    /// default sensors (pressure 10 kPa + 12-bit quantisation, 4096-count encoder
+    /// through the 2 ms speed filter).
+    static SmcDesignSpec<T> default_sensor_noise() {
+      const plant::EhbSensorParams<T> sensors{};
+      SmcDesignSpec<T> s;
+      const T q = sensors.pressure_quantum();
+      s.pressure_noise = std::sqrt(sensors.pressure_noise * sensors.pressure_noise + q * q / T(12));
+      s.speed_noise = encoder_speed_noise(sensors.radians_per_count(), T(1e-3), T(2e-3));
+      s.friction_bound = T(0.3);
+      return s;
+    }
+    static typename Smc::Params designed(const SmcDesignSpec<T>& spec) {
+      const plant::EhbParams<T> plant{};
+      const SmcDesign<T> d = design_smc(SmcDesignModel<T>{plant.inertia, plant.hydraulic_gain()}, spec);
       typename Smc::Params p;
-      p.lambda = T(15);
-      p.reaching_rate = T(1);
-      p.switching_gain = T(0.5);
-      p.boundary_layer = T(8e6);
+      p.lambda = d.lambda;
+      p.reaching_rate = d.reaching_rate;
+      p.switching_gain = d.switching_gain;
+      p.boundary_layer = d.boundary_layer;
       return p;
     }
 

@@ -72,12 +72,12 @@ class SlidingModePressureController {
       EHCTL_DERIVED_FIELD(v, self, hydraulic_gain, "K_h = dp/dtheta", "Pa/rad");
       EHCTL_DERIVED_FIELD(v, self, load_torque_per_pa, "c_p", "N*m/Pa");
       EHCTL_DERIVED_FIELD(v, self, stroke_per_rad, "P_h/2pi", "m/rad");
-      EHCTL_FIELD(v, self, lambda, "sliding surface slope lambda", "1/s", "tuned (README, EHB)");
+      EHCTL_FIELD(v, self, lambda, "sliding surface slope lambda", "1/s", "design_smc of the request's spec (ehb_pressure_controller.hpp)");
       EHCTL_FIELD(v, self, reaching_rate, "proportional reaching rate eta", "1/s",
-                  "tuned (README, EHB)");
+                  "design_smc of the request's spec (ehb_pressure_controller.hpp)");
       EHCTL_FIELD(v, self, switching_gain, "switching gain K, above the friction model error",
-                  "N*m", "tuned (README, EHB)");
-      EHCTL_FIELD(v, self, boundary_layer, "boundary layer Phi", "Pa/s", "tuned (README, EHB)");
+                  "N*m", "design_smc of the request's spec (ehb_pressure_controller.hpp)");
+      EHCTL_FIELD(v, self, boundary_layer, "boundary layer Phi", "Pa/s", "design_smc of the request's spec (ehb_pressure_controller.hpp)");
       EHCTL_DERIVED_FIELD(v, self, torque_limit, "|T_m| limit", "N*m");
       EHCTL_FIELD(v, self, rest_speed, "rotor speed below which it counts as at rest", "rad/s",
                   "chosen");

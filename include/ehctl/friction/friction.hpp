@@ -1,7 +1,10 @@
 #pragma once
 /// @file Umbrella header for ehctl/friction.
 #include "ehctl/friction/coulomb_viscous.hpp"
+#include "ehctl/friction/either_friction.hpp"
+#include "ehctl/friction/friction_context.hpp"
 #include "ehctl/friction/four_line.hpp"
+#include "ehctl/friction/loaded_lugre.hpp"
 #include "ehctl/friction/friction_model.hpp"
 #include "ehctl/friction/lugre.hpp"
 #include "ehctl/friction/lugre_steady.hpp"
@@ -14,4 +17,6 @@ static_assert(is_friction_model_v<Tustind> && is_friction_model_v<Tustinf>);
 static_assert(is_friction_model_v<FourLined> && is_friction_model_v<FourLinef>);
 static_assert(is_friction_model_v<Lugred> && is_friction_model_v<Lugref>);
 static_assert(is_friction_model_v<LugreSteadyd> && is_friction_model_v<LugreSteadyf>);
+static_assert(is_friction_model_v<LoadedLugred> && is_friction_model_v<LoadedLugref>);
+static_assert(takes_context_v<LoadedLugred> && !takes_context_v<Tustind>);
 }  // namespace ehctl::friction

@@ -38,6 +38,7 @@
 #include "ehctl/core/integrators.hpp"
 #include "ehctl/core/math.hpp"
 #include "ehctl/core/status.hpp"
+#include "ehctl/friction/friction_context.hpp"
 #include "ehctl/friction/friction_model.hpp"
 #include "ehctl/friction/four_line.hpp"
 #include "ehctl/friction/tustin.hpp"
@@ -90,8 +91,6 @@ typename friction::FourLine<T>::Params default_ehb_compensator() {
 template <typename T, typename Friction = friction::Tustin<T>>
 class EhbPlant {
   static_assert(friction::is_friction_model_v<Friction>, "Friction must be a friction model");
-  static constexpr bool kStaticFriction =
-      std::is_same<typename Friction::State, friction::NoState>::value;
 
  public:
   using Scalar = T;
@@ -226,7 +225,7 @@ class EhbPlant {
     // Karnopp stick test for static friction models: at rest the rotor stays put
     // while the drive torque is below the breakaway level in its direction.
     bool stuck = false;
-    if (kStaticFriction && s.omega == T(0)) {
+    if (static_friction_ && s.omega == T(0)) {
       const T drive = drive_torque(s, motor, T(0), s.master_pressure, driver);
       const T breakaway = friction_.breakaway_force(drive);
       stuck = std::abs(drive) <= breakaway;
@@ -234,7 +233,7 @@ class EhbPlant {
     }
     // Static model at the breakaway instant: friction takes its 0+ value in the
     // direction the drive torque pushes.
-    const T breakaway_direction = kStaticFriction && s.omega == T(0) && !stuck
+    const T breakaway_direction = static_friction_ && s.omega == T(0) && !stuck
                                       ? sgn(drive_torque(s, motor, T(0), s.master_pressure, driver))
                                       : T(0);
 
@@ -245,12 +244,12 @@ class EhbPlant {
       hydraulics(km, y, dy);
       if (!stuck) {
         const T v = omega * k_;
+        const T p_m = km.stroke < params_.idle_stroke ? T(0) : y(2);
         T f;
-        if (kStaticFriction && omega == T(0))
+        if (static_friction_ && omega == T(0))
           f = breakaway_direction * friction_.breakaway_force(breakaway_direction);
         else
-          f = friction_.force(s.friction, v);
-        const T p_m = km.stroke < params_.idle_stroke ? T(0) : y(2);
+          f = friction::force_in_context(friction_, s.friction, v, {km.stroke, p_m});
         dy(0) = omega;
         dy(1) = (drive_torque(s, motor, omega, p_m, driver) - f) / params_.inertia;
       }
@@ -261,14 +260,16 @@ class EhbPlant {
     Vector next = rk4_step(derivative, s.time, x, h);
 
     if (!stuck) {
-      s.friction_torque = friction_.force(s.friction, omega_before * k_);
-      if (!kStaticFriction) friction_.step(s.friction, omega_before * k_, h);
+      // The operating point at the start of the sub-step: piston stroke, master pressure.
+      const friction::FrictionContext<T> at{s.piston_stroke, s.master_pressure};
+      s.friction_torque = friction::force_in_context(friction_, s.friction, omega_before * k_, at);
+      if (!static_friction_) friction::step_in_context(friction_, s.friction, omega_before * k_, h, at);
     }
     // A static model cannot reverse the rotor by itself: a sign change of ω within
     // the sub-step is a stop, and the next sub-step runs the stick test.
-    if (kStaticFriction && !stuck && omega_before != T(0) && next(1) * omega_before <= T(0))
+    if (static_friction_ && !stuck && omega_before != T(0) && next(1) * omega_before <= T(0))
       next(1) = T(0);
-    if (kStaticFriction && omega_before == T(0) && !stuck && next(1) * breakaway_direction < T(0))
+    if (static_friction_ && omega_before == T(0) && !stuck && next(1) * breakaway_direction < T(0))
       next(1) = T(0);
 
     // Hard stops: piston home (θ = 0) and the end of the bore.
@@ -293,6 +294,8 @@ class EhbPlant {
 
   Params params_;
   Friction friction_;
+  /// No friction state: the plant decides sticking itself (Karnopp); see the file comment.
+  bool static_friction_ = friction::memoryless(friction_);
   Status status_;
   T k_ = T(0);
   T laminar_[kMaxCircuits] = {};
