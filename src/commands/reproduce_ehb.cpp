@@ -92,7 +92,8 @@ std::string stat(const std::vector<double>& values, const char* format) {
   std::vector<double> finite;
   for (double v : values)
     if (std::isfinite(v)) finite.push_back(v);
-  if (finite.empty()) return "n/a";
+  if (finite.empty())
+    return values.empty() ? "n/a" : "n/a (0 of " + std::to_string(values.size()) + ")";
   const sim::SeedStatistic s = sim::seed_statistic(finite);
   std::string text = fmt(s.mean, format) + " ± " + fmt(s.std_error, "%.2g");
   if (finite.size() != values.size())
@@ -124,19 +125,28 @@ double mean_reduction(const Runs& with, const Runs& without, double sim::EhbMetr
 double c_lambda(const sim::EhbScenarioOptions& o) { return o.controller.smc.lambda; }
 const char* holds(bool ok) { return ok ? "**holds**" : "**does not hold**"; }
 
-// Where the largest pedal-test error sits relative to the motor's reversals: the
-// distance [s] from the sample of largest |error| to the nearest sign change of ω.
-double max_error_to_reversal(const sim::EhbTrace& tr) {
-  std::size_t worst = 0;
-  for (std::size_t k = 0; k < tr.t_s.size(); ++k)
-    if (std::abs(tr.p_m_pa[k] - tr.p_des_pa[k]) > std::abs(tr.p_m_pa[worst] - tr.p_des_pa[worst]))
-      worst = k;
-  double best = std::numeric_limits<double>::infinity();
+// Where the pedal test's error peaks sit relative to the motor's reversals: the five
+// largest |error| peaks at least 100 ms apart, and for each the distance [s] to the
+// nearest sign change of ω.
+std::vector<std::pair<double, double>> error_peaks(const sim::EhbTrace& tr) {
+  std::vector<std::size_t> order(tr.t_s.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  auto err = [&](std::size_t k) { return std::abs(tr.p_m_pa[k] - tr.p_des_pa[k]); };
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return err(a) > err(b); });
+  std::vector<double> reversals;
   for (std::size_t k = 1; k < tr.t_s.size(); ++k)
-    if (tr.motor_speed_rad_s[k] * tr.motor_speed_rad_s[k - 1] < 0 ||
-        (tr.motor_speed_rad_s[k - 1] != 0 && tr.motor_speed_rad_s[k] == 0))
-      best = std::min(best, std::abs(tr.t_s[k] - tr.t_s[worst]));
-  return best;
+    if (tr.motor_speed_rad_s[k] * tr.motor_speed_rad_s[k - 1] < 0) reversals.push_back(tr.t_s[k]);
+  std::vector<std::pair<double, double>> peaks;  // (t, distance to a reversal)
+  for (std::size_t k : order) {
+    bool apart = true;
+    for (const auto& p : peaks) apart = apart && std::abs(p.first - tr.t_s[k]) > 0.1;
+    if (!apart) continue;
+    double d = std::numeric_limits<double>::infinity();
+    for (double r : reversals) d = std::min(d, std::abs(r - tr.t_s[k]));
+    peaks.push_back({tr.t_s[k], d});
+    if (peaks.size() == 5) break;
+  }
+  return peaks;
 }
 
 // Per-seed reduction 100·(1 − with/without) of one figure, mean ± SE.
@@ -292,7 +302,14 @@ void reproduce_ehb(const ReproduceOptions& opt, const std::filesystem::path& dir
     const double rmse_pedal = mean_of(pedal, &M::rmse_measured_mpa);
     const double rmse_pedal_off = mean_of(pedal_off, &M::rmse_measured_mpa);
     const double red = mean_reduction(pedal, pedal_off, &M::rmse_measured_mpa);
-    const double to_reversal = max_error_to_reversal(pedal.trace());
+    const auto peaks = error_peaks(pedal.trace());
+    int near = 0;
+    std::string where;
+    for (const auto& [t, d] : peaks) {
+      near += d <= 0.05 ? 1 : 0;
+      where += (where.empty() ? "" : ", ") + fmt(t, "%.2f") + " s (" +
+               (std::isfinite(d) ? fmt(d * 1e3, "%.0f") + " ms" : std::string("no reversal")) + ")";
+    }
     md << "### Paper A's claims under these conditions (seed means)\n\n"
        << "1. *0 → 10 MPa in about 200 ms, steady-state error below 0.1 MPa* (Fig. 16): "
        << holds(t_rect <= 0.200 && sse_rect < 0.1) << " — " << fmt(t_rect, "%.3f") << " s, "
@@ -322,10 +339,12 @@ void reproduce_ehb(const ReproduceOptions& opt, const std::filesystem::path& dir
           "error of 0.86 MPa, i.e. friction several times the catalogue figures or a much "
           "softer loop; the ablation below (a Tustin truth four times larger, which four "
           "lines can match) shows what compensation buys then.\n"
-       << "5. *The largest errors occur where the motor reverses* (Fig. 18 b, d): seed "
-       << seeds.first << "'s largest |error| lies " << fmt(to_reversal * 1e3, "%.0f")
-       << " ms from the nearest reversal of the motor speed — "
-       << holds(to_reversal <= 0.1) << " in the sense of within 100 ms.\n\n";
+       << "5. *The peak errors occur where the motor reverses* (Fig. 18 b, d): "
+       << holds(near >= 3) << " for " << near << " of seed " << seeds.first
+       << "'s five largest error peaks (at least 100 ms apart) within 50 ms of a reversal of "
+          "the motor speed; peaks at " << where
+       << " (distance to the nearest reversal). A peak far from any reversal is the first "
+          "pedal touch, while the piston still crosses the idle stroke.\n\n";
   }
 
   // Both SMC gain sets on every scenario.

@@ -24,6 +24,7 @@
 #include "commands/reproduce_report.hpp"
 #include "commands/sim_output.hpp"
 #include "sim/ehb_scenario.hpp"
+#include "sim/seed_statistics.hpp"
 
 namespace ehctl::cli {
 namespace {
@@ -55,7 +56,7 @@ double metric(const nlohmann::json& j, const std::string& key) {
 
 // Seeds of the sweep below: enough that the mean of a metric whose per-seed value
 // moves by a few % at random settles to a fraction of a % (σ/√20).
-constexpr int kSweepSeeds = 20;
+constexpr std::uint64_t kSweepSeeds = 20;
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -100,16 +101,26 @@ void seed_sweep(const sim::EhbScenarioOptions& base, std::ostream& md) {
     for (const char* scenario : kFloatScenarios) {
       std::map<std::string, SweepRow> rows;
       std::vector<std::string> order;
-      for (int seed = 1; seed <= kSweepSeeds; ++seed) {
-        sim::EhbScenarioOptions seeded = base;
-        seeded.seed = static_cast<std::uint64_t>(seed);
-        auto d = ehb_run_options(seeded, scenario, true, type, Scalar::kDouble);
-        auto f = ehb_run_options(seeded, scenario, true, type, Scalar::kFloat);
-        auto p = d;
-        p.plant.inertia *= 1.0 + kFloatEpsilon;
-        const nlohmann::json jd = ehb_metrics_json(sim::run_ehb_scenario(d).metrics);
-        const nlohmann::json jf = ehb_metrics_json(sim::run_ehb_scenario(f).metrics);
-        const nlohmann::json jp = ehb_metrics_json(sim::run_ehb_scenario(p).metrics);
+      // The seeds in parallel (seed-ordered results), then accumulated in seed order.
+      struct Triple {
+        nlohmann::json d, f, p;
+      };
+      const auto triples = sim::run_seeds<Triple>(
+          sim::SeedRange{1, kSweepSeeds}, [&, type = type, scenario = scenario](std::uint64_t seed) {
+            sim::EhbScenarioOptions seeded = base;
+            seeded.seed = seed;
+            auto d = ehb_run_options(seeded, scenario, true, type, Scalar::kDouble);
+            auto f = ehb_run_options(seeded, scenario, true, type, Scalar::kFloat);
+            auto p = d;
+            p.plant.inertia *= 1.0 + kFloatEpsilon;
+            return Triple{ehb_metrics_json(sim::run_ehb_scenario(d).metrics),
+                          ehb_metrics_json(sim::run_ehb_scenario(f).metrics),
+                          ehb_metrics_json(sim::run_ehb_scenario(p).metrics)};
+          });
+      for (const Triple& t : triples) {
+        const nlohmann::json& jd = t.d;
+        const nlohmann::json& jf = t.f;
+        const nlohmann::json& jp = t.p;
         for (const auto& item : jd.items()) {
           const std::string& key = item.key();
           const double a = metric(jd, key), b = metric(jf, key), c = metric(jp, key);

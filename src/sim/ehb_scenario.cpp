@@ -199,7 +199,8 @@ EhbSimPlant make_ehb_plant(const EhbScenarioOptions& o) {
     throw cli::InputError("plant.friction.scale: must be a finite number >= 0");
   const double k = o.friction_scale;
   plant::EhbTrueFriction<double>::Params truth;
-  truth.use_second = o.friction_model == EhbFrictionModel::kTustin;
+  // Scale 0 is "no friction": LuGre needs positive levels, the Tustin curve does not.
+  truth.use_second = o.friction_model == EhbFrictionModel::kTustin || k == 0;
   truth.second = o.plant_friction;
   for (auto* b : {&truth.second.positive, &truth.second.negative}) {
     b->f_c *= k;

@@ -163,9 +163,9 @@ def test_a_directory_as_params_is_an_error(ehctl, tmp_path):
     ("sensors.encoder_counts_per_rev=33554432", ["sensors.encoder_counts_per_rev",
                                                  "must be in [1, 2^24]"]),
     ("sensors.pressure_bits=40", ["--set sensors.pressure_bits=40", "sensors.pressure_bits"]),
-    # the compensator's fit grid is 2*v_max/5 mm points: 1000 hung, 1e6 asked for 6 GB
-    ("controller.compensator.v_max=1000", ["--set controller.compensator.v_max=1000",
-                                           "controller.compensator.v_max", "must be in"]),
+    # the rig identification's speeds are v_max/5 mm/s runs: bounded
+    ("identification.v_max=1000", ["--set identification.v_max=1000",
+                                   "identification.v_max", "must be in"]),
     ("controller.prefill=2", ["controller.prefill", "not true or false"]),
     # a pedal gain's error used to be named after the active-braking one
     ("controller.pedal.lambda=0", ["--set controller.pedal.lambda=0: controller.pedal.lambda"]),

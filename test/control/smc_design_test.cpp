@@ -44,8 +44,8 @@ TEST(SmcDesign, NoiseLimitedGainsByHand) {
   // The whole budget is used: sqrt(((J/K_h)·r·σ_s)² + floor²) = 0.05.
   EXPECT_NEAR(d.torque_noise, 0.05, 1e-12);
   // Steady error per N·m of friction error: K_h/(J·λ·r) = 4e5/(2e-4·50·184.7645)
-  // = 4e5/1.847645 = 216493.6 Pa/(N·m).
-  EXPECT_NEAR(d.error_per_friction, 216493.6, 0.2);
+  // = 4e5/1.8476453 = 216491.8 Pa/(N·m).
+  EXPECT_NEAR(d.error_per_friction, 216491.8, 0.2);
 }
 
 TEST(SmcDesign, QuietSensorsHitTheSampleRateCap) {
