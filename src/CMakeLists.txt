@@ -27,6 +27,8 @@ add_library(ehctl_cli_core STATIC
   pil_hil.cpp
   commands/friction.cpp
   commands/identify.cpp
+  commands/identify_rig_ehb.cpp
+  commands/identify_rig_ehs.cpp
   fis_parser.cpp
   commands/fuzzy.cpp
   commands/reproduce.cpp
@@ -46,6 +48,7 @@ add_library(ehctl_cli_core STATIC
   sim/ehb_mode_scenarios.cpp
   sim/ehb_ps_curve.cpp
   commands/identify_ps_curve.cpp
+  sim/ehb_rig_identification.cpp
   ehs_params_yaml.cpp
   sim/ehs_scenario.cpp
   sim/ehs_identification.cpp

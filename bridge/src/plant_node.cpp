@@ -55,6 +55,7 @@ void PlantNode::publish_sample(std::int64_t k) {
   rod_force_at_sample_ = state_.driver_force;
   const auto m = sensors_.sample(state_, reference_.pedal_stroke_m,
                                  options_.scenario.plant.circuit_count);
+  p_measured_at_sample_ = m.master_pressure;
   auto msg = ehb_sensors_message(k, reference_, m, options_.scenario.plant.circuit_count);
   send_sample(k, msg.utime, kEhbSensorsChannel, msg);
 }
@@ -94,7 +95,7 @@ void PlantNode::watchdog_changed(bool /*tripped*/) {
 // or nothing in backup) over [t_k, t_k+1).
 void PlantNode::apply_tick(std::int64_t k, bool /*fresh*/) {
   const bool healthy = supervised_.health == plant::EhbCommandHealth::kHealthy;
-  if (healthy && k < scenario_ticks_) scoring_.add(t_sample_, p_des_, p_true_at_sample_);
+  if (healthy && k < scenario_ticks_) scoring_.add(t_sample_, p_des_, p_true_at_sample_, p_measured_at_sample_);
   if (options_.scenario.scenario == "ehb-failsafe" && k < scenario_ticks_)
     failsafe_scoring_.add(k, t_sample_, supervised_.health, supervised_.backup,
                           rod_force_at_sample_, p_true_at_sample_);

@@ -83,7 +83,7 @@ template <typename T>
 EhbModeRunResult run(const EhbScenarioOptions& o) {
   const EhbModeScenarioParams& mp = o.modes;
   if (const Status s = mp.validate(); !s) bad("scenario", s);
-  const plant::EhbPlant<double> ehb = make_ehb_plant(o);
+  const EhbSimPlant ehb = make_ehb_plant(o);
   plant::EhbSensors<double> sensors(o.sensors, o.seed);
   const auto chain = make_ehb_controller<T>(o);
   const plant::EhbFailSafe<double> supervisor;
@@ -137,16 +137,17 @@ EhbModeRunResult run(const EhbScenarioOptions& o) {
     }
 
     const auto m = sensors.sample(plant_state, ref.pedal_stroke_m, o.plant.circuit_count);
-    double torque = double(chain.step(chain_state, ehb_controller_input<T>(ref, m)));
-    const double p_des = double(chain_state.pressure_desired);
-    bool fault = chain_state.fault;
+    const auto control = chain.step(chain_state, ehb_controller_input<T>(ref, m));
+    double torque = double(control.command);
+    const double p_des = double(control.reference);
+    bool fault = control.fault;
     const bool arrived = ehb_inject_controller_fault(mp, o.scenario, t, torque, fault);
     const auto health = supervisor.classify(arrived, torque, fault, o.plant.torque_limit);
     const auto out = supervisor.step(sup, health, torque);
     if (out.changed) supervisor.apply(ehb, plant_state, out, working);
 
     const double p_true = plant_state.master_pressure;
-    if (health == plant::EhbCommandHealth::kHealthy) scoring.add(t, p_des, p_true);
+    if (health == plant::EhbCommandHealth::kHealthy) scoring.add(t, p_des, p_true, m.master_pressure);
     if (failsafe_run)
       failsafe.add(std::int64_t(k), t, health, out.backup, plant_state.driver_force, p_true);
     // Pedal feel at the pad [N] while the pedal is pressed past its port.
@@ -165,7 +166,7 @@ EhbModeRunResult run(const EhbScenarioOptions& o) {
     tr.friction_torque_nm.push_back(plant_state.friction_torque);
     tr.motor_speed_rad_s.push_back(plant_state.omega);
     tr.piston_stroke_m.push_back(plant_state.piston_stroke);
-    tr.friction_compensation_nm.push_back(double(chain_state.friction_estimate));
+    tr.friction_compensation_nm.push_back(double(control.estimate));
     tr.fault.push_back(health == plant::EhbCommandHealth::kHealthy ? 0 : 1);
     mt.mode.push_back(static_cast<int>(plant_state.mode));
     mt.push_rod_force_n.push_back(plant_state.driver_force);

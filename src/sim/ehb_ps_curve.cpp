@@ -7,7 +7,7 @@
 
 namespace ehctl::sim {
 
-PsCurveResult measure_ps_curve(const plant::EhbPlant<double>& plant,
+PsCurveResult measure_ps_curve(const plant::EhbPlant<double, plant::EhbTrueFriction<double>>& plant,
                                const control::PressureMapParams<double>& base,
                                const PsCurveExperiment& e) {
   auto s = plant.initial_state();

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ehctl/control/pressure_map.hpp"
+#include "ehctl/plant/ehb_actuator_friction.hpp"
 #include "ehctl/plant/ehb_plant.hpp"
 
 namespace ehctl::sim {
@@ -27,7 +28,7 @@ struct PsCurveResult {
 
 /// Runs the experiment on `plant` and fits the map; `base` gives the pedal ratio and
 /// p_max the fit keeps.
-PsCurveResult measure_ps_curve(const plant::EhbPlant<double>& plant,
+PsCurveResult measure_ps_curve(const plant::EhbPlant<double, plant::EhbTrueFriction<double>>& plant,
                                const control::PressureMapParams<double>& base,
                                const PsCurveExperiment& experiment = {});
 

@@ -45,6 +45,7 @@
 #include "ehctl/core/integrators.hpp"
 #include "ehctl/core/math.hpp"
 #include "ehctl/core/status.hpp"
+#include "ehctl/friction/friction_context.hpp"
 #include "ehctl/friction/friction_model.hpp"
 #include "ehctl/friction/four_line.hpp"
 #include "ehctl/friction/tustin.hpp"
@@ -90,8 +91,6 @@ typename friction::FourLine<T>::Params default_ehb_compensator() {
 template <typename T, typename Friction = friction::Tustin<T>>
 class EhbPlant {
   static_assert(friction::is_friction_model_v<Friction>, "Friction must be a friction model");
-  static constexpr bool kStaticFriction =
-      std::is_same<typename Friction::State, friction::NoState>::value;
 
  public:
   using Scalar = T;
@@ -248,10 +247,10 @@ class EhbPlant {
     l.friction = T(0);
     if (!u.stuck) {
       const T v = omega * k_;
-      if (kStaticFriction && omega == T(0))
+      if (static_friction_ && omega == T(0))
         l.friction = u.direction * friction_.breakaway_force(u.direction);
       else
-        l.friction = friction_.force(s.friction, v);
+        l.friction = friction::force_in_context(friction_, s.friction, v, {y(kXp), l.p_m});
     }
     return l;
   }
@@ -372,7 +371,7 @@ class EhbPlant {
     // Karnopp stick test for static friction models: at rest the rotor stays put
     // while the drive torque is within the breakaway level in both directions (the
     // screw's load depends on the direction: η_f forward, η_b back-driven).
-    if (kStaticFriction && s.omega == T(0)) {
+    if (static_friction_ && s.omega == T(0)) {
       const T contact = contact_force(s.theta, T(0), s.piston_stroke, s.piston_speed);
       const T forward = u.motor - screw_torque(contact, T(0), T(1));
       const T backward = u.motor - screw_torque(contact, T(0), T(-1));
@@ -395,14 +394,16 @@ class EhbPlant {
 
     if (!u.stuck) {
       s.friction_torque = l0.friction;
-      if (!kStaticFriction) friction_.step(s.friction, omega_before * k_, h);
+      // The operating point at the start of the sub-step: piston stroke, master pressure.
+      const friction::FrictionContext<T> at{s.piston_stroke, s.master_pressure};
+      if (!static_friction_) friction::step_in_context(friction_, s.friction, omega_before * k_, h, at);
     }
     const T w_rk4 = next(kOmega), vp_rk4 = next(kVp), vr_rk4 = next(kVr);
     // A static model cannot reverse the rotor by itself: a sign change of ω within
     // the sub-step is a stop, and the next sub-step runs the stick test.
-    if (kStaticFriction && !u.stuck && omega_before != T(0) && next(kOmega) * omega_before <= T(0))
+    if (static_friction_ && !u.stuck && omega_before != T(0) && next(kOmega) * omega_before <= T(0))
       next(kOmega) = T(0);
-    if (kStaticFriction && omega_before == T(0) && !u.stuck && next(kOmega) * u.direction < T(0))
+    if (static_friction_ && omega_before == T(0) && !u.stuck && next(kOmega) * u.direction < T(0))
       next(kOmega) = T(0);
     if (u.stuck) next(kOmega) = T(0);
 
@@ -451,6 +452,8 @@ class EhbPlant {
 
   Params params_;
   Friction friction_;
+  /// No friction state: the plant decides sticking itself (Karnopp); see the file comment.
+  bool static_friction_ = friction::memoryless(friction_);
   Status status_;
   T k_ = T(0);
   T laminar_[kMaxCircuits] = {};
