@@ -38,7 +38,7 @@ def ehctl_bin():
 def ehctl(ehctl_bin, tmp_path):
     """run(*args) -> CompletedProcess with text stdout/stderr; cwd is tmp_path."""
 
-    def run(*args, stdin=None):
+    def run(*args, stdin=None, timeout=60):
         return subprocess.run(
             [str(ehctl_bin), *map(str, args)],
             cwd=tmp_path,
@@ -46,7 +46,7 @@ def ehctl(ehctl_bin, tmp_path):
             capture_output=True,
             text=True,
             encoding="utf-8",
-            timeout=60,
+            timeout=timeout,
         )
 
     return run

@@ -6,7 +6,11 @@ import json
 
 def test_diverged_run_fails_naming_the_metric(ehctl, tmp_path):
     # A rotor inertia of 1e-300 kg m^2 passes validation (> 0) and the plant blows up.
-    r = ehctl("sim", "ehb-rect", "--set", "plant.inertia=1e-300", "--json", "s.json")
+    # The compensator is given, so the rig identification (which would fail first, on
+    # the same plant) is not run.
+    assert ehctl("identify", "rig", "ehb", "--out", "c.yaml").returncode == 0
+    r = ehctl("sim", "ehb-rect", "--set", "plant.inertia=1e-300", "--compensator", "c.yaml",
+              "--json", "s.json")
     assert r.returncode == 1, (r.returncode, r.stdout, r.stderr)
     assert "metric rmse_total_mpa is NaN" in r.stderr, r.stderr
     assert "n/a" not in r.stdout
@@ -14,8 +18,11 @@ def test_diverged_run_fails_naming_the_metric(ehctl, tmp_path):
 
 
 def test_target_never_reached_is_null_and_exit_0(ehctl, tmp_path):
-    # Friction scaled by 1e300: the motor can never reach the 10 MPa band, the run stays finite.
-    r = ehctl("sim", "ehb-rect", "--set", "plant.friction.scale=1e300", "--json", "s.json")
+    # Friction scaled by 1e300: the motor can never reach the 10 MPa band, the run stays
+    # finite. On the Tustin family the plant's stick test holds the rotor; the LuGre
+    # family's bristle dynamics cannot be integrated at such a scale.
+    r = ehctl("sim", "ehb-rect", "--set", "plant.friction.scale=1e300",
+              "--set", "plant.friction.model=tustin", "--json", "s.json")
     assert r.returncode == 0, r.stderr
     m = json.loads((tmp_path / "s.json").read_text())["metrics"]
     assert m["time_to_target_s"] is None

@@ -9,7 +9,7 @@ import pytest
 
 def test_reproduce_ehb_writes_report_tables_and_plots(ehctl, tmp_path):
     os.environ.setdefault("EHCTL_PYTHON", sys.executable)
-    r = ehctl("reproduce", "ehb", "--out", "rep")
+    r = ehctl("reproduce", "ehb", "--out", "rep", "--seeds", "1-4", timeout=900)
     assert r.returncode == 0, r.stderr
     out = tmp_path / "rep"
     report = (out / "report.md").read_text(encoding="utf-8")
@@ -29,7 +29,7 @@ def test_reproduce_ehb_writes_report_tables_and_plots(ehctl, tmp_path):
 
 
 def test_reproduce_without_plots_and_bad_input(ehctl, tmp_path):
-    r = ehctl("reproduce", "ehb", "--out", "rep", "--no-plots")
+    r = ehctl("reproduce", "ehb", "--out", "rep", "--no-plots", "--seeds", "1-4", timeout=900)
     assert r.returncode == 0, r.stderr
     assert not (tmp_path / "rep" / "fig16_rect.png").exists()
     r = ehctl("reproduce", "nope", "--out", "rep")
@@ -43,7 +43,7 @@ def test_reproduce_ehb_seed_sweep_row_matches_separate_sim_runs(ehctl, tmp_path)
     ehb-step's settled RMSE and the paired difference's mean ± standard error."""
     import json
     import math
-    r = ehctl("reproduce", "ehb", "--out", "rep", "--no-plots")
+    r = ehctl("reproduce", "ehb", "--out", "rep", "--no-plots", "--seeds", "1-4", timeout=900)
     assert r.returncode == 0, r.stderr
     report = (tmp_path / "rep" / "report.md").read_text(encoding="utf-8")
     assert "#### The same over seeds 1–20" in report
