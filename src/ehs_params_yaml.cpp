@@ -48,6 +48,7 @@ void register_ehs_parameters(ParamSchema& schema, EhsParameters& params) {
   schema.add_number("plant.friction.scale", o.friction_scale,
                     "multiplies the true friction only [-] (mismatch studies)");
   register_fields(schema, "plant.friction", o.plant_friction);
+  register_fields(schema, "plant.friction", o.plant.seal_friction);
   schema.add_section_comment("plant.friction",
                              "TRUE piston friction [N] vs piston speed [m/s], LuGre (paper B eqs. "
                              "1-4, Table 2)");

@@ -85,8 +85,8 @@ std::vector<Sample> velocity_run(const EhsIdentificationOptions& o,
     const double u = clamp(ff + o.velocity_kp * (v_ref - v_hat) +
                                o.velocity_ki * (y_ref - m.position) - damping,
                            -1.0, 1.0);
-    const auto& lugre = plant.friction();
-    out.push_back({t, m.position, p_load * area, s.velocity, lugre.force(s.friction, s.velocity)});
+    out.push_back({t, m.position, p_load * area, s.velocity,
+                   plant.true_friction(s.friction, s.velocity, s.p1, s.p2, s.position)});
     y_ref += v_ref * kEhsTick;
     if (k < n) plant.step(s, u, kEhsTick);
   }

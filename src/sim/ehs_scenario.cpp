@@ -47,7 +47,8 @@ EhsRunResult run_typed(const EhsScenarioOptions& o) {
     tr.load_cell_n.push_back(m.load_cell);
     tr.spring_force_n.push_back(spring);
     tr.pressure_force_n.push_back(double(ctl.pressure_force));
-    tr.friction_n.push_back(plant.friction().force(state.friction, state.velocity));
+    tr.friction_n.push_back(plant.true_friction(state.friction, state.velocity, state.p1, state.p2,
+                                                 state.position));
     tr.friction_estimate_n.push_back(double(ctl.friction_estimate));
     tr.valve_command.push_back(u);
     tr.spool.push_back(state.spool);

@@ -21,6 +21,7 @@
 
 #include "ehctl/core/fields.hpp"
 #include "ehctl/core/status.hpp"
+#include "ehctl/plant/ehs_seal_friction.hpp"
 
 namespace ehctl::plant {
 
@@ -63,6 +64,14 @@ struct EhsParams {
   T orifice_linear_region = T(1e4);
   /// Tank (return) pressure [Pa], gauge: 0.
   T tank_pressure = T(0);
+  /// Spool radial clearance r_c [m]: 5 µm. With it every metering land leaks in
+  /// laminar flow, G = π·r_c²·w/(32·μ) per land (Merritt, Hydraulic Control Systems,
+  /// 1967, §5.3, the practical critical-centre valve), which is the valve's
+  /// flow-pressure coefficient K_c at null: 2.2e-12 m³/(s·Pa), a null leakage P → T of
+  /// G·p_s = 1.3 L/min at 10 MPa.
+  T valve_radial_clearance = T(5e-6);
+  /// Oil dynamic viscosity μ [Pa·s]: ISO VG 46 at 45 °C, 40 mm²/s × 870 kg/m³.
+  T oil_viscosity = T(0.0348);
 
   // --- double-rod cylinder (paper B Table 1) -------------------------------------
   /// Bore [m]: 0.04 m (paper B Table 1).
@@ -80,11 +89,21 @@ struct EhsParams {
   /// Cross-port leakage C_l [m³/(s·Pa)]: 2e-13, i.e. 0.06 L/min at 5 MPa across the
   /// piston seal (chosen, order of a new PTFE seal).
   T leakage = T(2e-13);
+  /// The seal effects of the true friction (ehs_seal_friction.hpp); keys
+  /// `plant.friction.*` beside the LuGre parameters, so not in this field list.
+  EhsSealFrictionParams<T> seal_friction{};
   /// Moving mass m [kg]: rod Ø28 × 1.1 m of steel (5.3 kg) + piston (0.6 kg) + spring
   /// plate and load-cell fixture (≈ 2 kg), rounded to 8 kg.
   T mass = T(8.0);
 
   // --- spring load (paper B §2) ---------------------------------------------------
+  /// Laminar leakage conductance of one metering land [m³/(s·Pa)] (see
+  /// valve_radial_clearance).
+  T land_leakage() const {
+    return kPi * valve_radial_clearance * valve_radial_clearance * area_gradient /
+           (T(32) * oil_viscosity);
+  }
+
   /// Spring attached [-]: false runs the identification experiments with the spring
   /// disconnected (the piston then slides free, friction alone opposes it).
   bool spring_connected = true;
@@ -174,6 +193,9 @@ struct EhsParams {
     EHCTL_FIELD(v, self, orifice_linear_region, "orifice regularisation below this drop", "Pa",
                 "C1 signed sqrt");
     EHCTL_FIELD(v, self, tank_pressure, "tank pressure, gauge", "Pa", "");
+    EHCTL_FIELD(v, self, valve_radial_clearance, "spool radial clearance (land leakage)", "m",
+                "Merritt 5.3, chosen (ehs_params.hpp)");
+    EHCTL_FIELD(v, self, oil_viscosity, "oil dynamic viscosity", "Pa*s", "ISO VG 46 at 45 C");
     EHCTL_FIELD(v, self, bore, "cylinder bore", "m", "paper B Table 1");
     EHCTL_FIELD(v, self, rod, "rod diameter", "m", "paper B Table 1 (A = 6.41e-4 m^2)");
     EHCTL_FIELD(v, self, stroke, "stroke", "m", "paper B Table 1");
@@ -218,6 +240,9 @@ struct EhsParams {
     EHCTL_RETURN_IF_ERROR(check::positive(oil_density, "oil_density"));
     EHCTL_RETURN_IF_ERROR(check::positive(orifice_linear_region, "orifice_linear_region"));
     EHCTL_RETURN_IF_ERROR(check::non_negative(tank_pressure, "tank_pressure"));
+    EHCTL_RETURN_IF_ERROR(check::non_negative(valve_radial_clearance, "valve_radial_clearance"));
+    EHCTL_RETURN_IF_ERROR(check::positive(oil_viscosity, "oil_viscosity"));
+    EHCTL_RETURN_IF_ERROR(seal_friction.validate());
     if (!(tank_pressure < relief_pressure))
       return Status::error(StatusCode::kOrdering, "tank_pressure", "must be < relief_pressure");
     EHCTL_RETURN_IF_ERROR(check::positive(bore, "bore"));

@@ -43,6 +43,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "ehctl/core/integrators.hpp"
 #include "ehctl/core/math.hpp"
@@ -87,6 +88,7 @@ class EhsPlant {
     orifice_ = params_.orifice_coefficient();
     relief_gain_ = params_.relief_gain();
     pump_flow_ = params_.pump_flow();
+    land_leakage_ = params_.land_leakage();
   }
 
   const Params& params() const { return params_; }
@@ -124,9 +126,11 @@ class EhsPlant {
     const T pt = params_.tank_pressure;
     const T in1 = orifice_ * xp * signed_sqrt(ps - p1, lin);
     const T in2 = orifice_ * xn * signed_sqrt(ps - p2, lin);
-    const T q1 = in1 - orifice_ * xn * signed_sqrt(p1 - pt, lin);
-    const T q2 = in2 - orifice_ * xp * signed_sqrt(p2 - pt, lin);
-    return {q1, q2, in1 + in2};
+    // Laminar leakage across the four lands (ehs_params.hpp, valve_radial_clearance).
+    const T g = land_leakage_;
+    const T q1 = in1 - orifice_ * xn * signed_sqrt(p1 - pt, lin) + g * (ps - p1) - g * (p1 - pt);
+    const T q2 = in2 - orifice_ * xp * signed_sqrt(p2 - pt, lin) + g * (ps - p2) - g * (p2 - pt);
+    return {q1, q2, in1 + in2 + g * (T(2) * ps - p1 - p2)};
   }
 
   /// Advance one tick of `dt` [s] with the valve command `command` (normalised,
@@ -137,6 +141,20 @@ class EhsPlant {
     const T h = dt / T(n);
     for (int i = 0; i < n; ++i) substep(s, u, h);
     s.time += dt;
+  }
+
+  /// The true friction [N] at velocity v, chamber pressures p1, p2 and position y: the
+  /// friction model's force with the seal effects of `params().seal_friction`
+  /// (ehs_seal_friction.hpp; the micro-damping fade needs a LuGre model).
+  T true_friction(const typename Friction::State& fs, T v, T p1, T p2, T y) const {
+    const auto& seal = params_.seal_friction;
+    T f = friction_.force(fs, v);
+    if constexpr (std::is_same_v<Friction, friction::Lugre<T>>) {
+      if (seal.is_seal())
+        f -= (T(1) - seal.micro_damping(v)) * friction_.branch(fs, v).sigma1 *
+             friction_.bristle_rate(fs, v);
+    }
+    return seal.scale(p1, p2, y) * f;
   }
 
  private:
@@ -152,7 +170,7 @@ class EhsPlant {
     const T relief = relief_gain_ * std::max(ps - p.relief_pressure, T(0));
     Vector dx;
     dx(0) = v;
-    const T friction = friction_.force(s.friction, v);
+    const T friction = true_friction(s.friction, v, p1, p2, y);
     T accel = (area_ * (p1 - p2) - friction - p.spring_force(y)) / p.mass;
     // End stops: the piston cannot push further into the cylinder heads.
     if ((y >= half && accel > T(0) && v >= T(0)) || (y <= -half && accel < T(0) && v <= T(0)))
@@ -173,7 +191,7 @@ class EhsPlant {
     const T v_before = s.velocity;
     auto f = [&](T /*t*/, const Vector& y) { return derivative(s, u, y); };
     Vector next = rk4_step(f, s.time, x, h);
-    s.friction_force = friction_.force(s.friction, v_before);
+    s.friction_force = true_friction(s.friction, v_before, s.p1, s.p2, s.position);
     friction_.step(s.friction, v_before, h);
 
     const T half = params_.stroke / T(2);
@@ -204,6 +222,7 @@ class EhsPlant {
   T orifice_ = T(0);
   T relief_gain_ = T(0);
   T pump_flow_ = T(0);
+  T land_leakage_ = T(0);
 };
 
 using EhsPlantd = EhsPlant<double>;
