@@ -150,9 +150,11 @@ class EhsPlant {
     const auto& seal = params_.seal_friction;
     T f = friction_.force(fs, v);
     if constexpr (std::is_same_v<Friction, friction::Lugre<T>>) {
-      if (seal.is_seal())
-        f -= (T(1) - seal.micro_damping(v)) * friction_.branch(fs, v).sigma1 *
+      if (seal.is_seal()) {
+        const auto& branch = friction_.branch(fs, v);
+        f -= (T(1) - seal.micro_damping(v, branch.v_s)) * branch.sigma1 *
              friction_.bristle_rate(fs, v);
+      }
     }
     return seal.scale(p1, p2, y) * f;
   }

@@ -19,8 +19,9 @@
 ///   (2 % over 25 mm, chosen: the order of the stroke-position scatter in measured
 ///   cylinder friction maps, e.g. Tran, Hafizah & Yanada, Mechatronics 22 (2012)).
 /// - Velocity-dependent micro-damping: the bristle damping σ1 fades with sliding
-///   speed, `σ1(v) = σ1·exp(−(v/damping_velocity)²)` (Canudas de Wit, Olsson, Åström,
-///   Lischinsky, IEEE TAC 40 (1995) §II; Olsson et al., Eur. J. Control 4 (1998)):
+///   speed, `σ1(v) = σ1·exp(−(v/v_d)²)`, v_d = damping_velocity_ratio·v_s (Canudas de
+///   Wit, Olsson, Åström, Lischinsky, IEEE TAC 40 (1995) §II, who take v_d of the order
+///   of the Stribeck velocity; Olsson et al., Eur. J. Control 4 (1998)):
 ///   pre-sliding keeps its damping, while a constant σ1 multiplies the Stribeck
 ///   curve's falling slope during sliding and makes the friction an energy source at
 ///   the hydraulic mode (docs/models.md, "EHS ring").
@@ -48,9 +49,8 @@ struct EhsSealFrictionParams {
   T ripple_amplitude = T(0.02);
   /// Its wavelength [m].
   T ripple_wavelength = T(0.025);
-  /// Speed at which σ1 has fallen to 1/e [m/s]: 1 mm/s, a tenth of the Stribeck
-  /// velocity, so pre-sliding (µm/s … sub-mm/s) keeps its damping.
-  T damping_velocity = T(0.001);
+  /// v_d / v_s [-]: σ1 has fallen to 1/e at the branch's Stribeck velocity.
+  T damping_velocity_ratio = T(1);
 
   bool is_seal() const { return model == EhsFrictionModel::kSeal; }
 
@@ -61,10 +61,10 @@ struct EhsSealFrictionParams {
     return T(1) + pressure_coefficient * std::abs(p1 - p2) +
            ripple_amplitude * std::sin(T(2) * kPi * y / ripple_wavelength);
   }
-  /// σ1(v)/σ1 [-]; 1 for the plain LuGre family.
-  T micro_damping(T v) const {
+  /// σ1(v)/σ1 [-] for a branch of Stribeck velocity v_s [m/s]; 1 for plain LuGre.
+  T micro_damping(T v, T v_s) const {
     if (!is_seal()) return T(1);
-    const T r = v / damping_velocity;
+    const T r = v / (damping_velocity_ratio * v_s);
     return std::exp(-r * r);
   }
 
@@ -78,7 +78,8 @@ struct EhsSealFrictionParams {
                 "chosen (ehs_seal_friction.hpp)");
     EHCTL_FIELD(v, self, ripple_wavelength, "wavelength of the stroke ripple", "m",
                 "chosen (ehs_seal_friction.hpp)");
-    EHCTL_FIELD(v, self, damping_velocity, "speed at which sigma1 has fallen to 1/e", "m/s",
+    EHCTL_FIELD(v, self, damping_velocity_ratio,
+                "speed at which sigma1 has fallen to 1/e, over the Stribeck velocity", "-",
                 "Canudas de Wit et al. 1995 (ehs_seal_friction.hpp)");
   }
 
@@ -88,7 +89,7 @@ struct EhsSealFrictionParams {
     if (!(ripple_amplitude < T(0.5)))
       return Status::error(StatusCode::kOutOfRange, "ripple_amplitude", "must be < 0.5");
     EHCTL_RETURN_IF_ERROR(check::positive(ripple_wavelength, "ripple_wavelength"));
-    return check::positive(damping_velocity, "damping_velocity");
+    return check::positive(damping_velocity_ratio, "damping_velocity_ratio");
   }
 };
 
