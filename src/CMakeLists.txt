@@ -27,6 +27,7 @@ add_library(ehctl_cli_core STATIC
   pil_hil.cpp
   commands/friction.cpp
   commands/identify.cpp
+  commands/ehs_compensator.cpp
   fis_parser.cpp
   commands/fuzzy.cpp
   commands/reproduce.cpp
@@ -45,6 +46,7 @@ add_library(ehctl_cli_core STATIC
   ehs_params_yaml.cpp
   sim/ehs_scenario.cpp
   sim/ehs_identification.cpp
+  sim/ehs_rig_identification.cpp
   sim/seed_statistics.cpp)
 target_include_directories(ehctl_cli_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ehctl_cli_core PUBLIC ehctl::ehctl CLI11::CLI11 ${EHCTL_YAML_TARGET}

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "commands/commands.hpp"
+#include "commands/ehs_compensator.hpp"
 #include "csv.hpp"
 #include "ehctl/identification/identification.hpp"
 #include "errors.hpp"
@@ -18,6 +19,7 @@ namespace {
 
 struct IdentifyOptions {
   std::string method;
+  std::string rig;  // identify rig ehs
   std::string data;
   std::string out = "-";
   ParamOptions params;
@@ -180,7 +182,15 @@ void run_lugre_dynamic(const IdentifyOptions& options, ParameterStore& store) {
           }));
 }
 
+// `identify rig ehs`: paper B's experiments on the simulated rig (ehs_compensator.hpp).
+void run_identify_rig(const IdentifyOptions& options) {
+  if (options.rig == "ehs") return identify_rig_ehs(options.params, options.out);
+  throw InputError("identify rig: unknown rig '" + options.rig + "' (valid: ehs)");
+}
+
 void run_identify(const IdentifyOptions& options) {
+  if (options.method == "rig") return run_identify_rig(options);
+  if (options.data.empty()) throw InputError("identify " + options.method + ": --data is required");
   check_outputs({{"--out", options.out}});
   static const std::vector<
       std::pair<std::string, void (*)(const IdentifyOptions&, ParameterStore&)>>
@@ -205,11 +215,12 @@ void register_identify_command(CLI::App& app) {
       "identify", "Fit friction parameters to measurements; print them as a YAML parameter file");
   command
       ->add_option("method", options->method,
-                   "what to fit: four-line | lugre-steady | lugre-dynamic")
+                   "what to fit: four-line | lugre-steady | lugre-dynamic | rig")
       ->required()
       ->type_name("METHOD");
+  command->add_option("rig", options->rig, "with `rig`: ehs (paper B 3.2 on the simulated rig)")
+      ->type_name("RIG");
   command->add_option("--data", options->data, "input CSV (columns below); '-' = standard input")
-      ->required()
       ->type_name("IN.csv");
   command->add_option("--out", options->out, "write the YAML here instead of standard output")
       ->type_name("FILE.yaml");
@@ -222,6 +233,9 @@ void register_identify_command(CLI::App& app) {
       "  lugre-dynamic run,t,v,F  constant-acceleration start-up runs: run index (integer),\n"
       "                           t [s] increasing within a run, v [m/s], F [N]; fits sigma0,\n"
       "                           sigma1 with f_c, f_s, v_s, sigma2 from --params/defaults\n"
+      "  rig ehs       no --data: runs paper B 3.2's constant-velocity and constant-\n"
+      "                acceleration experiments on the simulated rig (sensors only) and\n"
+      "                writes controller.compensator (use with ehctl sim --compensator)\n"
       "Output: only the fitted model's block (friction.four_line or friction.lugre) in the\n"
       "parameter-file format, with the RMS residuals as comments; usable as --params.\n"
       "Exit status: 2 for bad input (file, columns, cells, or data a fit cannot use, e.g. no\n"

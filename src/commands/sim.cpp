@@ -10,6 +10,7 @@
 #include <string>
 
 #include "commands/commands.hpp"
+#include "commands/ehs_compensator.hpp"
 #include "commands/sim_output.hpp"
 #include "csv.hpp"
 #include "errors.hpp"
@@ -28,6 +29,7 @@ struct SimOptions {
   std::string controller;     // empty: the scenario's default (EHB smc, EHS pid)
   std::string csv;
   std::string json;
+  std::string compensator;  // EHS: identify rig ehs output; empty = identify (cached)
 };
 
 sim::Scalar scalar_of(const SimOptions& o) {
@@ -45,11 +47,18 @@ void run_sim(const SimOptions& o) {
                             {"controller", choice.controller},
                             {"friction_comp", choice.friction_comp}};
   if (choice.plant == "ehs") {
-    const sim::EhsRunResult result =
-        sim::run_ehs_scenario(ehs_scenario_options(choice, o.params, o.seed, scalar_of(o)));
+    auto options = ehs_scenario_options(choice, o.params, o.seed, scalar_of(o));
+    const std::string source = use_rig_ehs_compensator(options, o.params, o.compensator);
+    const sim::EhsRunResult result = sim::run_ehs_scenario(options);
     // The trace first: when a metric is not finite (exit 1) it shows what happened.
     if (!o.csv.empty()) write_ehs_trace_csv(o.csv, result.trace);
     summary["metrics"] = ehs_metrics_json(result.metrics);
+    nlohmann::json comp = {{"source", source}};
+    for (const auto& [name, b] : {std::pair{"positive", &options.controller.compensator.positive},
+                                  std::pair{"negative", &options.controller.compensator.negative}})
+      comp[name] = {{"f_c", b->f_c},       {"f_s", b->f_s},       {"v_s", b->v_s},
+                    {"sigma0", b->sigma0}, {"sigma1", b->sigma1}, {"sigma2", b->sigma2}};
+    summary["compensator"] = comp;
   } else {
     const sim::EhbRunResult result =
         sim::run_ehb_scenario(ehb_scenario_options(choice, o.params, o.seed, scalar_of(o)));
@@ -95,6 +104,11 @@ void register_sim_command(CLI::App& app) {
                       "EHB smc (paper A, default) | pid | fuzzy (paper B's, on the EHB); EHS pid "
                       "(default) | fuzzy (paper B) | smc");
   command->add_option("--csv", options->csv, "write the 1 kHz trace here")->type_name("OUT.csv");
+  command->add_option("--compensator", options->compensator,
+                      "EHS: friction compensator from `ehctl identify rig ehs --out FILE`; "
+                      "without it the same identification runs first (cached in "
+                      "$EHCTL_CACHE_DIR or ~/.cache/ehctl), never the plant's true friction")
+      ->type_name("FILE");
   command->add_option("--json", options->json, "write the summary here")->type_name("OUT.json");
   command->footer(
       "Parameters: `ehctl params ehb` prints every key (plant.*, sensors.*, controller.*);\n"

@@ -263,12 +263,14 @@ EhsIdentificationResult run_ehs_identification(const EhsIdentificationOptions& o
         const auto run = velocity_run(o, plant, run_seed, -sign * 0.2, 1.0,
                                       &constant_acceleration, sign * a, false);
         append(run, run_id, measured, &truth);
-        const auto ideal = velocity_run(noise_free, plant, run_seed, -sign * 0.2, 1.0,
-                                        &constant_acceleration, sign * a, false);
-        append(ideal, run_id, clean, nullptr);
-        const auto fine_run = velocity_run(fine, plant, run_seed, -sign * 0.2, 1.0,
-                                           &constant_acceleration, sign * a, false);
-        append(fine_run, run_id, fine_encoder, nullptr);
+        if (o.diagnostics) {
+          const auto ideal = velocity_run(noise_free, plant, run_seed, -sign * 0.2, 1.0,
+                                          &constant_acceleration, sign * a, false);
+          append(ideal, run_id, clean, nullptr);
+          const auto fine_run = velocity_run(fine, plant, run_seed, -sign * 0.2, 1.0,
+                                             &constant_acceleration, sign * a, false);
+          append(fine_run, run_id, fine_encoder, nullptr);
+        }
         ++run_id;
       }
     }
@@ -290,16 +292,18 @@ EhsIdentificationResult run_ehs_identification(const EhsIdentificationOptions& o
     r.lugre_dynamic_error = main_fit.error;
     r.dynamic_rms_positive = main_fit.rms_positive;
     r.dynamic_rms_negative = main_fit.rms_negative;
+    if (o.diagnostics) {
     fit(truth, r.dynamic_on_plant_truth, scaled_lugre(o.plant_friction, o.friction_scale));
     fit(truth, r.dynamic_on_plant_truth_fitted_steady, r.lugre_steady);
     fit(clean, r.dynamic_noise_free_sensors, r.lugre_steady);
     fit(fine_encoder, r.dynamic_fine_encoder, r.lugre_steady);
+    }
     // What the data can say about σ1. F is linear in σ1 with ∂F/∂σ1 = ż (z does not
     // depend on σ1), so along the measured rows σ1 1000 → 8000 moves the modelled
     // friction by 7000·ż. With ∂F/∂σ0 (central difference) the two-parameter
     // Cramér–Rao bound for white pressure-force noise of the rms measured at rest is
     // SE(σ1) = noise·sqrt([(JᵀJ)⁻¹]₁₁): the scatter a perfect velocity would still leave.
-    if (main_fit.ok) {
+    if (main_fit.ok && o.diagnostics) {
       for (bool positive : {true, false}) {
         DynamicInformation& info = positive ? r.sigma1_info_positive : r.sigma1_info_negative;
         const auto& fitted = positive ? main_fit.params.positive : main_fit.params.negative;
@@ -354,6 +358,7 @@ EhsIdentificationResult run_ehs_identification(const EhsIdentificationOptions& o
 
   // 3. Four lines (paper A §5.2): −100…100 mm/s in 5 mm/s steps, repetitions averaged;
   //    a repetition that still limit-cycles with the damping loop on is left out.
+  if (!o.four_line) return r;
   const int reps = std::max(1, o.four_line_repetitions);
   std::vector<double> grid, true_f;
   const friction::LugreSteady<double> truth(scaled_lugre(o.plant_friction, o.friction_scale));

@@ -37,6 +37,10 @@ struct EhsIdentificationOptions {
   double pressure_feedback_centre = 400.0;  // [Hz]: band-pass centre frequency
   double pressure_feedback_q = 1.0;         // [-]: band-pass quality factor
   int four_line_repetitions = 5;
+  // Host switches, not parameters: the compensator's identification (ehs_rig_
+  // identification.hpp) needs neither the σ1 diagnostic fits nor the four lines.
+  bool diagnostics = true;  // the dynamic fit repeated on truth / ideal sensors, σ1 bound
+  bool four_line = true;    // paper A's four-line experiment on this rig
 
   /// The loop's own settings (`identification.*`); plant, friction and sensors are the
   /// scenario's.

@@ -194,10 +194,41 @@ Status fit_lugre_dynamic_branch(const StartupData<T>& data, bool is_positive,
   Vector<T> start(2);
   start << best_log_sigma0, best_sigma1;
   LmResult<T> result = levenberg_marquardt<T>(both, start);
-  if (result.converged && result.parameters(1) < T(0)) {
+  // A free problem that does not converge (its start on the σ1 = 0 bound of the scan)
+  // is solved on that bound too.
+  if (!result.converged || result.parameters(1) < T(0)) {
     Vector<T> stiffness_start(1);
-    stiffness_start << result.parameters(0);
+    stiffness_start << (result.converged ? result.parameters(0) : best_log_sigma0);
     result = levenberg_marquardt<T>(stiffness_only, stiffness_start);
+    if (!result.converged) {
+      // With σ1 on its bound the SSE in log σ0 can have kinks (branch switches of the
+      // simulated bristle state) that stop Levenberg–Marquardt; a one-dimensional
+      // golden-section search over ±1 decade of its start needs no derivative.
+      const T golden = T(0.6180339887498949);
+      T lo = stiffness_start(0) - std::log(T(10)), hi = stiffness_start(0) + std::log(T(10));
+      Vector<T> r;
+      auto sse_at = [&](T log_sigma0) {
+        return sim.simulate(std::exp(log_sigma0), T(0), r, nullptr, nullptr)
+                   ? r.squaredNorm()
+                   : std::numeric_limits<T>::infinity();
+      };
+      T a = hi - golden * (hi - lo), b = lo + golden * (hi - lo);
+      T fa = sse_at(a), fb = sse_at(b);
+      for (int i = 0; i < 60; ++i) {
+        if (fa < fb) {
+          hi = b, b = a, fb = fa, a = hi - golden * (hi - lo), fa = sse_at(a);
+        } else {
+          lo = a, a = b, fa = fb, b = lo + golden * (hi - lo), fb = sse_at(b);
+        }
+      }
+      const T best = fa < fb ? a : b;
+      const T best_sse_1d = std::min(fa, fb);
+      if (std::isfinite(best_sse_1d)) {
+        result.converged = true;
+        result.parameters = Vector<T>::Constant(1, best);
+        result.sse = best_sse_1d;
+      }
+    }
     if (result.converged) {
       result.parameters.conservativeResize(2);
       result.parameters(1) = T(0);
