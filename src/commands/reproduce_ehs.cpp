@@ -1,189 +1,346 @@
-// `ehctl reproduce ehs`: paper B's Table 3 and conclusions on the EHS.
+// `ehctl reproduce ehs`: paper B's Table 3 and conclusions on the EHS, as seed means.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <ostream>
 #include <string>
+#include <tuple>
 #include <vector>
 
+#include "commands/ehs_compensator.hpp"
 #include "commands/reproduce_report.hpp"
 #include "commands/sim_output.hpp"
 #include "csv.hpp"
 #include "errors.hpp"
 #include "parameters.hpp"
+#include "sim/ehs_relay_test.hpp"
+#include "sim/ehs_rig_identification.hpp"
 #include "sim/ehs_scenario.hpp"
+#include "sim/seed_statistics.hpp"
 
 namespace ehctl::cli {
 namespace {
 
-sim::EhsRunResult run_ehs(sim::EhsScenarioOptions o, const std::string& scenario,
-                          control::EhsControllerType type, control::EhsFrictionCompensation comp) {
+constexpr std::size_t kSeeds = 20;
+
+using control::EhsControllerType;
+using control::EhsFrictionCompensation;
+
+// Ripple of the pressure-calculated force in the holds of ehs-square: the true
+// (p1 − p2)·A minus its centred 21 ms moving average (a high-pass that keeps the
+// ≈ 100–150 Hz hydraulic mode and removes the slow wander), rms over the settled part
+// of each hold (from 1 s after each step to the next step).
+double hold_ripple_n(const sim::EhsTrace& tr, double area, double half_period) {
+  const std::size_t n = tr.t_s.size(), w = 10;
+  double sum = 0;
+  std::size_t count = 0;
+  for (std::size_t i = w; i + w < n; ++i) {
+    if (std::fmod(tr.t_s[i], half_period) < 1.0) continue;
+    double mean = 0;
+    for (std::size_t j = i - w; j <= i + w; ++j) mean += tr.p1_pa[j] - tr.p2_pa[j];
+    mean /= double(2 * w + 1);
+    const double d = (tr.p1_pa[i] - tr.p2_pa[i] - mean) * area;
+    sum += d * d;
+    ++count;
+  }
+  return count ? std::sqrt(sum / double(count)) : std::nan("");
+}
+
+// Velocity reversals with a swing of at least 1 mm/s (sensor-noise dither in
+// pre-sliding is not counted).
+double reversals(const sim::EhsTrace& tr) {
+  int count = 0, sign = 0;
+  for (double v : tr.velocity_m_s) {
+    const int s = v > 1e-3 ? 1 : (v < -1e-3 ? -1 : 0);
+    if (s != 0 && sign != 0 && s != sign) ++count;
+    if (s != 0) sign = s;
+  }
+  return count;
+}
+
+struct Figures {
+  double rmse, fmax, max_abs, ripple, reversals;
+};
+
+struct Stat {
+  sim::SeedStatistic rmse, fmax, max_abs, ripple, reversals;
+};
+
+Stat seed_stats(const std::vector<Figures>& runs) {
+  auto col = [&](double Figures::*m) {
+    std::vector<double> v;
+    for (const auto& r : runs) v.push_back(r.*m);
+    return sim::seed_statistic(v);
+  };
+  return {col(&Figures::rmse), col(&Figures::fmax), col(&Figures::max_abs), col(&Figures::ripple),
+          col(&Figures::reversals)};
+}
+
+std::string ms(const sim::SeedStatistic& s, const char* f = "%.1f") {
+  return fmt(s.mean, f) + " ± " + fmt(s.std_error, f);
+}
+
+struct Row {
+  std::string controller, command, model, tag;
+  sim::EhsScenarioOptions options;
+  double paper_rms, paper_fmax;
+};
+
+Stat run_row(const Row& row, const std::filesystem::path& dir, std::uint64_t first_seed) {
+  const sim::SeedRange seeds{first_seed, first_seed + kSeeds - 1};
+  const double area = row.options.plant.area();
+  const auto runs = sim::run_seeds<Figures>(seeds, [&](std::uint64_t seed) {
+    sim::EhsScenarioOptions o = row.options;
+    o.seed = seed;
+    const auto r = sim::run_ehs_scenario(o);
+    if (seed == first_seed && !row.tag.empty())
+      write_ehs_trace_csv((dir / ("ehs-" + row.tag + ".csv")).string(), r.trace);
+    return Figures{r.metrics.rmse_n, r.metrics.error_at_max_force_n, r.metrics.max_abs_error_n,
+                   o.scenario == "ehs-square" ? hold_ripple_n(r.trace, area, o.period_s / 2)
+                                              : std::nan(""),
+                   reversals(r.trace)};
+  });
+  return seed_stats(runs);
+}
+
+sim::EhsScenarioOptions with(sim::EhsScenarioOptions o, const std::string& scenario,
+                             EhsControllerType type, EhsFrictionCompensation comp, double ff) {
   o.scenario = scenario;
   o.controller.type = type;
   o.controller.compensation = comp;
-  return sim::run_ehs_scenario(o);
+  o.controller.rate_feedforward = ff;
+  return o;
 }
 
 }  // namespace
 
 void reproduce_ehs(const ReproduceOptions& opt, const std::filesystem::path& dir,
                    std::ostream& md) {
+  const auto started = std::chrono::steady_clock::now();
   const auto store = load_parameters(opt.params, "ehs");
   const auto& values = store->values().ehs;
   sim::EhsScenarioOptions base = values.scenario_options();
   base.seed = opt.seed;
-  using control::EhsControllerType;
-  using control::EhsFrictionCompensation;
   const EhsControllerType pid = EhsControllerType::kPid, fuzzy = EhsControllerType::kFuzzy,
                           smc = EhsControllerType::kSlidingMode;
   const EhsFrictionCompensation none = EhsFrictionCompensation::kNone,
                                 steady = EhsFrictionCompensation::kSteady,
                                 dynamic = EhsFrictionCompensation::kDynamic;
 
+  // The compensator: identified on the simulated rig (seed 1 of the identification),
+  // never the plant's truth.
+  const sim::EhsRigCompensator rig = sim::cached_ehs_rig_compensator(values.identification_options());
+  base.controller.compensator = rig.lugre;
+  // The PID: Ziegler–Nichols from a relay test on the rig (paper B §4.1, eq. 8).
+  const sim::RelayTestResult relay = sim::ehs_relay_test(base);
+  const auto hand_pid = base.controller.pid;
+  base.controller.pid = sim::ziegler_nichols_from_relay(relay, base.controller.pid);
+
   md << "## Paper B: EHS force control (PID and two-module fuzzy, LuGre compensation)\n\n"
-     << "Seed " << opt.seed << ". Plant: `ehctl params ehs` (paper B's geometry, pump, spring "
-     << "and Table 2 friction as the TRUE friction; the rest chosen and sourced). Controllers "
-     << "feed back (p1 − p2)·A (PID and fuzzy with the same command-rate feed-forward); "
-     << "every error below is the force command minus the LOAD-CELL force. Single runs: "
-     << "`ehctl sim ehs-sine|ehs-square --controller pid|fuzzy|smc "
-     << "--friction-comp none|steady|dynamic --json -`.\n\n";
+     << "Every figure is the mean ± standard error over seeds " << opt.seed << "–"
+     << opt.seed + kSeeds - 1 << " of the sensor noise (traces and plots: seed " << opt.seed
+     << "). Plant: `ehctl params ehs` with the true friction family `"
+     << plant::kEhsFrictionModelNames[int(base.plant.seal_friction.model)]
+     << "` (paper B's Table 2 LuGre with pressure-energised seal friction, a stroke ripple and "
+        "micro-damping that fades with speed; include/ehctl/plant/ehs_seal_friction.hpp) and the "
+        "valve's land leakage. Every error is the force command minus the LOAD-CELL force; the "
+        "controllers feed back (p1 − p2)·A. The compensator is the one `ehctl identify rig ehs` "
+        "identifies on this plant with its sensors (" << rig.source << "), the PID gains come "
+        "from a Ziegler–Nichols relay test on it; neither sees the plant's truth or a paper "
+        "figure. Single runs: `ehctl sim ehs-sine|ehs-square --controller pid|fuzzy|smc "
+        "--friction-comp none|steady|dynamic --json -`.\n\n";
 
   reproduce_ehs_identification(opt, dir, md, values, base);
 
-  // Table 3.
-  struct Row {
-    const char* controller;
-    const char* command;
-    const char* model;
-    EhsControllerType type;
-    std::string scenario;
-    EhsFrictionCompensation comp;
-    double paper_rms, paper_fmax;
-  };
-  const double nan = std::nan("");
-  const std::vector<Row> rows = {
-      {"PID", "sine", "none", pid, "ehs-sine", none, nan, 500.71},
-      {"PID", "sine", "steady st.", pid, "ehs-sine", steady, 208.41, 132.25},
-      {"PID", "sine", "dynamic", pid, "ehs-sine", dynamic, 363.00, 230.41},
-      {"PID", "square", "none", pid, "ehs-square", none, nan, nan},
-      {"PID", "square", "steady st.", pid, "ehs-square", steady, 574.87, 119.50},
-      {"PID", "square", "dynamic", pid, "ehs-square", dynamic, 707.64, 129.94},
-      {"Fuzzy", "sine", "steady st.", fuzzy, "ehs-sine", steady, 66.79, 27.24},
-      {"Fuzzy", "sine", "dynamic", fuzzy, "ehs-sine", dynamic, 169.01, 41.87},
-      {"Fuzzy", "square", "steady st.", fuzzy, "ehs-square", steady, 439.26, 29.42},
-      {"Fuzzy", "square", "dynamic", fuzzy, "ehs-square", dynamic, 486.43, 34.18},
-      {"SMC (ours)", "sine", "none", smc, "ehs-sine", none, nan, nan},
-      {"SMC (ours)", "sine", "steady st.", smc, "ehs-sine", steady, nan, nan},
-      {"SMC (ours)", "sine", "dynamic", smc, "ehs-sine", dynamic, nan, nan},
-      {"SMC (ours)", "square", "none", smc, "ehs-square", none, nan, nan},
-      {"SMC (ours)", "square", "steady st.", smc, "ehs-square", steady, nan, nan},
-      {"SMC (ours)", "square", "dynamic", smc, "ehs-square", dynamic, nan, nan},
-  };
-  md << "### Table 3, paper B beside ours\n\n"
-     << "Fmax error: sine, mean |error| within ±50 ms of each command maximum; square, mean "
-     << "|error| over the last 10 % of each 3000 N plateau. 12 s runs (two periods).\n\n"
-     << "| controller | command | friction model | RMS paper [N] | RMS ours [N] | "
-        "Fmax paper [N] | Fmax ours [N] | max \\|error\\| ours [N] |\n"
-     << "|---|---|---|---|---|---|---|---|\n";
-  std::map<std::string, sim::EhsMetrics> got;
-  for (const auto& r : rows) {
-    const auto result = run_ehs(base, r.scenario, r.type, r.comp);
-    const auto& m = result.metrics;
-    got[std::string(r.controller) + "/" + r.command + "/" + r.model] = m;
-    md << "| " << r.controller << " | " << r.command << " | " << r.model << " | "
-       << fmt(r.paper_rms, "%.2f") << " | " << fmt(m.rmse_n, "%.2f") << " | "
-       << fmt(r.paper_fmax, "%.2f") << " | " << fmt(m.error_at_max_force_n, "%.2f") << " | "
-       << fmt(m.max_abs_error_n, "%.1f") << " |\n";
-    const std::string tag = std::string(r.command) + "-" +
-                            (r.type == pid     ? "pid"
-                             : r.type == fuzzy ? "fuzzy"
-                                               : "smc") +
-                            "-" + control::to_string(r.comp);
-    if (r.type != smc) write_ehs_trace_csv((dir / ("ehs-" + tag + ".csv")).string(), result.trace);
+  md << "### The compensator used below\n\n| parameter | (+) identified | (+) true | (−) "
+        "identified | (−) true |\n|---|---|---|---|---|\n";
+  {
+    const auto& t = base.plant_friction;
+    const auto& c = rig.lugre;
+    auto line = [&](const char* name, double cp, double tp, double cn, double tn) {
+      md << "| " << name << " | " << fmt(cp, "%.4g") << " | " << fmt(tp, "%.4g") << " | "
+         << fmt(cn, "%.4g") << " | " << fmt(tn, "%.4g") << " |\n";
+    };
+    line("F_c [N]", c.positive.f_c, t.positive.f_c, c.negative.f_c, t.negative.f_c);
+    line("F_s [N]", c.positive.f_s, t.positive.f_s, c.negative.f_s, t.negative.f_s);
+    line("v_s [m/s]", c.positive.v_s, t.positive.v_s, c.negative.v_s, t.negative.v_s);
+    line("σ0 [N/m]", c.positive.sigma0, t.positive.sigma0, c.negative.sigma0, t.negative.sigma0);
+    line("σ1 [N·s/m]", c.positive.sigma1, t.positive.sigma1, c.negative.sigma1, t.negative.sigma1);
+    line("σ2 [N·s/m]", c.positive.sigma2, t.positive.sigma2, c.negative.sigma2, t.negative.sigma2);
+    md << "\nThe true friction under load is higher than any unloaded experiment shows: the "
+          "seal term adds " << fmt(100 * base.plant.seal_friction.pressure_coefficient * 1e6, "%.1f")
+       << " % per MPa across the piston, ≈ "
+       << fmt(100 * base.plant.seal_friction.pressure_coefficient * 3000 / base.plant.area(), "%.0f")
+       << " % at 3000 N; the identification runs with the spring unhooked (p1 ≈ p2).\n\n";
   }
-  auto g = [&](const char* key) { return got.at(key); };
-  const double base_fmax = g("PID/sine/none").error_at_max_force_n;
-  const double pid_best = std::min(g("PID/sine/steady st.").error_at_max_force_n,
-                                   g("PID/sine/dynamic").error_at_max_force_n);
-  const double fuzzy_best = std::min(g("Fuzzy/sine/steady st.").error_at_max_force_n,
-                                     g("Fuzzy/sine/dynamic").error_at_max_force_n);
-  md << "\nReduction of the sine's Fmax error against uncompensated PID: PID best "
-     << percent_lower(pid_best, base_fmax) << " (paper 73.6 %; issue asks ≥ 80 %), fuzzy best "
-     << percent_lower(fuzzy_best, base_fmax) << " (paper 94.6 %; issue asks ≥ 90 %).\n\n";
-  md << "The fuzzy controller on the EHB (paper A's plant) is in the EHB section's controller "
-        "table.\n\n";
 
-  // Conclusions of paper B.
-  auto holds = [](bool b) { return b ? "**holds**" : "**does not hold**"; };
-  const bool c2 = pid_best < base_fmax && fuzzy_best < base_fmax;
-  bool c3 = true, c4 = true;
+  md << "### PID design: Ziegler–Nichols from a relay test (paper B eq. 8)\n\n"
+     << "Relay ±" << fmt(relay.relay_amplitude, "%.3g") << " of the valve on the sign of "
+     << "1650 N − (p1 − p2)·A, spring attached, seed " << opt.seed << ": limit cycle of period "
+     << "T_u = " << fmt(relay.ultimate_period_s * 1e3, "%.2f") << " ms and force amplitude a = "
+     << fmt(relay.amplitude_n, "%.1f") << " N over " << relay.cycles << " cycles, so K_u = 4d/(πa) "
+     << "= " << fmt(relay.ultimate_gain, "%.3g") << " 1/N. The classic rule gives kp = 0.6·K_u = "
+     << fmt(base.controller.pid.kp, "%.3g") << " 1/N, ki = 2·kp/T_u = "
+     << fmt(base.controller.pid.ki, "%.3g") << " 1/(N·s), kd = kp·T_u/8 = "
+     << fmt(base.controller.pid.kd, "%.3g") << " s/N (the hand-tuned set of `ehctl params ehs` "
+     << "is kp " << fmt(hand_pid.kp, "%.3g") << ", ki " << fmt(hand_pid.ki, "%.3g") << ", kd "
+     << fmt(hand_pid.kd, "%.3g") << "; src/sim/ehs_relay_test.*). Paper B's PID has no "
+     << "feed-forward: its rows below are ZN PID alone; the command-rate feed-forward of "
+     << "`controller.rate_feedforward` is an extra, labelled row. The fuzzy controller runs "
+     << "without it too (paper B has none).\n\n";
+
+  const double nan = std::nan("");
+  auto lugre_truth = base;  // ablation: the plant's truth is paper B's LuGre and the
+  lugre_truth.plant.seal_friction.model = plant::EhsFrictionModel::kLugre;  // compensator is it
+  lugre_truth.controller.compensator = base.plant_friction;
+  auto old_plant = lugre_truth;  // before the ring fix: no land leakage either
+  old_plant.plant.valve_radial_clearance = 0;
+  std::vector<Row> rows;
+  auto add = [&](const std::string& ctl, const std::string& cmd, const std::string& model,
+                 const std::string& tag, const sim::EhsScenarioOptions& o, double prms,
+                 double pfmax) { rows.push_back({ctl, cmd, model, tag, o, prms, pfmax}); };
   for (const char* cmd : {"sine", "square"}) {
-    for (const char* ctl : {"PID", "Fuzzy"}) {
-      const auto s = g((std::string(ctl) + "/" + cmd + "/steady st.").c_str());
-      const auto d = g((std::string(ctl) + "/" + cmd + "/dynamic").c_str());
-      c3 = c3 && s.rmse_n <= d.rmse_n;
+    const std::string sc = std::string("ehs-") + cmd;
+    const bool sine = std::string(cmd) == "sine";
+    add("ZN PID", cmd, "none", std::string(cmd) + "-pid-none", with(base, sc, pid, none, 0),
+        nan, sine ? 500.71 : nan);
+    add("ZN PID", cmd, "steady st.", std::string(cmd) + "-pid-steady",
+        with(base, sc, pid, steady, 0), sine ? 208.41 : 574.87, sine ? 132.25 : 119.50);
+    add("ZN PID", cmd, "dynamic", std::string(cmd) + "-pid-dynamic",
+        with(base, sc, pid, dynamic, 0), sine ? 363.00 : 707.64, sine ? 230.41 : 129.94);
+    add("Fuzzy", cmd, "steady st.", std::string(cmd) + "-fuzzy-steady",
+        with(base, sc, fuzzy, steady, 0), sine ? 66.79 : 439.26, sine ? 27.24 : 29.42);
+    add("Fuzzy", cmd, "dynamic", std::string(cmd) + "-fuzzy-dynamic",
+        with(base, sc, fuzzy, dynamic, 0), sine ? 169.01 : 486.43, sine ? 41.87 : 34.18);
+  }
+  const std::size_t paper_rows = rows.size();
+  for (const char* cmd : {"sine", "square"}) {
+    const std::string sc = std::string("ehs-") + cmd;
+    add("ZN PID + rate FF (ours)", cmd, "steady st.", "", with(base, sc, pid, steady, 1), nan, nan);
+    add("ZN PID + rate FF (ours)", cmd, "dynamic", "", with(base, sc, pid, dynamic, 1), nan, nan);
+    add("Fuzzy + rate FF (ours)", cmd, "steady st.", "", with(base, sc, fuzzy, steady, 1), nan,
+        nan);
+    add("SMC (ours)", cmd, "none", "", with(base, sc, smc, none, 0), nan, nan);
+    add("SMC (ours)", cmd, "steady st.", "", with(base, sc, smc, steady, 0), nan, nan);
+    add("SMC (ours)", cmd, "dynamic", "", with(base, sc, smc, dynamic, 0), nan, nan);
+    add("ablation: ZN PID, truth = compensator = Table 2", cmd, "steady st.", "",
+        with(lugre_truth, sc, pid, steady, 0), nan, nan);
+    add("ablation: Fuzzy, truth = compensator = Table 2", cmd, "steady st.", "",
+        with(lugre_truth, sc, fuzzy, steady, 0), nan, nan);
+  }
+  const std::size_t ring_rows = rows.size();
+  for (const auto& [ctl, type, comp] :
+       {std::tuple{"ZN PID", pid, none}, std::tuple{"ZN PID", pid, steady},
+        std::tuple{"ZN PID", pid, dynamic}, std::tuple{"Fuzzy", fuzzy, steady},
+        std::tuple{"Fuzzy", fuzzy, dynamic}, std::tuple{"SMC (ours)", smc, none}}) {
+    add(std::string("before (old plant): ") + ctl, "square", control::to_string(comp), "",
+        with(old_plant, "ehs-square", type, comp, 0), nan, nan);
+  }
+
+  std::vector<Stat> stats;
+  for (const auto& r : rows) stats.push_back(run_row(r, dir, opt.seed));
+  std::map<std::string, Stat> got;
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    got[rows[i].controller + "/" + rows[i].command + "/" + rows[i].model] = stats[i];
+
+  auto table = [&](std::size_t from, std::size_t to, bool paper) {
+    md << "| controller | command | friction model |" << (paper ? " RMS paper [N] |" : "")
+       << " RMS ours [N] |" << (paper ? " Fmax paper [N] |" : "")
+       << " Fmax ours [N] | max \\|error\\| [N] | hold ripple [N rms] |\n|---|---|---|"
+       << (paper ? "---|---|" : "") << "---|---|---|---|\n";
+    for (std::size_t i = from; i < to; ++i) {
+      const auto& r = rows[i];
+      const auto& s = stats[i];
+      md << "| " << r.controller << " | " << r.command << " | " << r.model << " | ";
+      if (paper) md << fmt(r.paper_rms, "%.2f") << " | ";
+      md << ms(s.rmse) << " | ";
+      if (paper) md << fmt(r.paper_fmax, "%.2f") << " | ";
+      md << ms(s.fmax) << " | " << ms(s.max_abs, "%.0f") << " | "
+         << (r.command == "square" ? ms(s.ripple) : std::string("—")) << " |\n";
+    }
+  };
+  md << "### Table 3, paper B beside ours (mean ± SE over " << kSeeds << " seeds)\n\n"
+     << "Fmax error: sine, mean |error| within ±50 ms of each command maximum; square, mean "
+     << "|error| over the last 10 % of each 3000 N plateau. 12 s runs (two periods). Hold "
+     << "ripple: rms of the true (p1 − p2)·A minus its centred 21 ms moving average, over the "
+     << "square's holds from 1 s after each step.\n\n";
+  table(0, paper_rows, true);
+  md << "\nOur extra rows (not in paper B): the feed-forward variants, the sliding mode, and "
+        "the ablation in which the plant's friction is paper B's LuGre and the compensator is "
+        "that same Table 2 (the old \"compensator = truth\" set-up).\n\n";
+  table(paper_rows, ring_rows, false);
+
+  // The ring: before/after.
+  md << "\n### The EHS ring (≈ 120 Hz) before and after\n\n"
+     << "Before: the old plant (LuGre truth, no valve land leakage), every controller with the "
+        "ZN gains and the identified compensator. After: rows of the table above.\n\n";
+  table(ring_rows, rows.size(), false);
+  md << "\nMechanism (`scripts/ehs_ring_analysis.py`, eigenvalues of the linearised loop): the "
+        "hydraulic mode (oil column against the 8 kg piston, ≈ 110–145 Hz) has almost no "
+        "damping of its own with a closed-centre valve (flow-pressure coefficient ≈ 0 at null). "
+        "Stuck in a hold, the bristle damping σ1 = 1000 N·s/m gives it ζ ≈ 0.08. Sliding in the "
+        "Stribeck band (3–15 mm/s) LuGre's constant σ1 multiplies the falling slope of g(v) "
+        "(∂ż/∂v = v·g'/g < 0) and the bristle lag adds more negative damping: ζ down to −0.085 "
+        "with the PID's pressure feedback through the 10 ms spool lag, so the sine and every "
+        "compensator kick that slides the piston ring. The fix is physics, no filter: the "
+        "valve's laminar land leakage through its 5 µm radial clearance (Merritt §5.3, K_c0 = "
+        "π·r_c²·w/(32μ) = 2.2e-12 m³/(s·Pa)) and a micro-damping that fades with sliding speed "
+        "(Canudas de Wit et al. 1995): the mode is stable or marginal (|ζ| ≤ 0.02) at every "
+        "speed. Where a row still rings, it is forced: the steady compensator's estimate jumps "
+        "by F_s⁺ + F_s⁻ ≈ 850 N whenever the encoder velocity changes sign (paper B §3.3 "
+        "describes this swaying), and each jump kicks the lightly damped mode.\n\n";
+
+  // Claims.
+  auto g = [&](const std::string& key) { return got.at(key); };
+  const double base_fmax = g("ZN PID/sine/none").fmax.mean;
+  const double pid_best = std::min(g("ZN PID/sine/steady st.").fmax.mean,
+                                   g("ZN PID/sine/dynamic").fmax.mean);
+  const double fuzzy_best = std::min(g("Fuzzy/sine/steady st.").fmax.mean,
+                                     g("Fuzzy/sine/dynamic").fmax.mean);
+  auto holds = [](bool b) { return b ? "**holds**" : "**does not hold**"; };
+  bool steady_better = true, fuzzy_better = true;
+  std::string fuzzy_rows;
+  for (const char* cmd : {"sine", "square"}) {
+    for (const char* ctl : {"ZN PID", "Fuzzy"}) {
+      steady_better = steady_better && g(std::string(ctl) + "/" + cmd + "/steady st.").rmse.mean <=
+                                           g(std::string(ctl) + "/" + cmd + "/dynamic").rmse.mean;
     }
     for (const char* model : {"steady st.", "dynamic"}) {
-      c4 = c4 && g((std::string("Fuzzy/") + cmd + "/" + model).c_str()).rmse_n <=
-                     g((std::string("PID/") + cmd + "/" + model).c_str()).rmse_n;
+      const double f = g(std::string("Fuzzy/") + cmd + "/" + model).rmse.mean;
+      const double p = g(std::string("ZN PID/") + cmd + "/" + model).rmse.mean;
+      fuzzy_better = fuzzy_better && f <= p;
+      fuzzy_rows += std::string(fuzzy_rows.empty() ? "" : "; ") + cmd + " " + model + " " +
+                    fmt(f, "%.0f") + " vs " + fmt(p, "%.0f") + " N";
     }
   }
-  double smc_worst = 0;
-  for (const char* cmd : {"sine", "square"}) {
-    const double pid_none = g((std::string("PID/") + cmd + "/none").c_str()).rmse_n;
-    for (const char* model : {"none", "steady st.", "dynamic"}) {
-      const auto smc_row = g((std::string("SMC (ours)/") + cmd + "/" + model).c_str());
-      smc_worst = std::max(smc_worst, smc_row.rmse_n / pid_none);
-    }
-  }
-  const bool smc_sane = smc_worst <= 1;
-  md << "### Paper B's conclusions in our simulation\n\n"
+  const bool c2 = pid_best < base_fmax && fuzzy_best < base_fmax;
+  md << "### Paper B's claims under these conditions (seed means)\n\n"
      << "1. *Steady-state estimate noisier, dynamic estimate delayed.* **holds** (see "
         "`fig15_pid_sine.png` c): F_ss(v̂) swings between +F_s and −F_s whenever the encoder "
-        "velocity (10 µm counts, 5 ms filter) dithers around zero during the holds; the "
-        "dynamic model integrates z from 0, so its estimate filters that dither and lags "
-        "each reversal by the bristle settling distance (g/σ0 ≈ 0.2–0.6 mm).\n"
-     << "2. *Compensation is essential.* " << holds(c2) << ": uncompensated PID misses "
-     << fmt(base_fmax, "%.0f")
-     << " N at the 3000 N peak (paper 500.71 N) — the piston is "
-        "stuck in pre-sliding there and the pressure force the loop regulates includes the "
-        "friction the load cell never sees; compensation brings it to "
-     << fmt(pid_best, "%.0f") << " N (PID) and " << fmt(fuzzy_best, "%.0f") << " N (fuzzy).\n"
-     << "3. *Steady-state compensation better than dynamic in all tests.* " << holds(c3)
-     << ": in our plant the true friction IS LuGre, so the dynamic model reproduces the "
-        "pre-sliding hysteresis at the reversals exactly (given the measured velocity), "
-        "while the steady curve jumps by F_s⁺ + F_s⁻ ≈ 830 N at every zero crossing of a "
-        "noisy v̂. On the rig the model was only an approximation and the dynamic model's "
-        "start-up lag dominated.\n"
-     << "4. *Fuzzy better than PID in every test.* " << holds(c4)
-     << " (RMS, both commands, both friction models): module 1 pushes harder right after "
-        "each reversal (its boosted cells where error and estimate agree), and module 2's "
-        "output terms are non-uniform — PS and PM at 5 % and 12 % of the valve, PB the "
-        "full valve — so it is gentle while friction holds the piston (the oil alone is "
-        "~20× stiffer than the spring-loaded actuator) yet opens fully on the square's "
-        "2700 N steps, whose transients dominate that RMS. Its scales were tuned against "
-        "the load cell, as paper B tuned its modules; the PID's kp is half Ziegler–Nichols' "
-        "and its ki far below (a faster integral chases the noisy estimate). Both get the "
-        "same command-rate feed-forward (the valve opening the model needs to move the "
-        "force at dF_cmd/dt; paper B has none): it halves the lag error at the sine's "
-        "peak with dynamic compensation (PID 36.6 → 19.2 N at seed 1).\n\n";
-  md << "The SMC rows are ours (paper A's sliding-mode idea on the EHS, "
-        "control/ehs_force_smc.hpp): equivalent control from the loaded actuator's "
-        "compliance C = A/k_L + V0/(2βA), no velocity feedback, the same friction "
-        "compensation as the PID. "
-     << (smc_sane ? "Every SMC row is at or below uncompensated PID in RMS"
-                  : "**Not every SMC row is at or below uncompensated PID in RMS**")
-     << " (worst " << fmt(100 * smc_worst, "%.0f")
-     << " % of it). Its gains trade the square's steps against the sine: a slower "
-        "reaching rate (η = 10 1/s, λ = 5 1/s) gives about 73 / 53 N RMS on the "
-        "compensated sine but 300 / 280 N on the square. With the encoder-velocity term "
-        "A·ẏ in the model instead of the spring's compliance the same gains go unstable "
-        "(≈ 2000 N RMS): that term is positive velocity feedback.\n\n";
+        "velocity dithers around zero in the holds; the dynamic model integrates z from 0 and "
+        "lags each reversal by the bristle settling distance.\n"
+     << "2. *Compensation is essential* (uncompensated PID 500.71 N at the sine's peak; "
+        "compensated 132.25 N PID, 27.24 N fuzzy). " << holds(c2) << ": ZN PID uncompensated "
+     << fmt(base_fmax, "%.0f") << " N, best compensated PID " << fmt(pid_best, "%.0f")
+     << " N (" << percent_lower(pid_best, base_fmax) << " lower; paper 73.6 %), best fuzzy "
+     << fmt(fuzzy_best, "%.0f") << " N (" << percent_lower(fuzzy_best, base_fmax)
+     << " lower; paper 94.6 %). The pressure force the loop regulates includes the friction "
+        "the load cell never sees; the identified estimate removes most of it, but not the "
+        "seal's load-dependent part the unloaded identification cannot see.\n"
+     << "3. *Steady-state compensation better than dynamic in all tests.* " << holds(steady_better)
+     << " (RMS, both controllers, both commands).\n"
+     << "4. *Fuzzy better than PID in every test* (RMS). " << holds(fuzzy_better) << ": "
+     << fuzzy_rows << ". Paper B tuned its fuzzy modules against the load cell (as ours were), "
+        "and its PID by Ziegler–Nichols (as ours now is).\n\n";
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   md << "Plots: `fig15_pid_sine.png`, `fig16_pid_square.png`, `fig17_fuzzy_sine.png`, "
-        "`fig18_fuzzy_square.png` (a: command and load-cell force, b: error, c: friction and "
-        "its estimate, d: valve command), `ehs_identification.png`. Traces: `ehs-*.csv`.\n\n";
+        "`fig18_fuzzy_square.png` (seed " << opt.seed << "), `ehs_identification.png`. Traces: "
+        "`ehs-*.csv`. This section took " << fmt(seconds, "%.0f") << " s on "
+     << sim::default_seed_workers() << " worker thread(s).\n\n";
 }
 
 }  // namespace ehctl::cli
