@@ -217,11 +217,23 @@ void reproduce_ehs(const ReproduceOptions& opt, const std::filesystem::path& dir
         with(base, sc, fuzzy, dynamic, 0), sine ? 169.01 : 486.43, sine ? 41.87 : 34.18);
   }
   const std::size_t paper_rows = rows.size();
+  auto hand = base;  // the hand-tuned PID of `ehctl params ehs` (about half ZN's kp)
+  hand.controller.pid = hand_pid;
   for (const char* cmd : {"sine", "square"}) {
     const std::string sc = std::string("ehs-") + cmd;
-    add("ZN PID + rate FF (ours)", cmd, "steady st.", "", with(base, sc, pid, steady, 1), nan, nan);
-    add("ZN PID + rate FF (ours)", cmd, "dynamic", "", with(base, sc, pid, dynamic, 1), nan, nan);
-    add("Fuzzy + rate FF (ours)", cmd, "steady st.", "", with(base, sc, fuzzy, steady, 1), nan,
+    if (std::string(cmd) == "sine") {  // the square's command rate is 0: no feed-forward
+      add("ZN PID + rate FF (ours)", cmd, "steady st.", "", with(base, sc, pid, steady, 1), nan,
+          nan);
+      add("ZN PID + rate FF (ours)", cmd, "dynamic", "", with(base, sc, pid, dynamic, 1), nan, nan);
+      add("Fuzzy + rate FF (ours)", cmd, "steady st.", "", with(base, sc, fuzzy, steady, 1), nan,
+          nan);
+      add("hand-tuned PID + rate FF (old default)", cmd, "steady st.", "",
+          with(hand, sc, pid, steady, 1), nan, nan);
+    }
+    add("hand-tuned PID (old default)", cmd, "none", "", with(hand, sc, pid, none, 0), nan, nan);
+    add("hand-tuned PID (old default)", cmd, "steady st.", "", with(hand, sc, pid, steady, 0), nan,
+        nan);
+    add("hand-tuned PID (old default)", cmd, "dynamic", "", with(hand, sc, pid, dynamic, 0), nan,
         nan);
     add("SMC (ours)", cmd, "none", "", with(base, sc, smc, none, 0), nan, nan);
     add("SMC (ours)", cmd, "steady st.", "", with(base, sc, smc, steady, 0), nan, nan);
@@ -325,11 +337,13 @@ void reproduce_ehs(const ReproduceOptions& opt, const std::filesystem::path& dir
      << "2. *Compensation is essential* (uncompensated PID 500.71 N at the sine's peak; "
         "compensated 132.25 N PID, 27.24 N fuzzy). " << holds(c2) << ": ZN PID uncompensated "
      << fmt(base_fmax, "%.0f") << " N, best compensated PID " << fmt(pid_best, "%.0f")
-     << " N (" << percent_lower(pid_best, base_fmax) << " lower; paper 73.6 %), best fuzzy "
-     << fmt(fuzzy_best, "%.0f") << " N (" << percent_lower(fuzzy_best, base_fmax)
-     << " lower; paper 94.6 %). The pressure force the loop regulates includes the friction "
-        "the load cell never sees; the identified estimate removes most of it, but not the "
-        "seal's load-dependent part the unloaded identification cannot see.\n"
+     << " N (reduction " << percent_lower(pid_best, base_fmax) << "; paper 73.6 %), best fuzzy "
+     << fmt(fuzzy_best, "%.0f") << " N (reduction " << percent_lower(fuzzy_best, base_fmax)
+     << "; paper 94.6 %). With the ZN gains (ki two orders above the hand-tuned set) the "
+        "uncompensated loop is stiff enough to hold the load-cell error low by itself, while "
+        "the compensated loop's integral chases the steady estimate's ±F_s jumps and the "
+        "dynamic estimate's start-up lag: compensation makes the ZN PID worse. The "
+        "hand-tuned rows show the other side of the same trade.\n"
      << "3. *Steady-state compensation better than dynamic in all tests.* " << holds(steady_better)
      << " (RMS, both controllers, both commands).\n"
      << "4. *Fuzzy better than PID in every test* (RMS). " << holds(fuzzy_better) << ": "

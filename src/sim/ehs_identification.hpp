@@ -24,15 +24,8 @@ struct EhsIdentificationOptions {
   double velocity_kp = 0.3;  // [1/(m/s)]: valve command per velocity error
   double velocity_ki = 30;   // [1/m]: per position error, ≈ 30 rad/s loop bandwidth
   bool feedforward = true;   // orifice-law flow feedforward
-  // Damping loop, dynamic pressure feedback: valve command −= gain · bandpass((p1 − p2)·A).
-  // The hydraulic mode (≈ 115 Hz) is nearly undamped, and in the Stribeck band
-  // (≈ 3–19 mm/s) LuGre's σ1 term damps it negatively, so with the PI loop alone the
-  // piston limit-cycles there. The 10 ms spool and the 1 kHz hold lag the valve flow
-  // ≈ 103° at 115 Hz; the band-pass, centred above the mode, leads ≈ 73° there, so the
-  // fed-back pressure acts mostly as damping; it passes no DC, so the velocity loop's
-  // steady state is untouched. It also feeds the pressure-sensor noise to the valve, so
-  // a run uses it only if it limit-cycles without it (pressure ripple, as on the rig).
-  // Gain 0 switches it off.
+  // Damping loop: valve command −= gain · bandpass((p1 − p2)·A), used only on a run
+  // that limit-cycles without it (docs/tuning-notes.md, "EHS identification").
   double pressure_feedback_gain = 1e-3;     // [1/N]: valve command per N of band-passed force
   double pressure_feedback_centre = 400.0;  // [Hz]: band-pass centre frequency
   double pressure_feedback_q = 1.0;         // [-]: band-pass quality factor

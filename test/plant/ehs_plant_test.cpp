@@ -16,6 +16,7 @@ namespace {
 
 using ehctl::plant::EhsParams;
 using ehctl::plant::EhsPlant;
+using ehctl::plant::EhsFrictionModel;
 using Viscous = ehctl::friction::CoulombViscous<double>;
 
 Viscous viscous(double f_v) {
@@ -69,7 +70,9 @@ TEST(EhsSpringTest, StiffnessRisesFrom180To220kNPerM) {
 }
 
 TEST(EhsPlantTest, OrificeFlowMatchesHandValue) {
-  const EhsPlant<double> plant;
+  EhsParams<double> no_land_leakage;
+  no_land_leakage.valve_radial_clearance = 0;
+  const EhsPlant<double> plant(no_land_leakage);
   // x_v = 0.5, p_s = 10 MPa, p1 = 3 MPa, p2 = 2 MPa:
   // Q1 = C_d·w·(0.5·x_max)·sqrt(2/ρ·7e6), Q2 = −C_d·w·(0.5·x_max)·sqrt(2/ρ·2e6).
   const auto q = plant.valve_flows(0.5, 3e6, 2e6, 10e6);
@@ -90,6 +93,7 @@ TEST(EhsPlantTest, OrificeFlowMatchesHandValue) {
 TEST(EhsPlantTest, ReliefValveLimitsSupplyPressure) {
   EhsParams<double> p;
   p.spring_connected = false;
+  p.valve_radial_clearance = 0;  // a valve that seals the pump completely
   const EhsPlant<double> plant(p);
   auto s = plant.equilibrium_state(0.0);
   s.supply_pressure = 0;  // pump starting against a closed valve
@@ -121,6 +125,7 @@ TEST(EhsPlantTest, SealedChambersConserveOilVolume) {
   EhsParams<double> p;
   p.spring_connected = false;
   p.leakage = 0;
+  p.valve_radial_clearance = 0;
   const EhsPlant<double, Viscous> plant(p, viscous(3000));
   auto s = plant.equilibrium_state(0.0);
   s.p1 = 8e6;
@@ -159,6 +164,7 @@ TEST(EhsPlantTest, StaticEquilibriumPressureForceEqualsSpringForce) {
 TEST(EhsPlantTest, EquilibriumStateIsAtRest) {
   EhsParams<double> p;
   p.leakage = 0;  // with leakage the spring slowly pushes oil across the piston
+  p.valve_radial_clearance = 0;  // and through the valve's lands
   const EhsPlant<double> plant(p);
   auto s = plant.equilibrium_state(1650.0);
   EXPECT_NEAR(plant.spring_force(s), 1650.0, 1e-9);
@@ -191,3 +197,40 @@ TYPED_TEST(EhsPlantTyped, TenThousandStepsAllocateNothingAndStayFinite) {
 }
 
 }  // namespace
+
+// The valve's land leakage (Merritt's practical critical-centre valve): with the spool
+// at null each chamber gains G·(p_s − p) from the supply and loses G·(p − p_t) to tank,
+// G = π·r_c²·w/(32μ) = π·25e-12·0.0314159/(32·0.0348) = 2.2147e-12 m³/(s·Pa).
+TEST(EhsPlantTest, LandLeakageAtNullMatchesHandValue) {
+  const EhsPlant<double> plant;
+  const double g = 3.14159265358979 * 25e-12 * 0.0314159 / (32 * 0.0348);
+  EXPECT_NEAR(plant.params().land_leakage(), g, 1e-18);
+  const auto q = plant.valve_flows(0.0, 7e6, 3e6, 10e6);
+  EXPECT_NEAR(q.q1, g * (10e6 - 7e6) - g * 7e6, 1e-15);  // −4 MPa·G
+  EXPECT_NEAR(q.q2, g * (10e6 - 3e6) - g * 3e6, 1e-15);  // +4 MPa·G
+  EXPECT_NEAR(q.supply, g * (20e6 - 10e6), 1e-15);
+}
+
+// The seal family: every force term × (1 + κ·|p1 − p2| + a·sin(2πy/λ)), and σ1 fading as
+// exp(−(v/v_s)²). At rest (v = 0, z = 0) the force is 0 whatever the scale; in steady
+// sliding (ż = 0) only the scale acts; the plain LuGre family is the model unchanged.
+TEST(EhsPlantTest, SealFrictionScalesAndFadesTheMicroDampingByHand) {
+  EhsParams<double> p;
+  const EhsPlant<double> seal(p);
+  p.seal_friction.model = EhsFrictionModel::kLugre;
+  const EhsPlant<double> lugre(p);
+  const auto& lp = seal.friction();
+  auto fs = lp.initial_state();
+  const double v = 0.005, y = 0.00625;  // sin(2π·y/0.025) = 1
+  fs.z = lp.params().positive.g(v) / lp.params().positive.sigma0;  // steady: ż = 0
+  const double plain = lp.force(fs, v);
+  EXPECT_DOUBLE_EQ(lugre.true_friction(fs, v, 7e6, 2e6, y), plain);
+  const double scale = 1 + 3.5e-8 * 5e6 + 0.02 * 1.0;
+  EXPECT_NEAR(seal.true_friction(fs, v, 7e6, 2e6, y), scale * plain, 1e-9 * plain);
+  // Off steady state: σ1·ż is multiplied by exp(−(v/v_s)²).
+  fs.z = 0;
+  const double zdot = lp.bristle_rate(fs, v);
+  const double fade = std::exp(-(v / 0.00756) * (v / 0.00756));
+  const double expect = 1000 * fade * zdot + 175.202 * v;
+  EXPECT_NEAR(seal.true_friction(fs, v, 5e6, 5e6, 0.0), expect, 1e-9);
+}

@@ -85,22 +85,9 @@ class EhsForceController {
     typename FuzzyFrictionController<T>::Params fuzzy{};
     typename EhsForceSmc<T>::Params smc{};
 
-    /// Plant-derived fields (area, SMC model) and the tuned defaults (README, EHS):
-    /// - PID kp = 2.5e-4 1/N, ki = 2.5e-3 1/(N·s) — about half of Ziegler–Nichols'
-    ///   (K_u ≈ 8e-4 1/N, T_u ≈ 20 ms on the sim plant gives kp 4.8e-4, ki 0.048, whose
-    ///   integral makes the compensated loop chase the noisy friction estimate).
-    /// - Command-rate feed-forward on (weight 1) for PID and fuzzy alike: neither has
-    ///   an integrator fast enough to follow the sine's 1.4 kN/s without a lag error.
-    /// - Fuzzy E = E_f = 2000 N, E_d = 4e5 N/s (T_d ≈ 5 ms), U = 1 (full valve) with
-    ///   module-2 output centres 0, ±0.05, ±0.12, ±1: up to |m| ≈ 2/3 the command
-    ///   stays within ±0.12 at a small-signal gain of 0.05·3/E = 7.5e-5 1/N, quiet
-    ///   while friction holds the piston (the oil alone is ~20× stiffer than the
-    ///   loaded actuator); a big modified error opens the valve fully, as the PID's
-    ///   kp·e does on the square's 2700 N steps. Tuned against the load cell, as paper
-    ///   B tuned its modules (sine and square, steady and dynamic, seeds 1–5).
-    /// - SMC λ = 20 1/s, η = 40 1/s, K_s = 200 N/s, Φ = 100 N: the fastest reaching
-    ///   rate at which the stuck-piston loop (oil stiffness only, ~20× the model's)
-    ///   stays quiet on the sine.
+    /// Plant-derived fields (area, SMC model) and the hand-tuned defaults; why these
+    /// values: docs/tuning-notes.md, "EHS chain". `ehctl reproduce ehs` replaces the PID
+    /// gains by a Ziegler–Nichols relay design (src/sim/ehs_relay_test.hpp).
     static Params from_plant(const plant::EhsParams<T>& plant) {
       Params p;
       p.set_plant_model(plant);
