@@ -10,7 +10,7 @@ namespace ehctl::cli {
 
 /// Paper A §5.2 on the EHB rig (identify_rig_ehb.cpp): keys controller.compensator.*.
 void identify_rig_ehb(const ParamOptions& params, const std::string& out);
-/// Paper B §3.2 on the EHS rig (identify_rig_ehs.cpp).
+/// Paper B §3.2 on the EHS rig (ehs_compensator.cpp).
 void identify_rig_ehs(const ParamOptions& params, const std::string& out);
 
 }  // namespace ehctl::cli

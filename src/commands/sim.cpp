@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "commands/commands.hpp"
+#include "commands/ehs_compensator.hpp"
 #include "commands/sim_output.hpp"
 #include "csv.hpp"
 #include "errors.hpp"
@@ -32,7 +33,7 @@ struct SimOptions {
   std::string friction_comp;  // empty: the scenario's default (EHB on, EHS steady)
   std::string controller;     // empty: the scenario's default (EHB smc, EHS pid)
   std::string seeds;        // "A-B": the metrics as mean ± standard error over the seeds
-  std::string compensator;  // EHB: the four lines to use (`ehctl identify rig ehb --out`)
+  std::string compensator;  // identify rig ehb|ehs output; empty: identify first (cached)
   std::string csv;
   std::string json;
 };
@@ -43,7 +44,7 @@ sim::Scalar scalar_of(const SimOptions& o) {
 
 // EHB: --friction-comp on|off, --controller smc|pid|fuzzy; EHS (paper B):
 // --friction-comp none|steady|dynamic (off = none), --controller pid|fuzzy|smc.
-// The compensator a run used, and where it came from (EHB only).
+// The EHB compensator a run used, and where it came from.
 nlohmann::json compensator_json(const sim::EhbScenarioOptions& options) {
   const auto c = sim::ehb_compensator(options);
   auto branch = [](const friction::FourLineBranch<double>& b) {
@@ -56,11 +57,12 @@ nlohmann::json compensator_json(const sim::EhbScenarioOptions& options) {
 }
 
 // One seed's metrics as `ehctl sim --json` writes them.
-nlohmann::json seed_metrics(const ScenarioChoice& choice, const SimOptions& o, std::uint64_t seed,
-                            const sim::EhbScenarioOptions* ehb_base) {
-  if (choice.plant == "ehs") {
-    return ehs_metrics_json(
-        sim::run_ehs_scenario(ehs_scenario_options(choice, o.params, seed, scalar_of(o))).metrics);
+nlohmann::json seed_metrics(std::uint64_t seed, const sim::EhbScenarioOptions* ehb_base,
+                            const sim::EhsScenarioOptions* ehs_base) {
+  if (ehs_base) {
+    auto options = *ehs_base;
+    options.seed = seed;
+    return ehs_metrics_json(sim::run_ehs_scenario(options).metrics);
   }
   auto options = *ehb_base;
   options.seed = seed;
@@ -98,24 +100,33 @@ nlohmann::json seed_table(const std::vector<nlohmann::json>& runs) {
 void run_sim(const SimOptions& o) {
   const ScenarioChoice choice = resolve_scenario_choice(o.scenario, o.controller, o.friction_comp);
   check_outputs({{"--csv", o.csv}, {"--json", o.json}});
-  if (!o.compensator.empty() && choice.plant != "ehb")
-    throw InputError("--compensator: the EHB scenarios' four lines; " + o.scenario +
-                     " takes its LuGre compensator from the parameter set");
   nlohmann::json summary = {{"scenario", o.scenario},
                             {"seed", o.seed},
                             {"scalar", o.scalar},
                             {"controller", choice.controller},
                             {"friction_comp", choice.friction_comp}};
+  // The compensator is resolved once (identified first if no file is given), before
+  // any seed runs.
   std::optional<sim::EhbScenarioOptions> ehb;
+  std::optional<sim::EhsScenarioOptions> ehs;
   if (choice.plant == "ehb") {
     ehb = ehb_scenario_options(choice, o.params, o.seed, scalar_of(o), o.compensator);
     summary["compensator"] = compensator_json(*ehb);  // identifies first if needed
+  } else {
+    ehs = ehs_scenario_options(choice, o.params, o.seed, scalar_of(o));
+    const std::string source = use_rig_ehs_compensator(*ehs, o.params, o.compensator);
+    nlohmann::json comp = {{"source", source}};
+    for (const auto& [name, b] : {std::pair{"positive", &ehs->controller.compensator.positive},
+                                  std::pair{"negative", &ehs->controller.compensator.negative}})
+      comp[name] = {{"f_c", b->f_c},       {"f_s", b->f_s},       {"v_s", b->v_s},
+                    {"sigma0", b->sigma0}, {"sigma1", b->sigma1}, {"sigma2", b->sigma2}};
+    summary["compensator"] = comp;
   }
   if (!o.seeds.empty()) {
     if (!o.csv.empty()) throw InputError("--csv: one trace per run; not with --seeds");
     const sim::SeedRange range = sim::parse_seed_range(o.seeds);
     const auto runs = sim::run_seeds<nlohmann::json>(
-        range, [&](std::uint64_t seed) { return seed_metrics(choice, o, seed, ehb ? &*ehb : nullptr); });
+        range, [&](std::uint64_t seed) { return seed_metrics(seed, ehb ? &*ehb : nullptr, ehs ? &*ehs : nullptr); });
     summary.erase("seed");
     summary["seeds"] = {{"first", range.first}, {"last", range.last}, {"count", range.count()}};
     summary["metrics"] = seed_table(runs);
@@ -134,9 +145,8 @@ void run_sim(const SimOptions& o) {
     }
     return;
   }
-  if (choice.plant == "ehs") {
-    const sim::EhsRunResult result =
-        sim::run_ehs_scenario(ehs_scenario_options(choice, o.params, o.seed, scalar_of(o)));
+  if (ehs) {
+    const sim::EhsRunResult result = sim::run_ehs_scenario(*ehs);
     // The trace first: when a metric is not finite (exit 1) it shows what happened.
     if (!o.csv.empty()) write_ehs_trace_csv(o.csv, result.trace);
     summary["metrics"] = ehs_metrics_json(result.metrics);
@@ -187,8 +197,10 @@ void register_sim_command(CLI::App& app) {
       ->type_name("A-B")
       ->excludes("--seed");
   command->add_option("--compensator", options->compensator,
-                      "EHB: the four lines to compensate with (a file of `ehctl identify rig ehb "
-                      "--out`); default: that identification run first on this plant, cached")
+                      "the friction compensator, a file of `ehctl identify rig ehb|ehs --out` "
+                      "(EHB four lines, EHS LuGre); default: that identification run first on "
+                      "this plant, cached in $EHCTL_CACHE_DIR, else $XDG_CACHE_HOME/ehctl or "
+                      "~/.cache/ehctl; never the plant's true friction")
       ->type_name("FILE");
   command->add_option("--scalar", options->scalar, "controller scalar, as on the DSP: double|float")
       ->check(CLI::IsMember({"double", "float"}));
