@@ -54,9 +54,11 @@ def test_realtime_kill_9_of_the_controller_mid_pedal_gives_backup_and_the_driver
                        "--watchdog-ticks", "5", "--summary", tmp_path / "plant.json")
     # Progress comes every 260 ticks; kill after the third line: t ≈ 0.78 s, the driver
     # holding 60 mm of pedal.
-    for _ in range(3):
+    ticks_seen = 0
+    while ticks_seen < 3:
         line = plant.stderr.readline()
-        assert line.startswith("[plant] tick"), line
+        assert line, "plant_node ended before the kill"
+        ticks_seen += line.startswith("[plant] tick")
     controller.send_signal(signal.SIGKILL)
     t_kill = time.monotonic()
     controller.wait()
