@@ -115,11 +115,15 @@ def read_json(path):
     return json.loads(Path(path).read_text(encoding="utf-8"))
 
 
-def kill_9_and_restart_controller(netns, tmp_path, scenario, plant, kill_after_s):
+MODE_NAMES = {0: "active", 1: "brake_by_wire"}
+
+
+def kill_9_and_restart_controller(netns, tmp_path, scenario, plant, kill_after_s, working_mode=0):
     """A realtime run of `scenario` whose controller_node is killed with SIGKILL after
     `kill_after_s` and restarted 0.6 s later: the plant reports the fail-safe (its
     fail-safe mode, watchdog tripped after 5 silent ticks) within the watchdog time,
-    keeps publishing its sensor channel, and is active (mode 0) again after the restart."""
+    keeps publishing its sensor channel, and is back in its working mode (0 active; the
+EHB under the pedal runs brake-by-wire, 1) after the restart."""
     fail_safe_mode = PLANT[plant]["fail_safe_mode"]
     watcher = netns.agent("watch", 3.5, "--plant", plant)
     wait_ready(watcher)
@@ -140,7 +144,7 @@ def kill_9_and_restart_controller(netns, tmp_path, scenario, plant, kill_after_s
     seen = json.loads(watcher.communicate(timeout=10)[0].splitlines()[-1])
     status, sensors = seen["status"], seen["sensor_times"]
     before = [s for s in status if s["t"] < t_kill]
-    assert before and before[-1]["mode"] == 0  # active while the controller ran
+    assert before and before[-1]["mode"] == working_mode  # while the controller ran
     fail_safe = [s for s in status if s["t"] >= t_kill and s["mode"] == fail_safe_mode]
     assert fail_safe, "no fail-safe status after kill -9"
     first = fail_safe[0]
@@ -149,8 +153,8 @@ def kill_9_and_restart_controller(netns, tmp_path, scenario, plant, kill_after_s
     # the plant kept publishing sensors while the controller was dead
     dead = [t for t in sensors if t_kill + 0.05 < t < t_restart]
     assert len(dead) > 400
-    resumed = [s for s in status if s["t"] > t_restart and s["mode"] == 0]
+    resumed = [s for s in status if s["t"] > t_restart and s["mode"] == working_mode]
     assert resumed, "not active again after the restart"
     summary = read_json(tmp_path / "plant.json")
-    assert summary["watchdog_trips"] >= 1 and summary["final_mode"] == "active"
+    assert summary["watchdog_trips"] >= 1 and summary["final_mode"] == MODE_NAMES[working_mode]
     return summary

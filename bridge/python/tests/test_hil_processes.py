@@ -72,7 +72,9 @@ def test_hil_bad_input_exits_2(ehctl):
 
 def test_kill_9_controller_gives_backup_within_watchdog_and_restart_gives_active(netns, tmp_path):
     # braking: the pedal is pressed from 0.2 s on
-    kill_9_and_restart_controller(netns, tmp_path, "ehb-pedal", "ehb", kill_after_s=1.2)
+    # braking under the pedal runs brake-by-wire (mode 1), as in `ehctl sim`
+    kill_9_and_restart_controller(netns, tmp_path, "ehb-pedal", "ehb", kill_after_s=1.2,
+                                  working_mode=1)
 
 
 def test_hostile_traffic_is_counted_and_ignored(netns, tmp_path):
