@@ -59,6 +59,7 @@ void ehb_smc(Assignments& a, const std::string& p, const SmcParams& q) {
   a.f(p + ".damping", q.damping);
   a.f(p + ".hydraulic_gain", q.hydraulic_gain);
   a.f(p + ".load_torque_per_pa", q.load_torque_per_pa);
+  a.f(p + ".back_drive_torque_per_pa", q.back_drive_torque_per_pa);
   a.f(p + ".stroke_per_rad", q.stroke_per_rad);
   a.f(p + ".lambda", q.lambda);
   a.f(p + ".reaching_rate", q.reaching_rate);

@@ -40,9 +40,9 @@ void register_ehb_parameters(ParamSchema& schema, EhbParameters& params) {
 
   schema.add_section_comment("controller", "ECU chain, paper A Fig. 6 (tuned, see README)");
   register_fields(schema, "controller", o.controller);
-  schema.add_bool("controller.map.identify", o.identify_map,
-                  "measure the map on the plant (ehctl identify ps-curve); false: use "
-                  "idle_stroke, a, b as given [-]");
+  schema.add_bool("controller.identify_map", o.identify_map,
+                  "measure controller.map on the plant (ehctl identify ps-curve); false: "
+                  "its idle_stroke, a, b as given [-]");
   schema.add_section_comment("controller.compensator",
                              "nominal friction the four lines are fitted to (paper A 5.2), "
                              "nominal = plant default");

@@ -23,8 +23,10 @@ void run_identify_ps_curve(const ParamOptions& params, const std::string& out) {
                    r.fit.status.rule());
   }
   o.controller.map = r.fit.params;
-  o.identify_map = false;  // the file holds the measured map: use it as it is
   const std::string how = "measured by ehctl identify ps-curve";
+  const std::string stored_fit =
+      "  identify_map: false   # use the map above as it is [-], written by ehctl identify "
+      "ps-curve\n";
   write_text_file(
       out, store->schema().to_yaml(
                "controller.map",
@@ -39,7 +41,7 @@ void run_identify_ps_curve(const ParamOptions& params, const std::string& out) {
                                      field.key == "controller.map.a" ||
                                      field.key == "controller.map.b";
                  return fitted ? field.comment + ", " + how : field.comment;
-               }));
+               }) + stored_fit);
 }
 
 }  // namespace ehctl::cli

@@ -161,3 +161,32 @@ def test_lugre_dynamic_recovers_sigma0(ehctl, tmp_path):
         for key in ("f_c", "f_s", "v_s", "sigma2"):  # steady part passed through
             assert float(fitted[branch][key]) == TABLE2[branch][key]
     assert "4 runs" in r.stdout
+
+
+def test_ps_curve_is_the_map_the_controller_uses(ehctl, tmp_path):
+    """identify ps-curve measures the brake's P-S curve (paper A 4.2) and prints it as
+    controller.map; a sim given that file runs exactly as one that measures it."""
+    r = ehctl("identify", "ps-curve", "--out", "ps.yaml")
+    assert r.returncode == 0, r.stderr
+    doc = yaml.safe_load((tmp_path / "ps.yaml").read_text(encoding="utf-8"))
+    fit = doc["controller"]["map"]
+    assert doc["controller"]["identify_map"] is False
+    assert fit["idle_stroke"] == pytest.approx(2.8e-3, abs=0.1e-3)  # the brake's geometry
+    assert fit["a"] > 5e8  # this brake: ~10 MPa per 10 mm of push rod past the idle stroke
+
+    def pedal_metrics(*extra):
+        r = ehctl("sim", "ehb-pedal", "--json", "out.json", *extra)
+        assert r.returncode == 0, r.stderr
+        return (tmp_path / "out.json").read_text(encoding="utf-8")
+
+    assert pedal_metrics("--params", "ps.yaml") == pedal_metrics()
+    # A wrong map changes the run: the file's values are the ones used.
+    assert pedal_metrics("--params", "ps.yaml", "--set", "controller.map.a=2e8") != pedal_metrics()
+
+
+def test_ps_curve_follows_the_plant_geometry(ehctl, tmp_path):
+    r = ehctl("identify", "ps-curve", "--set", "plant.circuit.pad_clearance=2e-4")
+    assert r.returncode == 0, r.stderr
+    idle = yaml.safe_load(r.stdout)["controller"]["map"]["idle_stroke"]
+    # 0.2 mm pedal port + 0.8 mm master port + 0.2 mm x A_w/A_m of clearance
+    assert idle == pytest.approx(0.2e-3 + 0.8e-3 + 2e-4 * 6.8487e-3 / 3.8777e-4, abs=0.1e-3)

@@ -76,13 +76,14 @@ def test_pedal_angle_sensor_on_another_arm_with_the_same_stroke_lsb_changes_noth
 
 
 def test_pedal_ratio_is_one_linkage_for_plant_and_map(ehctl, tmp_path):
-    # The map p = a·d + b·d², d = x_pr − 2.8 mm (pressure_map.hpp defaults). The filtered
+    # The map p = a·d + b·d², d = x_pr − 2.8 mm (pressure_map.hpp defaults, given rather
+    # than measured on the plant: controller.identify_map=false). The filtered
     # pedal stroke at the peak is the same in both runs (same sensor, same filter); the
     # desired pressure follows the file's ratio only if the ECU's map takes it too.
     a, b, idle = 1e8, 8e9, 2.8e-3
 
     def peak(*extra):
-        sim(ehctl, "ehb-pedal", "--csv", "trace.csv", *extra)
+        sim(ehctl, "ehb-pedal", "--csv", "trace.csv", "--set", "controller.identify_map=false", *extra)
         lines = (tmp_path / "trace.csv").read_text(encoding="utf-8").splitlines()
         column = lines[0].split(",").index("p_des_mpa")
         return max(float(line.split(",")[column]) for line in lines[1:]) * 1e6

@@ -57,6 +57,19 @@ TEST(SlidingModeTest, CommandMatchesTheControlLawComputedByHand) {
   EXPECT_NEAR(t2, expected2, 1e-12);
 }
 
+TEST(SlidingModeTest, RetractingTheLoadTermUsesTheBackDrivenScrew) {
+  auto params = hand_params();
+  params.back_drive_torque_per_pa = 1.2e-7;
+  params.friction_compensation = false;
+  const CvSmc smc(params, hand_compensator());
+  auto state = smc.initial_state();
+  // Retracting at ω = −10 rad/s: the pressure drives the screw, c_b·p is its load.
+  // e = 1e5; ė = 3e5·(−10) + 1e6 = −2e6; s = −2e6 + 50·1e5 = 3e6 (sat = +1).
+  const double e_dot = -2e6, s = 3e6;
+  const double expected = 1.2e-7 * 5e6 + 1e-4 * -10 + 2e-4 / 3e5 * (-50 * e_dot - 100 * s) - 0.5;
+  EXPECT_NEAR(smc.step(state, {4.9e6, -1e6, 0, 5e6, -10}, 1e-3), expected, 1e-12);
+}
+
 TEST(SlidingModeTest, AtRestCompensatesTowardsTheMotionTheSurfaceAsksFor) {
   const CvSmc smc(hand_params(), hand_compensator());
   auto state = smc.initial_state();

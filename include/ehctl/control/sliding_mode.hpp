@@ -4,7 +4,8 @@
 /// compensation (paper A §4.3), on the control-oriented model (paper A §3.2):
 ///
 ///   `dθ/dt = ω`,  `J·dω/dt = T_m − T_f − T_p(p) − B·ω`,  `dp/dt = K_h·ω`,
-///   `T_p(p) = c_p·p`,  c_p = P_h·A_m/(2π·η_h).
+///   `T_p(p) = c_p·p` while the motor drives, c_p = P_h·A_m/(2π·η_f), and `c_b·p`
+///   while the pressure back-drives the screw, c_b = P_h·A_m·η_b/2π.
 ///
 /// Pressure has relative degree 2 in T_m, so the surface includes the error rate:
 ///   `e = p − p_des`,  `s = ė + λ·e`,  with ė = K_h·ω − ṗ_des (model-based, so the
@@ -12,7 +13,9 @@
 /// Control law, with the reaching law `ṡ = −η·s − (K_h/J)·K·sat(s/Φ)` (s·ṡ < 0 for
 /// K > |T_f − T̂_f|; the proportional part η makes the reaching phase fast — with K
 /// alone the rotor could not be accelerated beyond K/(J·λ) while far from the surface):
-///   `T_m = c_p·p + B·ω + T̂_f + (J/K_h)·(p̈_des − λ·ė − η·s) − K·sat(s/Φ)`, clamped to ±T_max.
+///   `T_m = c·p + B·ω + T̂_f + (J/K_h)·(p̈_des − λ·ė − η·s) − K·sat(s/Φ)`, clamped to ±T_max,
+/// with c = c_p moving forward, c_b moving back (at rest: the direction v* below asks
+/// for, faded in over the same band as the friction).
 /// T̂_f is the compensator (any friction model) at the piston speed; at rest, where a
 /// static model says 0, it is evaluated at the speed the surface asks for,
 /// `v* = (ṗ_des − λ·e)/K_h·P_h/2π`, and faded in over |v*| < `rest_speed_band`, so
@@ -53,7 +56,8 @@ class SlidingModePressureController {
     T inertia = T(1.8e-4);             ///< J [kg·m²]
     T damping = T(1e-4);               ///< B [N·m·s/rad]
     T hydraulic_gain = T(3.3145e5);    ///< K_h = dp/dθ [Pa/rad]
-    T load_torque_per_pa = T(1.3715e-7);  ///< c_p [N·m/Pa]
+    T load_torque_per_pa = T(1.3715e-7);  ///< c_p [N·m/Pa], driving
+    T back_drive_torque_per_pa = T(1.0971e-7);  ///< c_b [N·m/Pa], back-driven
     T stroke_per_rad = T(3.1831e-4);   ///< P_h/2π [m/rad]
     // Design.
     T lambda = T(60);                  ///< surface slope λ [1/s]: error time constant 17 ms
@@ -71,6 +75,7 @@ class SlidingModePressureController {
       EHCTL_DERIVED_FIELD(v, self, damping, "B", "N*m*s/rad");
       EHCTL_DERIVED_FIELD(v, self, hydraulic_gain, "K_h = dp/dtheta", "Pa/rad");
       EHCTL_DERIVED_FIELD(v, self, load_torque_per_pa, "c_p", "N*m/Pa");
+      EHCTL_DERIVED_FIELD(v, self, back_drive_torque_per_pa, "c_b, back-driven", "N*m/Pa");
       EHCTL_DERIVED_FIELD(v, self, stroke_per_rad, "P_h/2pi", "m/rad");
       EHCTL_FIELD(v, self, lambda, "sliding surface slope lambda", "1/s", "tuned (README, EHB)");
       EHCTL_FIELD(v, self, reaching_rate, "proportional reaching rate eta", "1/s",
@@ -98,6 +103,7 @@ class SlidingModePressureController {
       damping = p.motor_damping;
       hydraulic_gain = p.hydraulic_gain();
       load_torque_per_pa = p.load_torque(T(1));
+      back_drive_torque_per_pa = p.stroke_per_rad() * p.piston_area * p.back_drive_efficiency;
       stroke_per_rad = p.stroke_per_rad();
       torque_limit = p.torque_limit;
     }
@@ -107,6 +113,7 @@ class SlidingModePressureController {
       EHCTL_RETURN_IF_ERROR(check::non_negative(damping, "damping"));
       EHCTL_RETURN_IF_ERROR(check::positive(hydraulic_gain, "hydraulic_gain"));
       EHCTL_RETURN_IF_ERROR(check::non_negative(load_torque_per_pa, "load_torque_per_pa"));
+      EHCTL_RETURN_IF_ERROR(check::non_negative(back_drive_torque_per_pa, "back_drive_torque_per_pa"));
       EHCTL_RETURN_IF_ERROR(check::positive(stroke_per_rad, "stroke_per_rad"));
       EHCTL_RETURN_IF_ERROR(check::positive(lambda, "lambda"));
       EHCTL_RETURN_IF_ERROR(check::non_negative(reaching_rate, "reaching_rate"));
@@ -166,19 +173,23 @@ class SlidingModePressureController {
     const T error_rate = p.hydraulic_gain * in.motor_speed - in.pressure_desired_rate;
     const T s = error_rate + p.lambda * error;
 
+    // The piston's motion, or at rest the motion the surface asks for.
+    T speed = in.motor_speed * p.stroke_per_rad;
+    T weight = T(1);
+    if (std::abs(in.motor_speed) < p.rest_speed) {
+      speed = (in.pressure_desired_rate - p.lambda * error) / p.hydraulic_gain * p.stroke_per_rad;
+      if (p.rest_speed_band > T(0)) weight = std::fmin(T(1), std::abs(speed) / p.rest_speed_band);
+    }
+    const T load_per_pa = speed < T(0) ? p.load_torque_per_pa - weight * (p.load_torque_per_pa -
+                                                                           p.back_drive_torque_per_pa)
+                                       : p.load_torque_per_pa;
     T friction_torque = T(0);
     if (p.friction_compensation) {
-      T speed = in.motor_speed * p.stroke_per_rad;
-      T weight = T(1);
-      if (std::abs(in.motor_speed) < p.rest_speed) {
-        speed = (in.pressure_desired_rate - p.lambda * error) / p.hydraulic_gain * p.stroke_per_rad;
-        if (p.rest_speed_band > T(0)) weight = std::fmin(T(1), std::abs(speed) / p.rest_speed_band);
-      }
       friction_torque = weight * compensator_.force(state.compensator, speed);
       compensator_.step(state.compensator, speed, dt);
     }
 
-    const T equivalent = p.load_torque_per_pa * in.pressure + p.damping * in.motor_speed +
+    const T equivalent = load_per_pa * in.pressure + p.damping * in.motor_speed +
                          p.inertia / p.hydraulic_gain *
                              (in.pressure_desired_accel - p.lambda * error_rate - p.reaching_rate * s);
     const T command = saturate(equivalent + friction_torque - p.switching_gain * sat(s, p.boundary_layer),
