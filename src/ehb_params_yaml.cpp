@@ -59,9 +59,9 @@ void register_ehb_parameters(ParamSchema& schema, EhbParameters& params) {
   schema.add_section_comment("controller",
                              "ECU chain, paper A Fig. 6; SMC gains from design_smc (smc_design.hpp)");
   register_fields(schema, "controller", o.controller);
-  schema.add_bool("controller.map.identify", o.identify_map,
-                  "measure the map on the plant (ehctl identify ps-curve); false: use "
-                  "idle_stroke, a, b as given [-]");
+  schema.add_bool("controller.identify_map", o.identify_map,
+                  "measure controller.map on the plant (ehctl identify ps-curve); false: "
+                  "its idle_stroke, a, b as given [-]");
   schema.add_section_comment("identification",
                              "paper A 5.2 friction sweep on the simulated rig (vented master "
                              "cylinder, PI velocity loop, rig sensors only)");
