@@ -79,6 +79,11 @@ def test_missing_files(ehctl, tmp_path):
      ["p.yaml:4:", "friction.four_line.positive.v_max", "must be > v_min"]),
     ("friction:\n  lugre:\n    positive:\n      f_c: .nan\n",
      ["p.yaml:4:", "friction.lugre.positive.f_c", "finite"]),
+    # g(v) tends to f_c at speed and must stay > 0 (f_c = 0 gave F = -1e58 N, exit 0)
+    ("friction:\n  lugre:\n    positive:\n      f_c: 0\n",
+     ["p.yaml:4:", "friction.lugre.positive.f_c", "must be > 0"]),
+    ("friction:\n  lugre:\n    negative:\n      f_c: 0.1\n",
+     ["p.yaml:4:", "friction.lugre.negative.f_c", "must be >= f_s/1000"]),
 ])
 def test_bad_parameter_file(ehctl, tmp_path, yaml_text, fragments):
     (tmp_path / "p.yaml").write_text(yaml_text)
@@ -92,6 +97,8 @@ def test_bad_parameter_file(ehctl, tmp_path, yaml_text, fragments):
     ("friction.lugre.positive.sigma0=-1", ["friction.lugre.positive.sigma0", "must be > 0"]),
     ("friction.lugre.positive.f_s=100", ["friction.lugre.positive.f_s", "must be >= f_c"]),
     ("friction.lugre.negative.v_s=0", ["friction.lugre.negative.v_s", "must be > 0"]),
+    ("friction.lugre.positive.f_c=0", ["friction.lugre.positive.f_c", "must be > 0"]),
+    ("friction.lugre.negative.f_c=1e-3", ["friction.lugre.negative.f_c", "must be >= f_s/1000"]),
     ("friction.lugre.positive.fc=1", ["unknown key 'friction.lugre.positive.fc'", "f_c, f_s"]),
     ("friction.lugre=1", ["friction.lugre", "is a section"]),
     ("friction.lugre.positive.f_c", ["expected dotted.key=value"]),
@@ -177,6 +184,12 @@ def test_bad_ehb_set_names_the_key_and_where_it_came_from(ehctl, assignment, fra
 def test_ehs_substeps_are_bounded(ehctl):
     assert_bad_input(ehctl("sim", "ehs-sine", "--set", "plant.substeps=2000000000", "--json", "-"),
                      "plant.substeps", "must be in [1, 100000]")
+
+
+@pytest.mark.parametrize("key", ["plant.friction.positive.f_c", "controller.compensator.negative.f_c"])
+def test_ehs_lugre_without_coulomb_level_is_rejected(ehctl, key):
+    assert_bad_input(ehctl("sim", "ehs-sine", "--set", f"{key}=0", "--json", "-"),
+                     f"--set {key}=0", key, "must be > 0")
 
 
 def test_negative_seed_is_an_error(ehctl):

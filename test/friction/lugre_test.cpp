@@ -189,4 +189,46 @@ TYPED_TEST(LugreTest, RejectsNonPhysicalParameters) {
   EXPECT_STREQ(p.validate().field(), "negative.v_s");
 }
 
+// g(v) = f_c + (f_s − f_c)·exp(−(v/v_s)²) tends to f_c at speed: f_c = 0 lets it
+// underflow (the force then ran to −1e58 N at 0.1 m/s, then inf and NaN), so f_c must
+// be > 0 and at least f_s/1000.
+TYPED_TEST(LugreTest, RejectsCoulombLevelThatLetsTheStribeckCurveVanish) {
+  using T = TypeParam;
+  LugreParams<T> p;
+  p.positive.f_c = T(0);
+  EXPECT_EQ(p.validate().code(), ehctl::StatusCode::kNotPositive);
+  EXPECT_STREQ(p.validate().field(), "positive.f_c");
+  p = {};
+  p.negative.f_c = T(-1);
+  EXPECT_EQ(p.validate().code(), ehctl::StatusCode::kNotPositive);
+  EXPECT_STREQ(p.validate().field(), "negative.f_c");
+  p = {};
+  p.positive.f_c = p.positive.f_s / T(1001);
+  EXPECT_EQ(p.validate().code(), ehctl::StatusCode::kOutOfRange);
+  EXPECT_STREQ(p.validate().field(), "positive.f_c");
+  p.positive.f_c = p.positive.f_s / T(999);
+  EXPECT_TRUE(p.validate().is_ok());
+}
+
+// At the accepted limit f_c ≈ f_s/1000, a velocity ramp to 3 m/s keeps the force
+// finite and within the steady-state envelope: the bristle force σ0·z settles to
+// g(v) <= f_s, so |F| <= f_s + σ2·|v| plus the damping term σ1·dz/dt, which on a
+// 1 mm/s-per-step ramp is under σ1·1 mm/s·(f_s/f_c) = 1000 N.
+TYPED_TEST(LugreTest, ForceStaysBoundedAtTheSmallestAcceptedCoulombLevel) {
+  using T = TypeParam;
+  LugreParams<T> p;
+  p.positive.f_c = p.positive.f_s / T(999);
+  ASSERT_TRUE(p.validate().is_ok());
+  Lugre<T> model(p);
+  auto state = model.initial_state();
+  const T bound = p.positive.f_s + p.positive.sigma2 * T(3) + T(1000);
+  for (int k = 0; k <= 3000; ++k) {
+    const T v = T(k) * T(1e-3);
+    const T f = model.force(state, v);
+    ASSERT_TRUE(std::isfinite(f)) << "v = " << v;
+    ASSERT_LE(std::abs(f), bound) << "v = " << v;
+    model.step(state, v, T(1e-3));
+  }
+}
+
 }  // namespace

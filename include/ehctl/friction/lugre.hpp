@@ -34,7 +34,7 @@ template <typename T>
 struct LugreParams {
   /// One direction; all magnitudes. Defaults: paper B Table 2, positive motion.
   struct Branch {
-    T f_c = T(163.152);   ///< Coulomb friction F_c [N or N·m], >= 0
+    T f_c = T(163.152);   ///< Coulomb friction F_c [N or N·m], > 0, >= f_s/1000
     T f_s = T(456.037);   ///< stiction F_s [N or N·m], >= f_c, > 0
     T v_s = T(0.00756);   ///< Stribeck velocity [m/s or rad/s], > 0
     T sigma0 = T(2e6);    ///< bristle stiffness σ0 [N/m or N·m/rad], > 0
@@ -43,7 +43,8 @@ struct LugreParams {
 
     template <class Self, class Visitor>
     static void visit_fields(Self& self, Visitor& v) {
-      EHCTL_FIELD(v, self, f_c, "Coulomb friction F_c", "N or N*m", "paper B Table 2");
+      EHCTL_FIELD(v, self, f_c, "Coulomb friction F_c, > 0, >= f_s/1000", "N or N*m",
+                  "paper B Table 2");
       EHCTL_FIELD(v, self, f_s, "static friction F_s, >= f_c", "N or N*m", "paper B Table 2");
       EHCTL_FIELD(v, self, v_s, "Stribeck velocity, > 0", "m/s or rad/s", "paper B Table 2");
       EHCTL_FIELD(v, self, sigma0, "bristle stiffness, > 0", "N/m or N*m/rad", "paper B Table 2");
@@ -52,12 +53,26 @@ struct LugreParams {
                   "paper B Table 2");
     }
 
+    /// Largest stiction-to-Coulomb ratio f_s/f_c accepted [-]. g(v) falls from f_s to
+    /// f_c within a few v_s, and the bristle rate σ0·|v|/g(v) (and the force transient
+    /// σ1·dz/dt after a speed change) grows with f_s/g; at f_c = 0, g underflows and the
+    /// force runs to 1e76 N, inf, NaN. Measured seals and bearings have f_s/f_c of
+    /// 1.1–3 (paper B Table 2: 2.8 and 1.9), so 1000 rejects only degenerate sets.
+    static constexpr T kMaxStictionRatio = T(1000);
+
     Status validate(bool is_positive = true) const {
-      EHCTL_RETURN_IF_ERROR(check::non_negative(f_c, EHCTL_BRANCH_FIELD(is_positive, "f_c")));
+      // g(v) >= f_c for every v (f_s >= f_c, the decay is in [0, 1]): f_c > 0 keeps it
+      // positive, so the bristle rate σ0·|v|/g(v) stays finite.
+      EHCTL_RETURN_IF_ERROR(check::positive(f_c, EHCTL_BRANCH_FIELD(is_positive, "f_c")));
       EHCTL_RETURN_IF_ERROR(check::positive(f_s, EHCTL_BRANCH_FIELD(is_positive, "f_s")));
       if (f_s < f_c) {
         return Status::error(StatusCode::kOrdering, EHCTL_BRANCH_FIELD(is_positive, "f_s"),
                              "must be >= f_c (static friction below Coulomb friction)");
+      }
+      if (f_s > kMaxStictionRatio * f_c) {
+        return Status::error(StatusCode::kOutOfRange, EHCTL_BRANCH_FIELD(is_positive, "f_c"),
+                             "must be >= f_s/1000 (the Stribeck curve g(v) would fall "
+                             "near 0 and the bristle rate sigma0*|v|/g(v) blow up)");
       }
       EHCTL_RETURN_IF_ERROR(check::positive(v_s, EHCTL_BRANCH_FIELD(is_positive, "v_s")));
       EHCTL_RETURN_IF_ERROR(check::positive(sigma0, EHCTL_BRANCH_FIELD(is_positive, "sigma0")));
