@@ -146,4 +146,26 @@ TYPED_TEST(EhbSensorsTest, ValidateNamesTheOffendingPedalField) {
   EXPECT_EQ(std::string(EhbSensors<T>(p).status().field()), "pedal_noise_lsb");
 }
 
+// The offset shifts the reading before quantisation and the range clamp: 5 MPa with
+// +0.05 MPa reads the code nearest 5.05 MPa (6103.5 Pa per LSB: 827 LSB =
+// 5.0476 MPa), 0 Pa with -0.05 MPa clamps at 0, and 0 leaves the reading unchanged.
+TYPED_TEST(EhbSensorsTest, PressureOffsetShiftsTheReadingBeforeTheAdc) {
+  using T = TypeParam;
+  auto p = noiseless<T>();
+  const double lsb = 25e6 / 4096.0;
+  EhbSensors<T> ideal(p);
+  EXPECT_NEAR(double(ideal.adc(T(5e6))), 819 * lsb, tolerance<T>(819 * lsb));
+  p.pressure_offset = T(0.05e6);
+  EhbSensors<T> high(p);
+  EXPECT_NEAR(double(high.adc(T(5e6))), 827 * lsb, tolerance<T>(827 * lsb));
+  p.pressure_offset = T(-0.05e6);
+  EhbSensors<T> low(p);
+  EXPECT_EQ(low.adc(T(0)), T(0));
+  EXPECT_NEAR(double(low.adc(T(5e6))), 811 * lsb, tolerance<T>(811 * lsb));
+  p.pressure_offset = T(30e6);
+  EXPECT_EQ(std::string(p.validate().field()), "pressure_offset");
+  p.pressure_offset = std::numeric_limits<T>::infinity();
+  EXPECT_EQ(std::string(p.validate().field()), "pressure_offset");
+}
+
 }  // namespace

@@ -52,6 +52,10 @@ struct EhbSensorParams {
   T pressure_range = T(25e6);       ///< full scale [Pa]
   int pressure_bits = 12;           ///< ADC resolution [bit]
   T pressure_noise = T(10e3);       ///< noise before quantisation [Pa rms]
+  /// Zero-point offset of the pressure transducers [Pa]: they read p + offset. 0 =
+  /// an ideal zero; brake transducers specify a total error band of about ±0.5 % of
+  /// full scale (±0.125 MPa on 25 MPa), so tolerance studies vary it within that.
+  T pressure_offset = T(0);
 
   template <class Self, class Visitor>
   static void visit_fields(Self& self, Visitor& v) {
@@ -70,6 +74,8 @@ struct EhbSensorParams {
     EHCTL_FIELD(v, self, pressure_bits, "pressure ADC resolution", "bit", "");
     EHCTL_FIELD(v, self, pressure_noise, "pressure noise before quantisation", "Pa rms",
                 "0.04 % of full scale");
+    EHCTL_FIELD(v, self, pressure_offset, "pressure transducer zero offset (reads p + offset)",
+                "Pa", "0 = ideal; transducer error bands are about +-0.5 % of full scale");
   }
 
   Status validate() const {
@@ -84,7 +90,12 @@ struct EhbSensorParams {
     EHCTL_RETURN_IF_ERROR(check::positive(pressure_range, "pressure_range"));
     if (pressure_bits < 1 || pressure_bits > 24)
       return Status::error(StatusCode::kOutOfRange, "pressure_bits", "must be in 1..24");
-    return check::non_negative(pressure_noise, "pressure_noise");
+    EHCTL_RETURN_IF_ERROR(check::non_negative(pressure_noise, "pressure_noise"));
+    EHCTL_RETURN_IF_ERROR(check::finite(pressure_offset, "pressure_offset"));
+    if (std::abs(pressure_offset) > pressure_range)
+      return Status::error(StatusCode::kOutOfRange, "pressure_offset",
+                           "must be within +-pressure_range");
+    return Status::ok();
   }
 
   /// One LSB of the pedal angle sensor [rad].
@@ -135,7 +146,8 @@ class EhbSensors {
   }
 
   T adc(T pressure) {
-    return sample_adc(pressure, params_.pressure_noise, params_.pressure_quantum(),
+    return sample_adc(pressure + params_.pressure_offset, params_.pressure_noise,
+                      params_.pressure_quantum(),
                       params_.pressure_range, random_);
   }
 
