@@ -1,6 +1,7 @@
 // EHB costs: one controller step of the ECU chain (pedal filter + map + SMC + four-line
-// compensation) on double and float, one 1 ms tick of the full plant (50 RK4
-// sub-steps), and the real-time factor of a whole ehb-pedal run (plant + DAQ + chain).
+// compensation) on double and float, one 1 ms tick of the full plant (Rosenbrock, and
+// the 50-sub-step RK4 reference), and the real-time factor of a whole ehb-pedal run
+// (plant + DAQ + chain) with each. Medians: bench/plant_tick.sh.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -36,8 +37,14 @@ void BM_ControllerStep(benchmark::State& state) {
 BENCHMARK(BM_ControllerStep<double>);
 BENCHMARK(BM_ControllerStep<float>);
 
-void BM_PlantTick(benchmark::State& state) {
-  const ehctl::plant::EhbPlant<double> plant;
+// One 1 ms tick of the plant with the fast integrator (Rosenbrock, the default
+// sub-step count) and with the RK4 reference (50 sub-steps), on the same input: a
+// torque swinging 0.6..1.4 N·m over 0.6 s, so the piston moves and the pressures
+// work (about 5-11 MPa).
+void plant_tick(benchmark::State& state, ehctl::IntegrationMethod method) {
+  ehctl::plant::EhbParams<double> params;
+  params.integration.method = method;
+  const ehctl::plant::EhbPlant<double> plant(params);
   auto s = plant.initial_state();
   int k = 0;
   for (auto _ : state) {
@@ -47,14 +54,23 @@ void BM_PlantTick(benchmark::State& state) {
     benchmark::DoNotOptimize(s.master_pressure);
   }
 }
+void BM_PlantTick(benchmark::State& state) {
+  plant_tick(state, ehctl::IntegrationMethod::kRosenbrock);
+}
+void BM_PlantTickReference(benchmark::State& state) {
+  plant_tick(state, ehctl::IntegrationMethod::kRk4);
+}
 BENCHMARK(BM_PlantTick);
+BENCHMARK(BM_PlantTickReference);
 
 // One ehb-pedal run (4.5 s simulated = 4500 ticks); the real-time factor is simulated
 // time over wall time, reported as a counter.
-void BM_PedalScenarioRealTimeFactor(benchmark::State& state) {
+void pedal_scenario(benchmark::State& state, ehctl::IntegrationMethod method) {
   const auto profile = ehctl::reference::paper_a_pedal_profile<double>();
+  ehctl::plant::EhbParams<double> params;
+  params.integration.method = method;
   for (auto _ : state) {
-    const ehctl::plant::EhbPlant<double> plant;
+    const ehctl::plant::EhbPlant<double> plant(params);
     ehctl::plant::EhbSensors<double> sensors({}, 1);
     const EhbPressureController<float> chain(
         EhbPressureController<float>::Params::from_plant(ehctl::plant::EhbParams<float>{}));
@@ -78,7 +94,14 @@ void BM_PedalScenarioRealTimeFactor(benchmark::State& state) {
   state.counters["real_time_factor"] =
       benchmark::Counter(4.5 * double(state.iterations()), benchmark::Counter::kIsRate);
 }
+void BM_PedalScenarioRealTimeFactor(benchmark::State& state) {
+  pedal_scenario(state, ehctl::IntegrationMethod::kRosenbrock);
+}
+void BM_PedalScenarioRealTimeFactorReference(benchmark::State& state) {
+  pedal_scenario(state, ehctl::IntegrationMethod::kRk4);
+}
 BENCHMARK(BM_PedalScenarioRealTimeFactor)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PedalScenarioRealTimeFactorReference)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

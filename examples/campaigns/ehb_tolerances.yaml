@@ -9,10 +9,13 @@ controllers: [smc, pid, fuzzy]
 friction_comp: [on]
 samples: 667
 parameters:
+  # the fast plant integrator (8 Rosenbrock sub-steps a tick, ~6x cheaper than the
+  # 50-sub-step RK4 reference; docs/integration.md says how close it stays)
+  plant.integration.method: rosenbrock
+  plant.integration.rosenbrock_substeps: 8
   # true actuator friction +-50 % (the compensator keeps the nominal four lines)
   plant.friction.scale: {uniform: [0.5, 1.5]}
   # bulk modulus +-30 % of the nominal 1.2 GPa (temperature, entrained air)
   plant.bulk_modulus: {uniform: [0.7, 1.3], relative: true}
-  # The plant has no pressure-sensor offset parameter; the sensor's noise level
-  # (nominal 10 kPa rms) is varied instead, 0-50 kPa rms.
-  sensors.pressure_noise: {uniform: [0, 50000]}
+  # pressure-transducer zero offset +-0.05 MPa (nominal 0: an ideal zero)
+  sensors.pressure_offset: {uniform: [-50000, 50000]}

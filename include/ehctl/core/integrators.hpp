@@ -11,6 +11,12 @@
 /// - `exponential_step`: exact for `dx/dt = a − b·x` with a, b held over the step;
 ///   unconditionally stable for any b >= 0. Use for stiff first-order states such
 ///   as a LuGre bristle (b up to ~1e7 1/s) or a spool lag.
+/// - `rosenbrock_step`: second order, linearly implicit in a block of "stiff" states
+///   (see there); L-stable on the modes that block carries, explicit on the rest.
+///   For a vector state whose fast modes (pressures of small oil volumes) would hold
+///   an explicit method to sub-steps far below the time scale of interest.
+/// - `integration_step`: the one entry point a plant calls, RK4 or Rosenbrock as its
+///   `IntegrationParams` say.
 ///
 /// @code
 ///   auto f = [](double t, double x) { return -x; };
@@ -18,7 +24,14 @@
 ///   x = ehctl::rk4_step(f, 0.0, x, 1e-3);
 /// @endcode
 
+#include <Eigen/Core>
+#include <Eigen/LU>  // PartialPivLU, inverse()
 #include <cmath>
+#include <limits>
+#include <type_traits>
+
+#include "ehctl/core/fields.hpp"
+#include "ehctl/core/status.hpp"
 
 namespace ehctl {
 
@@ -50,6 +63,149 @@ T exponential_step(T x, T a, T b, T h) {
   // essentially x_inf and must not be computed as x − (x − x_inf).
   if (bh < T(0.5)) return x + (x_inf - x) * (-std::expm1(-bh));
   return x_inf + (x - x_inf) * std::exp(-bh);
+}
+
+/// The contiguous block of states a `rosenbrock_step` treats implicitly:
+/// x(first) .. x(first + count − 1).
+struct StiffBlock {
+  int first = 0;
+  int count = 0;
+};
+
+namespace integrators_detail {
+
+// rosenbrock_step for a stiff block of M states, all sizes fixed at compile time.
+// rosenbrock_step for a stiff block of M >= 1 states, all sizes fixed at compile time.
+template <int M, typename F, typename T, typename X>
+X rosenbrock_linearised(F& f, T t, const X& x, T h, int first) {
+  constexpr int kN = X::RowsAtCompileTime;
+  using Columns = Eigen::Matrix<T, kN, M>;
+  using Square = Eigen::Matrix<T, M, M>;
+  const T gamma = T(1) + T(1) / std::sqrt(T(2));
+  const X f0 = f(t, x);
+  // Forward differences with a step scaled to the state and to its change over h.
+  const T root_eps = std::sqrt(std::numeric_limits<T>::epsilon());
+  Columns jac;
+  for (int c = 0; c < M; ++c) {
+    const int j = first + c;
+    T delta = root_eps * std::max(std::abs(x(j)), std::abs(h * f0(j)));
+    if (!(delta > T(0))) delta = root_eps;
+    X shifted = x;
+    shifted(j) += delta;
+    delta = shifted(j) - x(j);  // the step actually taken in floating point
+    jac.col(c) = (f(t, shifted) - f0) / delta;
+  }
+  const Square w =
+      Square::Identity() - gamma * h * jac.template middleRows<M>(first);
+  // Up to 4×4 Eigen inverts in closed form (cofactors), cheaper than an LU here; W is
+  // close to I for the sub-steps plants use (γh·|λ| of order 1..100).
+  using Solver = std::conditional_t<(M <= 4), Square, Eigen::PartialPivLU<Square>>;
+  Solver solver;
+  if constexpr (M <= 4) solver = w.inverse();
+  else solver.compute(w);
+  const auto solve = [&](const X& r) -> X {
+    const Eigen::Matrix<T, M, 1> rs = r.template segment<M>(first);
+    if constexpr (M <= 4) return r + gamma * h * (jac * (solver * rs));
+    else return r + gamma * h * (jac * solver.solve(rs));
+  };
+  const X k1 = solve(f0);
+  const X k2 = solve(X(f(t + h, X(x + h * k1)) - T(2) * k1));
+  return x + h * (T(1.5) * k1 + T(0.5) * k2);
+}
+
+template <int M, typename F, typename T, typename X>
+X rosenbrock_block(F& f, T t, const X& x, T h, int first) {
+  if constexpr (M == 0) {  // no implicit block: ROS2 reduces to Heun's method
+    (void)first;
+    const X f0 = f(t, x);
+    return x + (h / T(2)) * (f0 + f(t + h, X(x + h * f0)));
+  } else {
+    return rosenbrock_linearised<M>(f, t, x, h, first);
+  }
+}
+
+template <int M, typename F, typename T, typename X>
+X rosenbrock_dispatch(F& f, T t, const X& x, T h, StiffBlock stiff) {
+  if constexpr (M <= 0) {
+    (void)stiff;
+    return rosenbrock_block<0>(f, t, x, h, 0);
+  } else {
+    if (stiff.count == M) return rosenbrock_block<M>(f, t, x, h, stiff.first);
+    return rosenbrock_dispatch<M - 1>(f, t, x, h, stiff);
+  }
+}
+
+}  // namespace integrators_detail
+
+/// One step of ROS2 (Verwer, Spee, Blom & Hundsdorfer 1999, SIAM J. Sci. Comput.
+/// 20(4)), a two-stage Rosenbrock-W method with γ = 1 + 1/√2:
+///   `W·k1 = f(t, x)`,  `W·k2 = f(t + h, x + h·k1) − 2·k1`,
+///   `x(t + h) = x + h·(3/2·k1 + 1/2·k2)`,  `W = I − γ·h·J`.
+/// It is second order for ANY matrix J (a W-method), so J may be an approximation:
+/// here it holds only the columns of the stiff block, ∂f/∂x(j) by forward
+/// differences, the other columns zero. The stiff block's modes are then taken
+/// implicitly (L-stable for an exact J: a mode with h·|λ| ≫ 1 is damped, not
+/// amplified), the remaining states explicitly (as a two-stage explicit method: keep
+/// h·|λ| ≲ 1 for their modes). With only `count` nonzero columns, W is inverted by
+/// the Woodbury identity on a count×count system:
+///   `W⁻¹·r = r + γh·J_s·(I − γh·J_ss)⁻¹·r_s`  (J_s: the block's columns, J_ss their
+///   block rows, r_s = the block of r).
+/// Cost: count + 2 evaluations of f and one count×count inverse; nothing allocates (X is a
+/// fixed-size Eigen vector; `stiff` must lie inside it, count 0 gives an explicit
+/// two-stage step).
+template <typename F, typename T, typename X>
+X rosenbrock_step(F&& f, T t, const X& x, T h, StiffBlock stiff) {
+  constexpr int kN = X::RowsAtCompileTime;
+  static_assert(kN > 0, "rosenbrock_step needs a fixed-size vector state");
+  return integrators_detail::rosenbrock_dispatch<kN>(f, t, x, h, stiff);
+}
+
+/// How a plant advances its state between ticks.
+enum class IntegrationMethod : int {
+  kRk4 = 0,         ///< classical RK4 with the plant's `substeps` per tick: the reference
+  kRosenbrock = 1,  ///< `rosenbrock_step`, stiff hydraulic block implicit, fewer sub-steps
+};
+inline constexpr const char* kIntegrationMethodNames[] = {"rk4", "rosenbrock"};
+constexpr EnumNames enum_names(IntegrationMethod) { return {kIntegrationMethodNames, 2}; }
+
+/// The integration choice of a plant: the method and the Rosenbrock sub-step count
+/// (RK4 keeps the plant's own `substeps`, whose value each plant derives from its
+/// fastest mode).
+struct IntegrationParams {
+  IntegrationMethod method = IntegrationMethod::kRk4;
+  /// Rosenbrock sub-steps per tick [-]; the plant sets its default.
+  int rosenbrock_substeps = 1;
+
+  /// Sub-steps per tick for the chosen method, given the plant's RK4 count.
+  int substeps(int rk4_substeps) const {
+    return method == IntegrationMethod::kRk4 ? rk4_substeps : rosenbrock_substeps;
+  }
+
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    EHCTL_FIELD(v, self, method, "plant integrator: rk4 (reference) or rosenbrock", "-",
+                "integrators.hpp");
+    EHCTL_FIELD(v, self, rosenbrock_substeps, "Rosenbrock sub-steps per tick", "-",
+                "accuracy against rk4 (docs/integration.md)");
+  }
+
+  Status validate() const {
+    if (static_cast<int>(method) < 0 || static_cast<int>(method) > 1)
+      return Status::error(StatusCode::kOutOfRange, "method", "must be rk4 or rosenbrock");
+    if (rosenbrock_substeps < 1 || rosenbrock_substeps > 100000)  // a tick's work stays finite
+      return Status::error(StatusCode::kOutOfRange, "rosenbrock_substeps",
+                           "must be in [1, 100000]");
+    return Status::ok();
+  }
+};
+
+/// One sub-step of `dx/dt = f(t, x)` by the method of `params`; `stiff` is the block
+/// a Rosenbrock step takes implicitly (RK4 ignores it).
+template <typename F, typename T, typename X>
+X integration_step(const IntegrationParams& params, F&& f, T t, const X& x, T h,
+                   StiffBlock stiff) {
+  if (params.method == IntegrationMethod::kRosenbrock) return rosenbrock_step(f, t, x, h, stiff);
+  return rk4_step(f, t, x, h);
 }
 
 }  // namespace ehctl

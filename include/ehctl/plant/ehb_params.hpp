@@ -15,6 +15,7 @@
 #include <cmath>
 
 #include "ehctl/core/fields.hpp"
+#include "ehctl/core/integrators.hpp"
 #include "ehctl/core/status.hpp"
 
 namespace ehctl::plant {
@@ -116,6 +117,10 @@ struct EhbParams {
   /// RK4 sub-steps per tick [-]: the master chamber's time constant
   /// C_m/ΣK_mw ≈ 34 µs needs h ≲ 40 µs; 50 sub-steps of a 1 ms tick give 20 µs.
   int substeps = 50;
+  /// The integrator (RK4 with `substeps`, the reference, or Rosenbrock with the
+  /// pressures implicit and its own sub-step count: 8 keeps the compensated runs'
+  /// metrics within 0.5 % of RK4, docs/integration.md).
+  IntegrationParams integration{IntegrationMethod::kRk4, 8};
 
   /// Laminar coefficient of one circuit [m³/(s·Pa)]: K_mw = n·π·d⁴/(128·μ·L).
   T laminar_coefficient(int i) const {
@@ -168,6 +173,8 @@ struct EhbParams {
                 "area ratio, chosen for a passenger car");
     EHCTL_FIELD(v, self, substeps, "RK4 sub-steps per 1 ms tick", "-",
                 "master chamber time constant ~34 us");
+    v.section("integration", "how the plant advances between ticks (integrators.hpp)",
+              self.integration);
     EHCTL_DERIVED_FIELD(v, self, circuit_count, "circuits in use (the paper lumps one)", "-");
     v.section("circuit", "lumped lines and calipers (paper A eqs. 6-12)", self.circuits[0]);
     v.section("circuit_2", "", self.circuits[1], kAllHidden);
@@ -201,7 +208,7 @@ struct EhbParams {
     // The upper bound keeps a tick's work finite: 1e5 RK4 steps of 10 ns.
     if (substeps < 1 || substeps > 100000)
       return Status::error(StatusCode::kOutOfRange, "substeps", "must be in [1, 100000]");
-    return Status::ok();
+    return integration.validate();
   }
 };
 

@@ -152,7 +152,7 @@ class EhbPlant {
   /// Advance one tick of length `dt` [s] with inputs held (push-rod stroke ramps
   /// linearly from the previous tick's value to `input.push_rod_stroke`).
   void step(State& s, const EhbInput<T>& input, T dt) const {
-    const int n = params_.substeps;
+    const int n = params_.integration.substeps(params_.substeps);
     const T h = dt / T(n);
     const T rod_start = s.push_rod_stroke;
     const T rod_rate = (input.push_rod_stroke - rod_start) / dt;
@@ -258,7 +258,8 @@ class EhbPlant {
     };
 
     const T omega_before = s.omega;
-    Vector next = rk4_step(derivative, s.time, x, h);
+    Vector next = integration_step(params_.integration, derivative, s.time, x, h,
+                                   StiffBlock{2, 1 + params_.circuit_count});  // p_m, p_w
 
     if (!stuck) {
       s.friction_torque = friction_.force(s.friction, omega_before * k_);

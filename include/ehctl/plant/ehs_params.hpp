@@ -20,6 +20,7 @@
 #include <cmath>
 
 #include "ehctl/core/fields.hpp"
+#include "ehctl/core/integrators.hpp"
 #include "ehctl/core/status.hpp"
 
 namespace ehctl::plant {
@@ -103,6 +104,10 @@ struct EhsParams {
   /// RK4 sub-steps per tick [-]: see EhsPlant (fastest mode ≈ 5000 1/s in the supply
   /// line; h = 50 µs keeps h·|λ| ≤ 0.25, far inside RK4's 2.78).
   int substeps = 20;
+  /// The integrator (RK4 with `substeps`, the reference, or Rosenbrock with its own
+  /// sub-step count; see EhsPlant). Rosenbrock is not validated on the EHS: its RK4
+  /// reference itself is not converged at 20 sub-steps (docs/integration.md).
+  IntegrationParams integration{IntegrationMethod::kRk4, 4};
 
   /// Piston annulus area A [m²].
   T area() const { return kPi / T(4) * (bore * bore - rod * rod); }
@@ -187,6 +192,8 @@ struct EhsParams {
                 "rod + piston + fixture, chosen (ehs_params.hpp)");
     EHCTL_FIELD(v, self, substeps, "RK4 sub-steps per 1 ms tick", "-",
                 "fastest mode 5.1e3 1/s (supply line)");
+    v.section("integration", "how the plant advances between ticks (integrators.hpp)",
+              self.integration);
     EHCTL_FIELD_AS(v, self, spring_connected, "spring.connected",
                    "spring attached (identification runs unhook it)", "-", "");
     EHCTL_FIELD_AS(v, self, spring_contact, "spring.contact",
@@ -239,7 +246,7 @@ struct EhsParams {
     EHCTL_RETURN_IF_ERROR(check::positive(spring_full_compression, "spring_full_compression"));
     if (substeps < 1 || substeps > 100000)  // a tick's work stays finite
       return Status::error(StatusCode::kOutOfRange, "substeps", "must be in [1, 100000]");
-    return Status::ok();
+    return integration.validate();
   }
 };
 

@@ -30,6 +30,10 @@
 /// sqrt(σ0/m) = 500 rad/s and the orifice gain at Δp → 0, bounded by the
 /// regularisation (1.25·K/√Δp_lin·β/V ≈ 20 1/s). h·|λ| ≤ 0.26 throughout, far inside
 /// RK4's real-axis bound 2.78; the split coupling z ↔ ẏ is explicit at h·500 = 0.025.
+/// With `integration.method = rosenbrock` the same derivative goes through
+/// `rosenbrock_step` with [ẏ, p1, p2, p_s] implicit (kStiffBlock), so the supply line
+/// and the hydraulic spring–mass no longer bound the sub-step; the friction split
+/// and the spool lag (τ_v = 10 ms) then set how many sub-steps accuracy needs.
 /// Pressures are clamped at 0 Pa gauge (no tension in the oil) and the piston stops
 /// at ±stroke/2.
 ///
@@ -62,6 +66,9 @@ class EhsPlant {
   using Params = EhsParams<T>;
   /// [y, ẏ, p1, p2, p_s, x_v]
   using Vector = Eigen::Matrix<T, 6, 1>;
+  /// What a Rosenbrock sub-step takes implicitly: ẏ, p1, p2, p_s (the supply line and
+  /// the hydraulic spring–mass with the piston's friction damping).
+  static constexpr StiffBlock kStiffBlock{1, 4};
 
   struct State {
     T position = T(0);         ///< y [m], 0 = mid-stroke, + compresses the spring
@@ -133,7 +140,7 @@ class EhsPlant {
   /// saturated to [−1, 1]; a non-finite command closes the valve) held.
   void step(State& s, T command, T dt) const {
     const T u = std::isfinite(command) ? clamp(command, T(-1), T(1)) : T(0);
-    const int n = params_.substeps;
+    const int n = params_.integration.substeps(params_.substeps);
     const T h = dt / T(n);
     for (int i = 0; i < n; ++i) substep(s, u, h);
     s.time += dt;
@@ -172,7 +179,7 @@ class EhsPlant {
     x << s.position, s.velocity, s.p1, s.p2, s.supply_pressure, s.spool;
     const T v_before = s.velocity;
     auto f = [&](T /*t*/, const Vector& y) { return derivative(s, u, y); };
-    Vector next = rk4_step(f, s.time, x, h);
+    Vector next = integration_step(params_.integration, f, s.time, x, h, kStiffBlock);
     s.friction_force = friction_.force(s.friction, v_before);
     friction_.step(s.friction, v_before, h);
 
