@@ -66,8 +66,9 @@ endif()
 # no report is a clean run. The fuzz harnesses need the parsers compiled with
 # coverage instrumentation; the flags apply to the whole build so nothing is missed.
 if(EHCTL_SANITIZE)
+  # -g1: line tables, all a symbolised report needs, at a fraction of -g's build cost.
   add_compile_options(-fsanitize=${EHCTL_SANITIZE} -fno-sanitize-recover=all
-                      -fno-omit-frame-pointer -g)
+                      -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=${EHCTL_SANITIZE})
 endif()
 if(EHCTL_BUILD_FUZZ)
