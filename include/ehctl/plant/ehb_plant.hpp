@@ -163,7 +163,7 @@ class EhbPlant {
   /// Advance one tick of length `dt` [s] with inputs held (the foot's target stroke
   /// ramps linearly from the previous tick's value to `input.push_rod_stroke`).
   void step(State& s, const EhbInput<T>& input, T dt) const {
-    const int n = params_.substeps;
+    const int n = params_.integration.substeps(params_.substeps);
     const T h = dt / T(n);
     const T target_start = s.foot_target;
     const T target_rate = (input.push_rod_stroke - target_start) / dt;
@@ -390,7 +390,9 @@ class EhbPlant {
     const Local l0 = local(s, u, t, x, u.stuck ? T(0) : x(kOmega));
     const Powers w0 = powers(u, l0, x, u.stuck ? T(0) : x(kOmega));
     auto f = [&](T tau, const Vector& y) { return derivative(s, u, tau, y); };
-    Vector next = rk4_step(f, t, x, h);
+    // p_m and the wheel pressures implicit with integration.method = rosenbrock.
+    Vector next = integration_step(params_.integration, f, t, x, h,
+                                   StiffBlock{kPm, 1 + params_.circuit_count});
 
     if (!u.stuck) {
       s.friction_torque = l0.friction;
