@@ -3,6 +3,7 @@
 /// fuzzy engine and the EHB / EHS controller chains built on them.
 #include "ehctl/control/brake_blending.hpp"
 #include "ehctl/control/ehb_booster.hpp"
+#include "ehctl/control/control_output.hpp"
 #include "ehctl/control/ehb_pressure_controller.hpp"
 #include "ehctl/control/ehs_force_controller.hpp"
 #include "ehctl/control/ehs_force_smc.hpp"
@@ -10,4 +11,5 @@
 #include "ehctl/control/fuzzy_friction_controller.hpp"
 #include "ehctl/control/pid.hpp"
 #include "ehctl/control/pressure_map.hpp"
+#include "ehctl/control/rest_compensation.hpp"
 #include "ehctl/control/sliding_mode.hpp"

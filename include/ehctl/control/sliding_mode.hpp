@@ -37,6 +37,7 @@
 
 #include "ehctl/core/math.hpp"
 #include "ehctl/control/control_output.hpp"
+#include "ehctl/control/rest_compensation.hpp"
 #include "ehctl/core/fields.hpp"
 #include "ehctl/core/status.hpp"
 #include "ehctl/friction/four_line.hpp"
