@@ -56,7 +56,8 @@ void sine_scenario(benchmark::State& state, IntegrationMethod method) {
       in.p2 = m.p2;
       in.supply_pressure = m.supply_pressure;
       in.position = m.position;
-      plant.step(s, chain.step(cs, in, 1e-3), 1e-3);
+      in.dt = 1e-3;
+      plant.step(s, chain.step(cs, in).command, 1e-3);
     }
     benchmark::DoNotOptimize(s.p1);
   }

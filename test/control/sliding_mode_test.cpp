@@ -67,7 +67,7 @@ TEST(SlidingModeTest, RetractingTheLoadTermUsesTheBackDrivenScrew) {
   // e = 1e5; ė = 3e5·(−10) + 1e6 = −2e6; s = −2e6 + 50·1e5 = 3e6 (sat = +1).
   const double e_dot = -2e6, s = 3e6;
   const double expected = 1.2e-7 * 5e6 + 1e-4 * -10 + 2e-4 / 3e5 * (-50 * e_dot - 100 * s) - 0.5;
-  EXPECT_NEAR(smc.step(state, {4.9e6, -1e6, 0, 5e6, -10}, 1e-3), expected, 1e-12);
+  EXPECT_NEAR(smc.step(state, {4.9e6, -1e6, 0, 5e6, -10, 1e-3}).command, expected, 1e-12);
 }
 
 TEST(SlidingModeTest, AtRestCompensatesTowardsTheMotionTheSurfaceAsksFor) {
