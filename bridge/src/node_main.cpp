@@ -1,5 +1,7 @@
 #include "node_main.hpp"
 
+#include "commands/ehs_compensator.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -43,8 +45,8 @@ void add_common_options(CLI::App& app, CommonNodeOptions& o) {
       ->type_name("FILE");
   app.add_flag("--no-auth", o.no_auth, "sign and check nothing (an unauthenticated bus)");
   app.add_option("--compensator", o.compensator,
-                 "EHB: the four lines (a file of `ehctl identify rig ehb --out`); default: "
-                 "identified on the simulated rig first, cached")
+                 "the friction compensator (a file of `ehctl identify rig ehb|ehs --out`); "
+                 "default: identified on the simulated rig first, cached")
       ->type_name("FILE");
 }
 
@@ -76,7 +78,9 @@ sim::EhbScenarioOptions scenario_options(const CommonNodeOptions& o) {
 }
 
 sim::EhsScenarioOptions ehs_scenario_options(const CommonNodeOptions& o) {
-  return cli::ehs_scenario_options(scenario_choice(o), o.params, o.seed, sim::Scalar::kFloat);
+  auto options = cli::ehs_scenario_options(scenario_choice(o), o.params, o.seed, sim::Scalar::kFloat);
+  cli::use_rig_ehs_compensator(options, o.params, o.compensator);
+  return options;
 }
 
 nlohmann::json apply_rt(const CommonNodeOptions& o, const char* node) {

@@ -22,6 +22,10 @@ friction::LugreParams<double> read_ehs_compensator(const std::string& file);
 /// Sets `options.controller.compensator`: from `compensator_file` if not empty, else
 /// from the cached rig identification on the parameter set `params`. Returns where it
 /// came from (for the summary).
+/// The EHS rig's compensator (identified first, cached) written to `out` as
+/// identify rig ehs writes it; returns where it came from.
+std::string write_rig_ehs_compensator(const ParamOptions& params, const std::string& out);
+
 std::string use_rig_ehs_compensator(sim::EhsScenarioOptions& options, const ParamOptions& params,
                                     const std::string& compensator_file);
 

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "commands/commands.hpp"
+#include "commands/ehs_compensator.hpp"
 #include "commands/hil_netns.hpp"
 #include "commands/hil_process.hpp"
 #include "commands/sim_output.hpp"
@@ -61,7 +62,7 @@ struct HilOptions {
   bool no_auth = false;       // --no-auth: an unauthenticated bus (benchmark baseline)
   ParamOptions params;
   std::string can;  // INTERFACE:CHANNEL of ehctl-can-gateway; empty: no CAN
-  std::string compensator;  // EHB four lines; empty: identified on the simulated rig, cached
+  std::string compensator;  // identify rig ehb|ehs output; empty: identified on the simulated rig, cached
 };
 
 constexpr std::size_t kKeyBytes = 32;  // bridge/src/message_auth.hpp
@@ -246,6 +247,16 @@ void run_hil(const HilOptions& o) {
       file = (work / "compensator.yaml").string();
       write_text_file(file, sim::ehb_compensator_yaml(sim::ehb_compensator(options),
                                                       {"ehctl hil: " + compensator_source}));
+    }
+    common.insert(common.end(), {"--compensator", file});
+  } else {
+    // The EHS controller's LuGre compensator, likewise resolved once here.
+    std::string file = o.compensator;
+    if (file.empty()) {
+      file = (work / "compensator.yaml").string();
+      compensator_source = write_rig_ehs_compensator(o.params, file);
+    } else {
+      compensator_source = "file " + file;
     }
     common.insert(common.end(), {"--compensator", file});
   }

@@ -51,7 +51,11 @@ TEST(EhbTrueFriction, LoadedLugrePlantPreSlidesBelowBreakawayAndStepsWithoutAllo
   for (int k = 0; k < 500; ++k) plant.step(s, in, 1e-3);
   EXPECT_GT(s.piston_stroke, 1e-6);
   EXPECT_LT(s.piston_stroke, 2e-5);
-  EXPECT_NEAR(s.friction_torque, 0.02, 2e-3);  // held by friction at rest
+  // At rest the motor torque is balanced by friction and the screw's load (the
+  // piston's return spring through the nut contact, forward efficiency).
+  const double screw = plant.params().stroke_per_rad() * s.contact_force /
+                       plant.params().screw_efficiency;
+  EXPECT_NEAR(s.friction_torque + screw, 0.02, 2e-3);
   ehctl::test::AllocationCounter counter;
   for (int k = 0; k < 2000; ++k) {
     in.motor_torque = torque_at(k);

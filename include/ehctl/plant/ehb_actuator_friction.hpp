@@ -24,13 +24,9 @@
 ///   f_h ≈ 2.5 % of the pressure, projected lip area A_p = π·22.2 mm·1.5 mm =
 ///   1.05e-4 m², two pressurised primary cups: 5.2e-6 N/Pa at the piston = 1.84e-9 N·m/Pa
 ///   (0.018 N·m at 10 MPa), both directions.
-/// - Back-driven ball screw: the plant charges the load as p·A_m·k/η_h in both
-///   directions; a screw back-driven by the pressure returns only p·A_m·k·η' with
-///   η' = (1 − μ/tan β)/(1 + μ·tan β) = 0.889 for the μ that gives η_h = 0.9 (THK's
-///   efficiency formulas). The difference, k·A_m·(1/η_h − η') = 2.74e-8 N·m/Pa
-///   (0.27 N·m at 10 MPa), opposes the return stroke: it is added to the negative
-///   branch's load coefficient. (If the plant ever models the back-driving efficiency
-///   itself, this part must go.)
+/// - The back-driven ball screw's lower efficiency (η_b) is not friction here: the
+///   plant charges the screw load with η_f forward and η_b back-driven itself
+///   (plant/ehb_params.hpp), so the load term is the seals' only, in both directions.
 /// - Preload-torque variation along the screw: JIS B 1192 / catalogue tolerance ±40 %
 ///   of a 0.01–0.04 N·m preload torque, taken once per screw revolution (2 mm of piston
 ///   travel): amplitude 0.004 N·m.
@@ -47,7 +43,7 @@ friction::LoadedLugreParams<T> default_ehb_actuator_friction() {
   p.lugre.positive = {T(0.031), T(0.043), T(0.005), T(3000), T(80), T(0.02)};
   p.lugre.negative = {T(0.028), T(0.039), T(0.005), T(3000), T(80), T(0.02)};
   p.load_coefficient_positive = T(1.84e-9);
-  p.load_coefficient_negative = T(1.84e-9 + 2.74e-8);
+  p.load_coefficient_negative = T(1.84e-9);
   p.ripple_amplitude = T(0.004);
   p.ripple_period = T(2e-3);
   p.ripple_phase = T(0);
