@@ -153,11 +153,18 @@ X rosenbrock_dispatch(F& f, T t, const X& x, T h, StiffBlock stiff) {
 /// Cost: count + 2 evaluations of f and one count×count inverse; nothing allocates (X is a
 /// fixed-size Eigen vector; `stiff` must lie inside it, count 0 gives an explicit
 /// two-stage step).
+/// Largest stiff block `rosenbrock_step` takes (one specialisation per size is
+/// compiled, so the bound keeps the code of a 14-state plant small). A larger block
+/// is a precondition violation: the step then falls back to the explicit two-stage
+/// method (count 0).
+inline constexpr int kMaxStiffBlock = 6;
+
 template <typename F, typename T, typename X>
 X rosenbrock_step(F&& f, T t, const X& x, T h, StiffBlock stiff) {
   constexpr int kN = X::RowsAtCompileTime;
   static_assert(kN > 0, "rosenbrock_step needs a fixed-size vector state");
-  return integrators_detail::rosenbrock_dispatch<kN>(f, t, x, h, stiff);
+  constexpr int kTop = kN < kMaxStiffBlock ? kN : kMaxStiffBlock;
+  return integrators_detail::rosenbrock_dispatch<kTop>(f, t, x, h, stiff);
 }
 
 /// How a plant advances its state between ticks.

@@ -98,6 +98,7 @@ class EhbPlant {
   static constexpr int kMaxCircuits = Params::kMaxCircuits;
   /// Integrated states: θ, ω, p_m, p_w,0..3, x_p, v_p, x_r, v_r, p_c, p_l, x_s.
   static constexpr int kSize = 3 + kMaxCircuits + 7;
+  static_assert(1 + kMaxCircuits <= kMaxStiffBlock, "p_m and the wheel pressures fit the Rosenbrock block");
   using Vector = Eigen::Matrix<T, kSize, 1>;
 
   struct State {
