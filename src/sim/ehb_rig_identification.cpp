@@ -34,7 +34,7 @@ constexpr double kStartMargin = 0.5e-3;  // [m]: negative runs start this far fr
 constexpr double kSpeedWindow = 0.01;    // [s]: ±10 ms differences for the end speeds
 
 // Bump when the experiment changes, so that cached results of the old one are not used.
-constexpr const char* kExperimentVersion = "ehb-rig-v2";
+constexpr const char* kExperimentVersion = "ehb-rig-v3";  // v3: shape-constrained fit
 
 struct RunFigures {
   double v = 0, f = 0;   // mean piston speed [m/s], friction torque [N·m]

@@ -40,9 +40,11 @@ def test_sim_uses_exactly_the_rig_identification(ehctl, tmp_path):
     s2 = sim_json(ehctl, "ehb-pedal", "--compensator", "comp.yaml")
     assert s2["compensator"]["source"] == "file comp.yaml"
     assert used(s2) == written and s2["metrics"] == s["metrics"]
-    # the identified lines are friction-like: a stiction peak above the minimum
+    # the identified lines have the four lines' shape: falling (or flat) to the minimum,
+    # rising (or flat) after it
     for b in written.values():
-        assert b["f_zero"] > b["f_min"] > 0 and 0 < b["v_min"] < b["v_max"]
+        assert b["f_zero"] >= b["f_min"] > 0 and b["f_max"] >= b["f_min"]
+        assert 0 < b["v_min"] < b["v_max"]
 
 
 def test_true_friction_reaches_the_compensator_only_through_identification(ehctl, tmp_path):
@@ -95,7 +97,7 @@ def test_measured_and_settled_keys_beside_the_old_ones(ehctl):
      "identification.v_max"),
     (("sim", "ehb-pedal", "--compensator", "missing.yaml"), 2, "missing.yaml"),
     (("sim", "ehb-pedal", "--seeds", "3-1"), 2, "--seeds"),
-    (("sim", "ehs-sine", "--compensator", "x.yaml"), 2, "--compensator"),
+    (("sim", "ehs-sine", "--compensator", "x.yaml"), 2, "x.yaml: cannot open compensator file"),
 ])
 def test_bad_input(ehctl, args, code, needle):
     r = ehctl(*args)

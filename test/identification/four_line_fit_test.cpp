@@ -130,6 +130,57 @@ TEST(FourLineFitOptimality, NoKnotOnADenseScanBeatsTheFit) {
   EXPECT_NEAR(hinge_sse_at(speed, y, fit.params.positive.v_min), fit_sse, 1e-9 * fit_sse);
 }
 
+// The best fit of the four lines' shape with a fixed knot, by Eigen's SVD solver over
+// every active set of the two inequalities c1 <= 0 <= c1 + c2 (a convex QP's optimum
+// is the best feasible one of them).
+double shaped_sse_at(const std::vector<double>& speed, const std::vector<double>& y,
+                     double knot) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int active = 0; active < 4; ++active) {  // bit 0: c1 = 0, bit 1: c1 + c2 = 0
+    Eigen::MatrixXd a(speed.size(), 3);
+    for (std::size_t i = 0; i < speed.size(); ++i)
+      a.row(i) << 1.0, speed[i], std::max(speed[i] - knot, 0.0);
+    Eigen::MatrixXd basis = Eigen::MatrixXd::Identity(3, 3);  // c = basis * z
+    if (active == 1) basis = (Eigen::MatrixXd(3, 2) << 1, 0, 0, 0, 0, 1).finished();
+    if (active == 2) basis = (Eigen::MatrixXd(3, 2) << 1, 0, 0, 1, 0, -1).finished();
+    if (active == 3) basis = (Eigen::MatrixXd(3, 1) << 1, 0, 0).finished();
+    const Eigen::VectorXd b = Eigen::Map<const Eigen::VectorXd>(y.data(), Eigen::Index(y.size()));
+    const Eigen::MatrixXd reduced = a * basis;
+    const Eigen::VectorXd c =
+        basis * reduced.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(b);
+    if (c(1) <= 1e-12 && c(1) + c(2) >= -1e-12) best = std::min(best, (a * c - b).squaredNorm());
+  }
+  return best;
+}
+
+TEST(FourLineFitShape, DataThatRiseThenFallGetTheBestFitOfTheShapeNotAPeak) {
+  // Rising to 60 mm/s and falling after it: the free hinge would be a peak.
+  std::vector<double> v, f, speed, y;
+  SeededNoise noise(11);
+  for (int i = 1; i <= 20; ++i) {
+    const double s = 0.005 * i;
+    const double truth = 20 + 100 * std::min(s, 0.06) - 150 * std::max(s - 0.06, 0.0);
+    for (const double sign : {1.0, -1.0}) {
+      v.push_back(sign * s);
+      f.push_back(sign * (truth + noise.gaussian(0.05)));
+      if (sign > 0) speed.push_back(s), y.push_back(f.back());
+    }
+  }
+  const auto fit = fit_four_line(v.data(), f.data(), v.size());
+  ASSERT_TRUE(fit.status) << fit.status.field() << ": " << fit.status.rule();
+  for (const auto& b : {fit.params.positive, fit.params.negative}) {
+    EXPECT_GE(b.f_zero, b.f_min);
+    EXPECT_GE(b.f_max, b.f_min);
+  }
+  const double fit_sse =
+      fit.rms_residual_positive * fit.rms_residual_positive * static_cast<double>(speed.size());
+  double scan_min = std::numeric_limits<double>::infinity();
+  for (double knot = 0.010; knot <= 0.095; knot += 1e-5)
+    scan_min = std::min(scan_min, shaped_sse_at(speed, y, knot));
+  EXPECT_LE(fit_sse, scan_min * (1 + 1e-9));
+  EXPECT_GE(fit_sse, scan_min * (1 - 1e-3));  // the scan's 10 µm/s knot step
+}
+
 TEST(FourLineFitValidation, RejectsEmptyNonFiniteAndTooFewSpeeds) {
   const double v_ok[] = {0.01, 0.02, 0.03, 0.04, -0.01, -0.02, -0.03, -0.04};
   const double f_ok[] = {300, 250, 200, 190, -300, -250, -200, -190};

@@ -9,14 +9,22 @@
 /// `v_max` = the largest measured speed [m/s] and `f_max` = the hinge there [N]
 /// (units: N and m/s for a piston, N·m and rad/s for a shaft).
 ///
-/// The fit is exact, not a grid search: for a fixed knot the model is linear, and
-/// (Hudson 1966, segmented regression) the optimal knot either lies on a measured
-/// speed, or strictly between two neighbouring ones, where it is the crossing of the
-/// two lines fitted separately to the samples on each side. Both kinds of candidate
-/// are scored for every gap in O(1) from prefix sums, the few best gaps are refitted by
-/// QR least squares, and the lowest SSE wins: O(N log N) in all (the sort). The
-/// knot is searched from the second to the second-to-last distinct speed, so that
-/// each line is pinned by at least two speeds. Samples with v = 0 are ignored.
+/// The fit is least squares within the four lines' shape (Fig. 5): friction falls from
+/// f_zero to its minimum at v_min and rises from there, `c1 <= 0 <= c1 + c2`; data
+/// that rise and then fall (noise, a rig artefact) are not fitted by a peak.
+///
+/// It is not a grid search: for a fixed knot the model is linear, and (Hudson 1966,
+/// segmented regression) the free optimal knot either lies on a measured speed, or
+/// strictly between two neighbouring ones, where it is the crossing of the two lines
+/// fitted separately to the samples on each side. Where the free optimum breaks the
+/// shape, the constrained one lies on its boundary: the falling line flat (c1 = 0), the
+/// rising one flat (c1 + c2 = 0), or all flat; each is a segmented regression with the
+/// same two kinds of knot.
+/// Every candidate is scored for every gap in O(1) from prefix sums, the few best gaps
+/// are refitted by QR least squares, and the lowest SSE of the right shape wins:
+/// O(N log N) in all (the sort). The knot is searched from the second to the
+/// second-to-last distinct speed, so that each line is pinned by at least two speeds.
+/// Samples with v = 0 are ignored.
 ///
 /// Setup-time code: allocates (std::vector, dynamic Eigen); not for the control loop.
 ///
@@ -59,6 +67,12 @@ struct HingeFit {
   T sse = std::numeric_limits<T>::infinity();
 };
 
+/// The four lines' shape: falling (or flat) to the knot, rising (or flat) after it.
+template <typename T>
+bool has_friction_shape(T c1, T c2) {
+  return c1 <= T(0) && c1 + c2 >= T(0);
+}
+
 /// Straight line y = intercept + slope·s through samples [begin, end).
 template <typename T>
 LeastSquaresSolution<T> fit_line(const DirectionSamples<T>& d, std::size_t begin, std::size_t end) {
@@ -75,6 +89,21 @@ LeastSquaresSolution<T> fit_line(const DirectionSamples<T>& d, std::size_t begin
 }
 
 template <typename T>
+struct Line {
+  T intercept, slope, sse;
+};
+
+/// The constant (mean) through samples [begin, end), as a line of slope 0.
+template <typename T>
+Line<T> flat_line(const DirectionSamples<T>& d, std::size_t begin, std::size_t end) {
+  T mean = T(0), sse = T(0);
+  for (std::size_t i = begin; i < end; ++i) mean += d.magnitude[i];
+  mean /= static_cast<T>(end - begin);
+  for (std::size_t i = begin; i < end; ++i) sse += (d.magnitude[i] - mean) * (d.magnitude[i] - mean);
+  return {mean, T(0), sse};
+}
+
+template <typename T>
 LeastSquaresSolution<T> fit_hinge_at(const DirectionSamples<T>& d, T knot) {
   const auto rows = static_cast<Eigen::Index>(d.size());
   Matrix<T> a(rows, 3);
@@ -87,6 +116,25 @@ LeastSquaresSolution<T> fit_hinge_at(const DirectionSamples<T>& d, T knot) {
     b(i) = d.magnitude[static_cast<std::size_t>(i)];
   }
   return solve_least_squares(a, b);
+}
+
+/// The boundary of the shape with the knot fixed: `flat_first` fits y = c0 + c2·(s − k)+
+/// (c1 = 0), else y = c0 + c1·min(s, k) (c1 + c2 = 0).
+template <typename T>
+HingeFit<T> fit_flat_side_at(const DirectionSamples<T>& d, T knot, bool flat_first) {
+  const auto rows = static_cast<Eigen::Index>(d.size());
+  Matrix<T> a(rows, 2);
+  Vector<T> b(rows);
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    const T s = d.speed[static_cast<std::size_t>(i)];
+    a(i, 0) = T(1);
+    a(i, 1) = flat_first ? (s > knot ? s - knot : T(0)) : std::min(s, knot);
+    b(i) = d.magnitude[static_cast<std::size_t>(i)];
+  }
+  const auto x = solve_least_squares(a, b);
+  if (!x.status) return {};
+  if (flat_first) return {x.x(0), T(0), x.x(1), knot, x.sse};
+  return {x.x(0), x.x(1), -x.x(1), knot, x.sse};
 }
 
 /// Running sums of speed x and magnitude z over a run of samples (long double: the
@@ -114,6 +162,9 @@ inline long double line_sse(const SampleSums& m) {
   if (!(cxx > 0)) return std::numeric_limits<long double>::infinity();
   return czz - cxz * cxz / cxx;
 }
+
+/// SSE of the constant through the samples summed in `m`.
+inline long double flat_sse(const SampleSums& m) { return m.zz - m.z * m.z / m.n; }
 
 /// Approximate SSE of every knot candidate in O(1) each, from prefix sums of the
 /// centred and scaled samples: gap j scores the better of its two kinds (knot on u_j,
@@ -161,10 +212,23 @@ std::vector<long double> score_gaps(const DirectionSamples<T>& d, const std::vec
     if (det > 1e-15L * cxx * chh) {
       const long double b1 = (chh * cxz - cxh * chz) / det;
       const long double b2 = (cxx * chz - cxh * cxz) / det;
-      score[j] = czz - b1 * cxz - b2 * chz;
+      if (has_friction_shape(b1, b2)) score[j] = czz - b1 * cxz - b2 * chz;
     }
-    // Knot inside (u_j, u_j+1): two separate lines.
-    if (j + 2 < m) score[j] = std::min(score[j], line_sse(prefix[j + 1]) + line_sse(high));
+    // The shape's boundary, knot on u_j: one regressor, h (c1 = 0) or x − h = min(x, k).
+    if (chh > 0 && chz >= 0) score[j] = std::min(score[j], czz - chz * chz / chh);
+    const long double cgg = cxx - 2 * cxh + chh, cgz = cxz - chz;
+    if (cgg > 0 && cgz <= 0) score[j] = std::min(score[j], czz - cgz * cgz / cgg);
+    // Knot inside (u_j, u_j+1): two separate lines, falling then rising.
+    const SampleSums& low = prefix[j + 1];
+    auto slope = [](const SampleSums& q) {
+      return (q.xz - q.x * q.z / q.n) / (q.xx - q.x * q.x / q.n);
+    };
+    if (j + 2 < m) {
+      const long double down = slope(low), up = slope(high);
+      if (down <= 0 && up >= 0) score[j] = std::min(score[j], line_sse(low) + line_sse(high));
+      if (up >= 0) score[j] = std::min(score[j], flat_sse(low) + line_sse(high));
+      if (down <= 0) score[j] = std::min(score[j], line_sse(low) + flat_sse(high));
+    }
   }
   return score;
 }
@@ -197,24 +261,38 @@ HingeFit<T> fit_hinge(const DirectionSamples<T>& d) {
   gaps.resize(keep);
   std::sort(gaps.begin(), gaps.end());
 
+  // All flat: inside the shape whatever the data, so the fit always has an answer.
   HingeFit<T> best;
+  if (m >= 2) {
+    const Line<T> flat = flat_line(d, 0, d.size());
+    best = {flat.intercept, T(0), T(0), distinct(1), flat.sse};
+  }
+  auto keep_if_better = [&](const HingeFit<T>& c) {
+    if (c.sse < best.sse && has_friction_shape(c.c1, c.c2)) best = c;
+  };
   for (const std::size_t j : gaps) {
-    // Knot on the measured speed u_j.
+    // Knot on the measured speed u_j: free, then either side flat.
     const auto at_sample = fit_hinge_at(d, distinct(j));
-    if (at_sample.status && at_sample.sse < best.sse) {
-      best = {at_sample.x(0), at_sample.x(1), at_sample.x(2), distinct(j), at_sample.sse};
-    }
-    // Knot strictly inside (u_j, u_j+1): separate lines, kept if they cross there.
+    if (at_sample.status)
+      keep_if_better({at_sample.x(0), at_sample.x(1), at_sample.x(2), distinct(j), at_sample.sse});
+    keep_if_better(fit_flat_side_at(d, distinct(j), true));
+    keep_if_better(fit_flat_side_at(d, distinct(j), false));
+    // Knot strictly inside (u_j, u_j+1): separate fits on each side, kept if they cross
+    // there: two lines, or one of them flat (the shape's boundary).
     if (j + 2 < m) {
       const auto low = fit_line(d, 0, first[j + 1]);
       const auto high = fit_line(d, first[j + 1], d.size());
       if (!low.status || !high.status) continue;
-      const T slope_change = high.x(1) - low.x(1);
-      if (slope_change == T(0)) continue;
-      const T knot = (low.x(0) - high.x(0)) / slope_change;
-      const T sse = low.sse + high.sse;
-      if (knot > distinct(j) && knot < distinct(j + 1) && sse < best.sse) {
-        best = {low.x(0), low.x(1), slope_change, knot, sse};
+      const Line<T> flat_low = flat_line(d, 0, first[j + 1]);
+      const Line<T> flat_high = flat_line(d, first[j + 1], d.size());
+      const Line<T> line_low{low.x(0), low.x(1), low.sse}, line_high{high.x(0), high.x(1), high.sse};
+      for (const auto& [a, b] : {std::pair{line_low, line_high}, std::pair{flat_low, line_high},
+                                 std::pair{line_low, flat_high}}) {
+        const T slope_change = b.slope - a.slope;
+        if (slope_change == T(0)) continue;
+        const T knot = (a.intercept - b.intercept) / slope_change;
+        if (knot > distinct(j) && knot < distinct(j + 1))
+          keep_if_better({a.intercept, a.slope, slope_change, knot, a.sse + b.sse});
       }
     }
   }
