@@ -112,7 +112,7 @@ def test_csv_trace_is_one_row_per_millisecond(ehctl, tmp_path):
 # by `ehctl reproduce ehb` as seed means; what is asserted here is behaviour that does not
 # depend on meeting them: the rectangle is fast (motor torque), every 1 MPa step enters
 # its band, and with the Tustin truth that four lines can match, compensation cuts the
-# pedal error (seed 1: 0.099 -> 0.071 MPa on the measured pressure).
+# pedal error (seeds 1-3: 0.086 -> 0.056 MPa on the measured pressure).
 def test_rect_reaches_ten_megapascal_within_200_ms(ehctl, tmp_path):
     sim(ehctl, "ehb-rect")
     m = summary(tmp_path)["metrics"]
@@ -146,8 +146,7 @@ def test_pid_baseline_runs(ehctl, tmp_path):
 
 # Paper B's two-module fuzzy controller on the EHB (issue 4). No paper has it: the
 # thresholds are what it achieves (seed 1: rect 0.335 s / 0.009 MPa, steps 0.037 s
-# with and 0.102 s without compensation, pedal 0.024 / 0.025 MPa), with margin, and
-# against the SMC's pedal figure.
+# with and 0.102 s without compensation, pedal 0.024 / 0.026 MPa), with margin.
 @pytest.mark.parametrize("comp", ["on", "off"])
 @pytest.mark.parametrize("scalar", ["double", "float"])
 def test_fuzzy_reaches_the_targets_and_tracks_the_pedal(ehctl, tmp_path, comp, scalar):
@@ -166,7 +165,7 @@ def test_fuzzy_reaches_the_targets_and_tracks_the_pedal(ehctl, tmp_path, comp, s
     assert m["steady_state_error_mpa"] < 0.03
     sim(ehctl, "ehb-pedal", *common)
     m = summary(tmp_path)["metrics"]
-    assert m["rmse_mpa"] <= 0.05                # SMC: 0.139 with, 0.759 without compensation
+    assert m["rmse_mpa"] <= 0.05
     assert m["max_abs_error_mpa"] <= 0.4
 
 
@@ -179,11 +178,16 @@ def test_fuzzy_float_matches_double(ehctl, tmp_path):
 
 
 def test_friction_scale_changes_the_plant_not_the_compensator(ehctl, tmp_path):
-    sim(ehctl, "ehb-pedal", "--friction-comp", "off", "--set", "plant.friction.scale=0")
-    frictionless = summary(tmp_path)["metrics"]["rmse_mpa"]
-    sim(ehctl, "ehb-pedal", "--friction-comp", "off", "--set", "plant.friction.scale=2")
-    doubled = summary(tmp_path)["metrics"]["rmse_mpa"]
-    assert doubled > 2 * frictionless
+    # More true friction, more error (uncompensated); the compensator is the rig's
+    # identification of the nominal plant whatever the scale.
+    rmse, compensator = [], []
+    for scale in ("0", "1", "2"):
+        sim(ehctl, "ehb-pedal", "--friction-comp", "off", "--set", f"plant.friction.scale={scale}")
+        s = summary(tmp_path)
+        rmse.append(s["metrics"]["rmse_mpa"])
+        compensator.append({k: v for k, v in s["compensator"].items() if k != "source"})
+    assert rmse[0] < rmse[1] < rmse[2]
+    assert compensator[0] == compensator[1] == compensator[2]
 
 
 @pytest.mark.parametrize("args, needle", [

@@ -143,8 +143,8 @@ TYPED_TEST(ReferenceTest, PedalProfileInterpolatesBreakpoints) {
 
   const auto paper = paper_a_pedal_profile<T>();
   ASSERT_TRUE(paper.validate());
-  EXPECT_NEAR(double(paper.value(T(1.7))), 0.060, 1e-7);  // a reversal: minimum
-  EXPECT_NEAR(double(paper.value(T(2.0))), 0.095, 1e-7);  // a reversal: maximum
+  EXPECT_NEAR(double(paper.value(T(1.7))), 0.60 * 0.038, 1e-7);  // a reversal: minimum
+  EXPECT_NEAR(double(paper.value(T(2.0))), 0.95 * 0.038, 1e-7);  // a reversal: maximum
   EXPECT_LT(paper.value(T(1.69)), paper.value(T(1.6)));
   EXPECT_GT(paper.value(T(1.71)), paper.value(T(1.7)));
   EXPECT_EQ(paper.end_time(), T(4.5));

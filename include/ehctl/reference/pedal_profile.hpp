@@ -67,23 +67,27 @@ struct PedalProfile {
 /// Pedal stroke [m] for the `ehb-pedal` scenario, shaped after paper A §5.5 /
 /// Fig. 18: a skilled driver's "distorted sinusoid" with ramp reversals at 1.7 s and
 /// 2.0 s among others (where the paper sees its peak errors, the motor reversing).
-/// Rest 0.3 s; apply to 100 mm pedal (≈ 8.3 MPa with the default pressure map) at
-/// 0.14 m/s; hold; partial releases and re-applies reversing at 1.7, 2.0, 2.5, 2.9 s;
-/// hold; full release by 4.0 s; rest to 4.5 s. Pedal rates stay within 0.10–0.14 m/s,
-/// a normal (not panic) driver.
+/// Rest 0.3 s; apply to `peak` at 0.14·peak/0.1 m/s; hold; partial releases and
+/// re-applies (to 0.60, 0.95, 0.45, 0.90 of the peak) reversing at 1.7, 2.0, 2.5,
+/// 2.9 s; hold; full release by 4.0 s; rest to 4.5 s.
+///
+/// The default peak, 38 mm of pedal (11.2 mm of push rod at the 3.4 pedal ratio), is
+/// where the default brake's measured P–S curve (`ehctl identify ps-curve`: 2.78 mm
+/// idle stroke, then p = a·d + b·d² with a = 9.90e8 Pa/m, b = 4.12e8 Pa/m²) asks
+/// 8.3 MPa (≈ 0.8 g): a firm stop, inside the 15 MPa clamp.
 template <typename T>
-constexpr PedalProfile<T, 11> paper_a_pedal_profile() {
-  return PedalProfile<T, 11>{{{{T(0.0), T(0.000)},
-                               {T(0.3), T(0.000)},
-                               {T(1.0), T(0.100)},
-                               {T(1.3), T(0.100)},
-                               {T(1.7), T(0.060)},
-                               {T(2.0), T(0.095)},
-                               {T(2.5), T(0.045)},
-                               {T(2.9), T(0.090)},
-                               {T(3.3), T(0.090)},
-                               {T(4.0), T(0.000)},
-                               {T(4.5), T(0.000)}}}};
+constexpr PedalProfile<T, 11> paper_a_pedal_profile(T peak = T(0.038)) {
+  return PedalProfile<T, 11>{{{{T(0.0), T(0.00) * peak},
+                               {T(0.3), T(0.00) * peak},
+                               {T(1.0), T(1.00) * peak},
+                               {T(1.3), T(1.00) * peak},
+                               {T(1.7), T(0.60) * peak},
+                               {T(2.0), T(0.95) * peak},
+                               {T(2.5), T(0.45) * peak},
+                               {T(2.9), T(0.90) * peak},
+                               {T(3.3), T(0.90) * peak},
+                               {T(4.0), T(0.00) * peak},
+                               {T(4.5), T(0.00) * peak}}}};
 }
 
 }  // namespace ehctl::reference
