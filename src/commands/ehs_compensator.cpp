@@ -1,5 +1,6 @@
 #include "commands/ehs_compensator.hpp"
 
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -60,6 +61,8 @@ std::string write_rig_ehs_compensator(const ParamOptions& params, const std::str
 }
 
 friction::LugreParams<double> read_ehs_compensator(const std::string& file) {
+  // Named as what it is for (the parameter loader below would call it a parameter file).
+  if (!std::ifstream(file)) throw InputError(file + ": cannot open compensator file for reading");
   ParamOptions only_file;
   only_file.file = file;
   const auto store = load_parameters(only_file, "ehs");

@@ -226,9 +226,9 @@ GOOD_TOP = "seed: 1\nscenarios: [ehb-rect]\ncontrollers: [smc]\n"
 
 
 @pytest.mark.parametrize("body, line, words", [
-    # a key ehctl does not have (the EHB plant has no pressure-sensor offset)
+    # a key ehctl does not have
     (GOOD_TOP + "samples: 4\nparameters:\n  plant.friction.scale: {uniform: [0.5, 1.5]}\n"
-     "  sensors.pressure_offset: {uniform: [-5e4, 5e4]}\n", 7, "sensors.pressure_offset"),
+     "  sensors.pressure_drift: {uniform: [-5e4, 5e4]}\n", 7, "sensors.pressure_drift"),
     # a range that reaches values ehctl refuses
     (GOOD_TOP + "samples: 4\nparameters:\n  plant.bulk_modulus: {uniform: [-1e8, 1e9]}\n",
      6, "must be > 0"),

@@ -64,4 +64,4 @@ def test_a_true_friction_change_reaches_the_compensator_only_through_identificat
 def test_identify_rig_needs_a_known_rig(ehctl):
     r = ehctl("identify", "rig", "nope", "--out", "x.yaml")
     assert r.returncode == 2
-    assert "unknown rig 'nope'" in r.stderr
+    assert "rig 'nope'" in r.stderr and "ehb, ehs" in r.stderr

@@ -18,6 +18,7 @@ FINE_DAQ = [
     "--set", f"sensors.encoder_counts_per_rev={1 << 24}",
 ]
 PRESSURE_LSB_MPA = 25.0 / 4096  # 12-bit ADC over 25 MPa (`ehctl params ehb`)
+HOLD_FLOOR_MPA = 1e-4
 
 
 def metrics(ehctl, scenario, scalar, seed, extra=()):
@@ -45,7 +46,10 @@ def test_float_matches_double_to_one_percent_without_adc_quantisation(ehctl, sce
         if a == 0:
             assert abs(f[key]) < 1e-3, key  # no overshoot in one, < 1 kPa in the other
             continue
-        assert relative(a, f[key]) <= 0.01, (key, a, f[key])
+        # A hold's steady error is a stick-slip limit cycle of about 1 kPa; rounding the
+        # controller to float moves it by tens of Pa (0.1 kPa = 0.016 pressure LSB).
+        floor = HOLD_FLOOR_MPA / abs(a) if key.endswith("_mpa") else 0.0
+        assert relative(a, f[key]) <= max(0.01, floor), (key, a, f[key])
         checked += 1
     assert checked >= 3
 

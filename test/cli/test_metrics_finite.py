@@ -5,12 +5,12 @@ import json
 
 
 def test_diverged_run_fails_naming_the_metric(ehctl, tmp_path):
-    # A rotor inertia of 1e-300 kg m^2 passes validation (> 0) and the plant blows up.
-    # The compensator is given, so the rig identification (which would fail first, on
-    # the same plant) is not run.
+    # One RK4 sub-step per 1 ms tick passes validation (>= 1) and blows up on the
+    # master chamber's 34 us time constant. The compensator and the P-S map are given,
+    # so the rig identifications (which would fail first, on the same plant) are not run.
     assert ehctl("identify", "rig", "ehb", "--out", "c.yaml").returncode == 0
-    r = ehctl("sim", "ehb-rect", "--set", "plant.inertia=1e-300", "--compensator", "c.yaml",
-              "--json", "s.json")
+    r = ehctl("sim", "ehb-rect", "--set", "plant.substeps=1", "--compensator", "c.yaml",
+              "--set", "controller.identify_map=false", "--json", "s.json")
     assert r.returncode == 1, (r.returncode, r.stdout, r.stderr)
     assert "metric rmse_total_mpa is NaN" in r.stderr, r.stderr
     assert "n/a" not in r.stdout
