@@ -40,12 +40,15 @@ void reproduce_ehs_identification(const ReproduceOptions& opt, const std::filesy
      << fmt(id_opt.pressure_feedback_gain * 1e3, "%.2g") << "e-3 per N, centre "
      << fmt(id_opt.pressure_feedback_centre, "%.0f") << " Hz, Q "
      << fmt(id_opt.pressure_feedback_q, "%.2g") << "); a run that still ripples is left out. "
-     << "Steady state: 17 speeds per direction, 0.5–100 mm/s, 2.5 s averages after at least "
+     << "Steady state: 17 speeds per direction, 0.5–100 mm/s, " << id_opt.steady_repetitions
+     << " runs each from starts spread along the stroke (the friction varies with position, "
+     << "and a creeping run sees only millimetres of it), 2.5 s averages after at least "
      << "5 mm of travel; " << count(id.steady_damped, 1) << " of " << id.steady_damped.size()
      << " runs re-run damped, " << count(id.steady_used, 0) << " left out. Dynamic: constant "
      << "accelerations 0.001–0.1 m/s², each direction, plain loop, each run fitted from rest up "
      << "to 3 mm/s (above it the loop limit-cycles). Four lines: ±5…100 mm/s in "
-     << "5 mm/s steps, " << id_opt.four_line_repetitions << " repetitions averaged; "
+     << "5 mm/s steps, " << id_opt.four_line_repetitions
+     << " repetitions from starts spread along the stroke averaged; "
      << id.four_line_damped_runs << " of " << id.four_line_runs << " runs re-run damped, "
      << id.four_line_excluded_runs << " left out, " << id.four_line_v.size()
      << " of 40 speeds fitted (the reference below uses the same speeds).\n\n"
@@ -119,7 +122,9 @@ void reproduce_ehs_identification(const ReproduceOptions& opt, const std::filesy
     md << "\n**σ1 is not identifiable from this experiment; σ0 is.** The same σ0/σ1 fit on "
        << "the same runs, with ever worse data. (1) The plant's own velocity and friction "
        << "at the 1 ms samples: σ1 = " << s1(pt, true) << " (+), " << s1(pt, false)
-       << " (−) given the plant's true steady part: the fit works on perfect data; given "
+       << " (−) given the plant's true steady part, on the same runs with paper B's LuGre as "
+       << "the plant's friction (the seal family's pressure, stroke and speed terms lie "
+       << "outside the fitted model): the fit works on perfect data; given "
        << "the rig's steady fit instead (its errors above), "
        << s1(id.dynamic_on_plant_truth_fitted_steady, true) << " / "
        << s1(id.dynamic_on_plant_truth_fitted_steady, false) << ". (2) Noise-free sensors (1 nm encoder, no "

@@ -132,9 +132,9 @@ struct Measurement {
 
 Measurement constant_velocity_measurement(const EhsIdentificationOptions& o,
                                           const plant::EhsPlant<double>& plant,
-                                          std::uint64_t seed, double v_ref, double settle,
-                                          double window, double ripple_limit) {
-  const double y0 = v_ref > 0 ? -0.2 : 0.2;
+                                          std::uint64_t seed, double v_ref, double y0,
+                                          double settle, double window,
+                                          double ripple_limit) {
   Measurement m;
   for (bool damped : {false, true}) {
     if (damped && (m.ripple <= ripple_limit || o.pressure_feedback_gain == 0)) break;
@@ -144,6 +144,15 @@ Measurement constant_velocity_measurement(const EhsIdentificationOptions& o,
     m.damped = damped;
   }
   return m;
+}
+
+// Start position of repetition k of n of a constant-velocity run at v_ref that travels
+// `travel` [m]: spread evenly over the stroke the run leaves free between ±0.2 m (25 mm
+// from the 0.5 m stroke's ends), moving away from the start end.
+double repetition_start(double v_ref, double travel, int k, int n) {
+  const double free = std::max(0.4 - travel, 0.0);
+  const double offset = n > 1 ? free * double(k) / double(n - 1) : 0.0;
+  return v_ref > 0 ? -0.2 + offset : 0.2 - offset;
 }
 
 // A run limit-cycles if its pressure-force ripple exceeds this multiple of the noise
@@ -184,13 +193,22 @@ EhsIdentificationResult run_ehs_identification(const EhsIdentificationOptions& o
       // (3 mm left ≈ 1.5 N). Average over 2.5 s (0.25 m at 100 mm/s, inside the
       // stroke): σ2 is the slope of only ≈ 15 N over 20–100 mm/s, and the mean of
       // 2500 samples of the 9 N rms pressure-force noise is good to ≈ 0.2 N.
+      // Repeated from start positions spread along the stroke: the friction of a real
+      // cylinder varies with position, and a creeping run sees only millimetres of it
+      // (0.5 mm/s: 6 mm from its start), so every slow speed measured from one start
+      // would carry the friction of the same spot and bend the fitted curve.
       const double settle = std::max(1.5, 0.005 / speed);
-      const Measurement m =
-          constant_velocity_measurement(o, plant, seed++, sign * speed, settle, 2.5, ripple_limit);
-      r.steady_ripple.push_back(m.ripple);
-      r.steady_v.push_back(m.v);
-      r.steady_f.push_back(m.f);
-      r.steady_damped.push_back(m.damped ? 1 : 0);
+      const double window = 2.5;
+      for (int k = 0; k < o.steady_repetitions; ++k) {
+        const double y0 =
+            repetition_start(sign, speed * (settle + window), k, o.steady_repetitions);
+        const Measurement m = constant_velocity_measurement(o, plant, seed++, sign * speed, y0,
+                                                            settle, window, ripple_limit);
+        r.steady_ripple.push_back(m.ripple);
+        r.steady_v.push_back(m.v);
+        r.steady_f.push_back(m.f);
+        r.steady_damped.push_back(m.damped ? 1 : 0);
+      }
     }
   }
   // A run is steady only if the pressure force is: a run that still limit-cycles with
@@ -247,6 +265,12 @@ EhsIdentificationResult run_ehs_identification(const EhsIdentificationOptions& o
         true_rows->id.push_back(run_id);
       }
     };
+    // The fit's own check needs a truth inside its model: the same plant with paper B's
+    // LuGre as its friction (the seal family's pressure, stroke and speed terms are not
+    // in the fitted model, so on its own truth no σ1 would be "right").
+    plant::EhsParams<double> model_params = params;
+    model_params.seal_friction.model = plant::EhsFrictionModel::kLugre;
+    const auto model_plant = make_ehs_plant(model_params, o.plant_friction, o.friction_scale);
     EhsIdentificationOptions noise_free = o;
     noise_free.sensors.pressure_noise = 0;
     noise_free.sensors.pressure_bits = 24;
@@ -262,8 +286,12 @@ EhsIdentificationResult run_ehs_identification(const EhsIdentificationOptions& o
         const std::uint64_t run_seed = seed++;
         const auto run = velocity_run(o, plant, run_seed, -sign * 0.2, 1.0,
                                       &constant_acceleration, sign * a, false);
-        append(run, run_id, measured, &truth);
+        append(run, run_id, measured, nullptr);
         if (o.diagnostics) {
+          const auto on_model = velocity_run(o, model_plant, run_seed, -sign * 0.2, 1.0,
+                                             &constant_acceleration, sign * a, false);
+          Rows unused;
+          append(on_model, run_id, unused, &truth);
           const auto ideal = velocity_run(noise_free, plant, run_seed, -sign * 0.2, 1.0,
                                           &constant_acceleration, sign * a, false);
           append(ideal, run_id, clean, nullptr);
@@ -368,8 +396,9 @@ EhsIdentificationResult run_ehs_identification(const EhsIdentificationOptions& o
     double v_sum = 0, f_sum = 0;
     int used = 0;
     for (int rep = 0; rep < reps; ++rep) {
-      const Measurement m =
-          constant_velocity_measurement(o, plant, seed++, v_ref, 1.5, 1.0, ripple_limit);
+      const Measurement m = constant_velocity_measurement(
+          o, plant, seed++, v_ref, repetition_start(v_ref, std::abs(v_ref) * 2.5, rep, reps),
+          1.5, 1.0, ripple_limit);
       ++r.four_line_runs;
       if (m.damped) ++r.four_line_damped_runs;
       if (m.ripple > ripple_limit) continue;

@@ -30,6 +30,8 @@ struct EhsIdentificationOptions {
   double pressure_feedback_centre = 400.0;  // [Hz]: band-pass centre frequency
   double pressure_feedback_q = 1.0;         // [-]: band-pass quality factor
   int four_line_repetitions = 5;
+  // Steady-state runs per speed, from start positions spread along the stroke.
+  int steady_repetitions = 5;
   // Host switches, not parameters: the compensator's identification (ehs_rig_
   // identification.hpp) needs neither the σ1 diagnostic fits nor the four lines.
   bool diagnostics = true;  // the dynamic fit repeated on truth / ideal sensors, σ1 bound
@@ -51,8 +53,12 @@ struct EhsIdentificationOptions {
                    "band-pass centre: above the ~115 Hz mode, leads ~73 deg there", "Hz", kChosen);
     EHCTL_FIELD_AS(v, self, pressure_feedback_q, "damping.q", "band-pass quality factor", "-",
                    kChosen);
-    EHCTL_FIELD(v, self, four_line_repetitions, "runs averaged per four-line speed", "-",
+    EHCTL_FIELD(v, self, four_line_repetitions,
+                "runs averaged per four-line speed, starts spread along the stroke", "-",
                 "paper A section 5.2, five");
+    EHCTL_FIELD(v, self, steady_repetitions,
+                "runs per steady-state speed, starts spread along the stroke", "-",
+                "paper A section 5.2, five, as four_line_repetitions");
   }
 
   Status validate() const {
@@ -65,6 +71,8 @@ struct EhsIdentificationOptions {
       return Status::error(StatusCode::kOutOfRange, "damping.centre", "must be in (0, 500) Hz");
     if (four_line_repetitions < 1 || four_line_repetitions > 1000)
       return Status::error(StatusCode::kOutOfRange, "four_line_repetitions", "must be in 1..1000");
+    if (steady_repetitions < 1 || steady_repetitions > 1000)
+      return Status::error(StatusCode::kOutOfRange, "steady_repetitions", "must be in 1..1000");
     return Status::ok();
   }
 };
@@ -102,7 +110,8 @@ struct EhsIdentificationResult {
   bool lugre_dynamic_ok = false;
   std::string lugre_dynamic_error;
   double dynamic_rms_positive = 0, dynamic_rms_negative = 0;  // fit residual [N]
-  // The same fit on the plant's own velocity and friction at the same samples, given
+  // The same fit on the plant's own velocity and friction at the same samples (of the
+  // same runs on the plant with paper B's LuGre as its true friction), given
   // the plant's true steady part (a perfect measurement: the fit's own error) and the
   // rig's steady fit (what the steady part's errors add); and on the same runs measured
   // by noise-free sensors (1 nm encoder, no pressure noise: the ±10 ms

@@ -19,7 +19,7 @@ namespace {
 
 // Bump when the experiments or their fits change what they return for the same
 // parameters: old cache entries are then never read.
-constexpr const char* kExperimentVersion = "ehs-rig-1";
+constexpr const char* kExperimentVersion = "ehs-rig-2";
 
 // FNV-1a over the field names and values of a field list.
 struct HashVisitor {

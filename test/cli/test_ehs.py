@@ -133,20 +133,20 @@ NO_LEAKAGE = ("--set", "plant.valve_radial_clearance=0")
 @pytest.mark.parametrize("seed", [1, 2, 3, 4, 5])
 def test_fuzzy_compensation_at_max_force_and_the_leakage_mechanism(ehctl_bin, tmp_path, seed):
     # Paper B: compensated fuzzy >= 90 % below uncompensated PID. With the leakage it is
-    # not (seeds 1-5: 436-442 N against 319-441 N); what the mechanism guarantees:
+    # not (seeds 1-5: 439-444 N against 319-441 N); what the mechanism guarantees:
     def fmax(ctl, comp, *extra):
         return run_metrics(ehctl_bin, tmp_path / f"{ctl}-{comp}.json", "ehs-sine", ctl, comp,
                            seed, *extra)["error_at_max_force_n"]
 
     # (1) Module 1 adds the estimate F^ to the modified error; at the peak F^ is at
     # least the Coulomb level F_c = 163 N (Table 2), so compensation lowers the fuzzy's
-    # own error by at least that much (seeds 1-5: by 312-317 N).
+    # own error by at least that much (seeds 1-5: by 310-319 N).
     none = fmax("fuzzy", "none")
     best = min(fmax("fuzzy", c) for c in ("steady", "dynamic"))
     assert best <= none - 163, (best, none)
     # (2) Without the leakage the PD-type fuzzy needs no standing error to hold the peak,
     # and the compensated fuzzy meets the issue's >= 70 % cut against uncompensated PID
-    # on the same rig (seeds 1-5: 80-86 %; paper B's 90 % it does not reach).
+    # on the same rig (seeds 1-5: 72-84 %; paper B's 90 % it does not reach).
     base = fmax("pid", "none", *NO_LEAKAGE)
     best = min(fmax("fuzzy", c, *NO_LEAKAGE) for c in ("steady", "dynamic"))
     assert best <= 0.3 * base, (best, base)
@@ -163,8 +163,8 @@ def table_without_leakage(ehctl_bin, tmp_path_factory):
 
 def test_fuzzy_against_pid_in_every_row_follows_the_leakage(table, table_without_leakage):
     # Paper B: fuzzy below PID in RMS in every row of Table 3. It holds on the rig
-    # without land leakage (seed 1: sine 64/46 N against 140/73 N, square 206/195 N
-    # against 290/212 N) and not with it (sine 247/219 N against 74/33 N, ...).
+    # without land leakage (seed 1, steady/dynamic: sine 62/48 N against 125/72 N,
+    # square 209/209 N against 282/221 N) and not with it (sine 249/220 N against 76/35 N, ...).
     for cmd in ("sine", "square"):
         for comp in ("steady", "dynamic"):
             fuzzy = table_without_leakage[cmd, "fuzzy", comp]["rmse_n"]
@@ -172,8 +172,8 @@ def test_fuzzy_against_pid_in_every_row_follows_the_leakage(table, table_without
             assert fuzzy <= pid, (cmd, comp, fuzzy, pid)
     # The mechanism where it is static, the square's 3000 N plateau: the leakage gives
     # the compensated fuzzy a standing error, at least twice what it leaves without the
-    # leakage (seed 1: 377/270 N against 80/22 N), and above the PID's, whose integrator
-    # holds the opening (107/109 N).
+    # leakage (seed 1: 378/270 N against 72/32 N), and above the PID's, whose integrator
+    # holds the opening (104/108 N).
     for comp in ("steady", "dynamic"):
         fuzzy = table["square", "fuzzy", comp]["error_at_max_force_n"]
         assert fuzzy >= 2 * table_without_leakage["square", "fuzzy", comp]["error_at_max_force_n"]
@@ -197,7 +197,7 @@ def test_smc_is_bounded_and_compensation_helps_it(ehctl, table):
     # further off than the square's 2700 N step plus the largest true friction, which
     # the pressure feedback cannot see (553 N at the sine's 3000 N: Table 2's F_s with
     # the pressure-energised seal); no overshoot (the old velocity-feedback SMC reached
-    # 4475 N). Seed 1, sine: 505/337/158 N for none/steady/dynamic.
+    # 4475 N). Seed 1, sine: 505/365/121 N for none/steady/dynamic.
     friction = largest_true_friction(ehctl, 3000)
     for cmd in ("sine", "square"):
         for comp in ("none", "steady", "dynamic"):
@@ -206,7 +206,7 @@ def test_smc_is_bounded_and_compensation_helps_it(ehctl, table):
     # On the sine the estimate cancels most of the friction in the load-cell error; the
     # compensator's model misses the seal's pressure term (<= 17 % at 3000 N), the ripple
     # (2 %) and its identification error, so at least half of the RMS goes (seed 1:
-    # 276 -> 114 / 51 N). Against uncompensated PID the SMC is reported, not asserted
+    # 276 -> 108 / 49 N). Against uncompensated PID the SMC is reported, not asserted
     # (seed 1, square without compensation: 265.8 N against 261.7 N).
     none = table["sine", "smc", "none"]["rmse_n"]
     for comp in ("steady", "dynamic"):
