@@ -343,7 +343,11 @@ void reproduce_ehs(const ReproduceOptions& opt, const std::filesystem::path& dir
         "uncompensated loop is stiff enough to hold the load-cell error low by itself, while "
         "the compensated loop's integral chases the steady estimate's ±F_s jumps and the "
         "dynamic estimate's start-up lag: compensation makes the ZN PID worse. The "
-        "hand-tuned rows show the other side of the same trade.\n"
+        "hand-tuned rows show the other side of the same trade. The fuzzy's peak error is "
+        "mostly a standing modified error: module 2 is PD-type, so it holds the valve open "
+        "against the land leakage at that load only with an error the PID's integrator does "
+        "not need (`--set plant.valve_radial_clearance=0` removes it; "
+        "docs/tuning-notes.md, \"EHS results against paper B\").\n"
      << "3. *Steady-state compensation better than dynamic in all tests.* " << holds(steady_better)
      << " (RMS, both controllers, both commands).\n"
      << "4. *Fuzzy better than PID in every test* (RMS). " << holds(fuzzy_better) << ": "
