@@ -1,9 +1,13 @@
 """Issue 4, identification: the simulated rig experiments of `ehctl reproduce ehs`
 (spring unhooked, friction from (p1 − p2)·A − m·a, no load cell) recover the plant's
 true LuGre steady-state parameters within 10 %, the four-line fit within 5 % and σ0
-within 3 %. σ1 is not identifiable from the constant-acceleration runs at the rig's
+within 3 %. The plant's friction is the seal family, not LuGre: seeds 1-5 give the
+steady part within 6.4 % of Table 2 (σ2 (−) +5.7…+6.4 %, the same each seed: +1.9 %
+is the best LuGre fit to the exact seal friction, the rest the stroke ripple left after
+averaging the five spread starts per speed; with one start per speed it was +16-17 %). σ1 is not identifiable from the constant-acceleration runs at the rig's
 sensor resolution; the report must say so, and the same fit on the plant's own
-velocity and friction (the report's diagnosis) must recover it within 10 %.
+velocity and friction (the report's diagnosis, on the same runs with paper B's LuGre as
+the plant's friction) must recover it within 10 %.
 
 The truths are computed here, not read from the report: LuGre from paper B Table 2
 (the plant's default true friction), the four lines by an independent least-squares
@@ -115,7 +119,7 @@ def test_rig_identification_recovers_lugre_steady_four_line_and_sigma0(ehctl_bin
     for i, branch in enumerate(SIGN):
         _, sigma0 = dynamic[("σ0", branch)]
         true0 = TABLE2[branch]["sigma0"]
-        assert abs(float(sigma0) - true0) <= 0.03 * true0, (seed, branch, sigma0)  # 1-5: <= 1.4 %
+        assert abs(float(sigma0) - true0) <= 0.03 * true0, (seed, branch, sigma0)  # 1-5: <= 1.7 %
         # σ1: not a recovered value; the fit's value and a noise bound (SE ≥ …) instead
         reported_true, cell = dynamic[("σ1", branch)]
         assert reported_true == TABLE2[branch]["sigma1"]
@@ -129,6 +133,6 @@ def test_rig_identification_recovers_lugre_steady_four_line_and_sigma0(ehctl_bin
         # and it is what makes σ1 unknown: at least 20 % of the plant's σ1 (seeds 1-5: 42-61 %)
         assert float(m.group(2)) >= 0.2 * TABLE2[branch]["sigma1"], (seed, branch, m.group(2))
         # the fit itself works: on the plant's own velocity and friction, with the true
-        # steady part, σ1 is recovered (seeds 1-5: -5 % / -6 %; the old fit, holding v_k: +94 % / +28 %)
+        # steady part, σ1 is recovered (seeds 1-5: -3.7 % / -3.4 %; the old fit, holding v_k: +94 % / +28 %)
         true1 = TABLE2[branch]["sigma1"]
         assert abs(float(plant_truth.group(1 + i)) - true1) <= 0.10 * true1, (seed, branch)
