@@ -1,4 +1,5 @@
-// rosenbrock_step and integration_step against closed-form solutions.
+// rosenbrock_step, the held-Jacobian ROS2 and integration_step against closed-form
+// solutions.
 #include "ehctl/core/integrators.hpp"
 
 #include <gtest/gtest.h>
@@ -90,6 +91,43 @@ TEST(RosenbrockTest, PressureBlockImplicitMechanicsExplicitMatchesFineReference)
   EXPECT_NEAR(fast(0), std::exp(-1.0), 1e-6);
   EXPECT_NEAR(fast(1), ref(1), 1e-3 * std::abs(ref(1)));
   EXPECT_NEAR(fast(2), ref(2), 1e-3 * std::abs(ref(2)));
+}
+
+// A stiff state driven by another state, y' = −λ·(y − θ), θ' = ω, ω' = 0: the shape
+// of the EHB piston pulled by the nut. In steady motion the exact lag is
+// y − θ = −ω/λ. With the driver's column in the held Jacobian, ROS2 gets it exactly;
+// with only y's column (the driver explicit) the lag comes out 1.332× too large at
+// h·λ = 0.7 (the stiff-limit mechanism of the test above).
+TEST(HeldJacobianTest, DrivenStiffStateLagsByTheExactAmountWithItsDriversColumn) {
+  const double lambda = 1.0, h = 0.7, omega = 1.0;
+  auto f = [&](double, const V3& x) { return V3(-lambda * (x(0) - x(1)), x(2), 0.0); };
+  const V3 start(0.0, 0.0, omega);
+  V3 held_x = start, block_x = start;
+  ehctl::HeldJacobian<double, 3> held;
+  ehctl::hold_jacobian(f, 0.0, start, f(0.0, start), h, 3, held);  // once, for every step
+  for (int k = 0; k < 200; ++k) {
+    held_x = ehctl::rosenbrock_held_step(f, k * h, held_x, f(k * h, held_x), h, held);
+    block_x = ehctl::rosenbrock_step(f, k * h, block_x, h, {0, 1});
+  }
+  EXPECT_NEAR(held_x(0) - held_x(1), -omega / lambda, 1e-9);
+  EXPECT_NEAR((block_x(0) - block_x(1)) / (-omega / lambda), 1.332, 1e-3);
+}
+
+// Held over every step, a Jacobian taken once at the start still gives second order
+// on a problem whose Jacobian changes (x' = −x², x(0) = 1: x = 1/(1 + t)).
+TEST(HeldJacobianTest, SecondOrderWithAJacobianHeldFromTheStart) {
+  using V1 = Eigen::Matrix<double, 1, 1>;
+  auto f = [](double, const V1& x) { return V1(-x(0) * x(0)); };
+  auto error = [&](int steps) {
+    const double h = 1.0 / steps;
+    V1 x(1.0);
+    ehctl::HeldJacobian<double, 1> held;
+    ehctl::hold_jacobian(f, 0.0, x, f(0.0, x), h, 1, held);
+    for (int k = 0; k < steps; ++k) x = ehctl::rosenbrock_held_step(f, k * h, x, f(k * h, x), h, held);
+    return std::abs(x(0) - 0.5);
+  };
+  EXPECT_LT(error(50), 1e-3);
+  EXPECT_NEAR(error(50) / error(100), 4.0, 0.5);
 }
 
 TEST(IntegrationStepTest, DispatchesOnTheMethod) {

@@ -167,6 +167,52 @@ X rosenbrock_step(F&& f, T t, const X& x, T h, StiffBlock stiff) {
   return integrators_detail::rosenbrock_dispatch<kTop>(f, t, x, h, stiff);
 }
 
+/// A Jacobian held over several `rosenbrock_held_step`s, with `W = I − γ·h·J`
+/// factored for the step it was last used with. ROS2 is a W-method, so any J keeps it
+/// second order and one J may serve many steps; what J must carry is every coupling
+/// into the stiff states. A stiff state driven by a state whose column J lacks (a
+/// piston pulled by the nut, a pressure fed by a moving piston) is otherwise taken as
+/// implicit in itself but explicit in its input, and its lag behind that input comes
+/// out wrong by a factor that grows with h·|λ| (1.33 at h·λ = 0.7, 3.6 at 4).
+template <typename T, int N>
+struct HeldJacobian {
+  using Matrix = Eigen::Matrix<T, N, N>;
+  Matrix jac = Matrix::Zero();
+  Eigen::PartialPivLU<Matrix> lu;
+  T factored_h = T(0);  ///< the step W is factored for; 0 = not factored
+};
+
+/// Columns 0 .. count−1 of ∂f/∂x at (t, x) by forward differences (f0 = f(t, x)), the
+/// others zero, into `held` (its factorisation is then stale).
+template <typename F, typename T, typename X, int N>
+void hold_jacobian(F& f, T t, const X& x, const X& f0, T h, int count, HeldJacobian<T, N>& held) {
+  const T root_eps = std::sqrt(std::numeric_limits<T>::epsilon());
+  held.jac.setZero();
+  for (int j = 0; j < count; ++j) {
+    T delta = root_eps * std::max(std::abs(x(j)), std::abs(h * f0(j)));
+    if (!(delta > T(0))) delta = root_eps;
+    X shifted = x;
+    shifted(j) += delta;
+    delta = shifted(j) - x(j);  // the step actually taken in floating point
+    held.jac.col(j) = (f(t, shifted) - f0) / delta;
+  }
+  held.factored_h = T(0);
+}
+
+/// One ROS2 step (see rosenbrock_step) with the held Jacobian; f0 = f(t, x). Costs
+/// one more evaluation of f and, when h changed, one N×N LU factorisation.
+template <typename F, typename T, typename X, int N>
+X rosenbrock_held_step(F& f, T t, const X& x, const X& f0, T h, HeldJacobian<T, N>& held) {
+  const T gamma = T(1) + T(1) / std::sqrt(T(2));
+  if (held.factored_h != h) {
+    held.lu.compute(HeldJacobian<T, N>::Matrix::Identity() - gamma * h * held.jac);
+    held.factored_h = h;
+  }
+  const X k1 = held.lu.solve(f0);
+  const X k2 = held.lu.solve(X(f(t + h, X(x + h * k1)) - T(2) * k1));
+  return x + h * (T(1.5) * k1 + T(0.5) * k2);
+}
+
 /// How a plant advances its state between ticks.
 enum class IntegrationMethod : int {
   kRk4 = 0,         ///< classical RK4 with the plant's `substeps` per tick: the reference

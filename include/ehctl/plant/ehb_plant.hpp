@@ -96,9 +96,9 @@ class EhbPlant {
   using Scalar = T;
   using Params = EhbParams<T>;
   static constexpr int kMaxCircuits = Params::kMaxCircuits;
-  /// Integrated states: θ, ω, p_m, p_w,0..3, x_p, v_p, x_r, v_r, p_c, p_l, x_s.
+  /// Integrated states: x_p, v_p, p_l, p_c, p_m, θ, ω, x_r, v_r, x_s, p_w,0..3 (the
+  /// circuits last, so the states in use are the first 10 + circuit_count).
   static constexpr int kSize = 3 + kMaxCircuits + 7;
-  static_assert(1 + kMaxCircuits <= kMaxStiffBlock, "p_m and the wheel pressures fit the Rosenbrock block");
   using Vector = Eigen::Matrix<T, kSize, 1>;
 
   struct State {
@@ -168,7 +168,14 @@ class EhbPlant {
     const T h = dt / T(n);
     const T target_start = s.foot_target;
     const T target_rate = (input.push_rod_stroke - target_start) / dt;
-    for (int i = 0; i < n; ++i) substep(s, input, target_start, target_rate, T(i) * h, h);
+    if (params_.integration.method == IntegrationMethod::kRosenbrock) {
+      const int depth = event_split_depth(n);
+      JacobianCache jacobian;
+      for (int i = 0; i < n; ++i)
+        event_aware_substep(s, input, target_start, target_rate, T(i) * h, h, depth, jacobian);
+    } else {
+      for (int i = 0; i < n; ++i) substep(s, input, target_start, target_rate, T(i) * h, h);
+    }
     s.foot_target = input.push_rod_stroke;
     s.time += dt;
   }
@@ -191,8 +198,16 @@ class EhbPlant {
   T nut_speed(const State& s) const { return s.omega * k_; }
 
  private:
-  enum : int { kTheta = 0, kOmega = 1, kPm = 2, kPw = 3, kXp = 3 + kMaxCircuits, kVp, kXr, kVr,
-               kPc, kPl, kXs };
+  enum : int { kXp = 0, kVp, kPl, kPc, kPm, kTheta, kOmega, kXr, kVr, kXs, kPw };
+
+  /// The Rosenbrock step's Jacobian, held over the sub-steps of one tick while the
+  /// regime (and the stick decision) it was taken in lasts.
+  struct JacobianCache {
+    HeldJacobian<T, kSize> w;
+    unsigned regime = 0;
+    bool valid = false;
+  };
+  static constexpr unsigned kStuckBit = 1u << 31;
 
   /// Everything a derivative evaluation needs besides the state vector.
   struct Held {
@@ -357,7 +372,10 @@ class EhbPlant {
     e.driver += half * (a.driver + b.driver);
   }
 
-  void substep(State& s, const EhbInput<T>& input, T target_start, T target_rate, T t, T h) const {
+  /// One sub-step: RK4 without `jacobian`, else ROS2 with the Jacobian it holds
+  /// (taken anew when the regime changed).
+  void substep(State& s, const EhbInput<T>& input, T target_start, T target_rate, T t, T h,
+               JacobianCache* jacobian = nullptr) const {
     const auto& p = params_;
     s.no_opening = valve_opening_step(s.no_opening, s.valves.no_open, p.no_valve, h);
     s.nc_opening = valve_opening_step(s.nc_opening, s.valves.nc_open, p.nc_valve, h);
@@ -391,9 +409,23 @@ class EhbPlant {
     const Local l0 = local(s, u, t, x, u.stuck ? T(0) : x(kOmega));
     const Powers w0 = powers(u, l0, x, u.stuck ? T(0) : x(kOmega));
     auto f = [&](T tau, const Vector& y) { return derivative(s, u, tau, y); };
-    // p_m and the wheel pressures implicit with integration.method = rosenbrock.
-    Vector next = integration_step(params_.integration, f, t, x, h,
-                                   StiffBlock{kPm, 1 + params_.circuit_count});
+    Vector next;
+    if (jacobian == nullptr) {
+      next = rk4_step(f, t, x, h);
+    } else {
+      // Every state in use has its column: each stiff state (the piston on the nut
+      // contact, the small volumes' pressures) is driven by others (the nut, the
+      // rod, the wheel pressures), and a column missing for a driver gets the driven
+      // state's lag wrong (HeldJacobian).
+      const Vector f0 = f(t, x);
+      const unsigned key = regime(s) | clamp_flags(x, f0) | (u.stuck ? kStuckBit : 0u);
+      if (!jacobian->valid || jacobian->regime != key) {
+        hold_jacobian(f, t, x, f0, h, kPw + p.circuit_count, jacobian->w);
+        jacobian->regime = key;
+        jacobian->valid = true;
+      }
+      next = rosenbrock_held_step(f, t, x, f0, h, jacobian->w);
+    }
 
     if (!u.stuck) {
       s.friction_torque = l0.friction;
@@ -416,10 +448,10 @@ class EhbPlant {
     clamp_stop(next(kXr), next(kVr), T(0), p.pedal_cylinder.stroke);
     if (next(kXp) < p.idle_stroke) next(kPm) = T(0);  // port open: vented
     if (next(kXr) < p.pedal_cylinder.port_stroke) next(kPc) = T(0);
-    for (int i = kPm; i <= kXs; ++i) {
-      if (i == kXp || i == kVp || i == kXr || i == kVr) continue;
+    for (int i : {kPl, kPc, kPm, kXs})
       if (next(i) < T(0)) next(i) = T(0);  // pressures and simulator travel
-    }
+    for (int i = 0; i < p.circuit_count; ++i)
+      if (next(kPw + i) < T(0)) next(kPw + i) = T(0);
 
     s.energy.stops += T(0.5) * (p.inertia * (w_rk4 * w_rk4 - next(kOmega) * next(kOmega)) +
                                 p.piston_mass * (vp_rk4 * vp_rk4 - next(kVp) * next(kVp)) +
@@ -441,6 +473,70 @@ class EhbPlant {
     s.simulator_travel = next(kXs);
     s.contact_force = l1.contact;
     s.driver_force = l1.foot + u.driver_force;
+  }
+
+  /// The discrete regime of a state: which branch each piecewise law of the
+  /// derivative takes (nut contact, ports, stops, pad clearance, simulator knee, the
+  /// rotor's direction or rest). Within one regime the derivative is smooth. The
+  /// floors at zero (cavitation, the one-way valve, the simulator's stop) are not in
+  /// it: a pressure resting on its floor flickers across it every sub-step; they key
+  /// the held Jacobian instead (clamp_flags).
+  unsigned regime(const State& s) const {
+    const auto& p = params_;
+    unsigned bits = 0, bit = 1;
+    const auto flag = [&](bool b) {
+      if (b) bits |= bit;
+      bit <<= 1;
+    };
+    flag(s.theta * k_ > s.piston_stroke);
+    flag(s.piston_stroke >= p.idle_stroke);
+    flag(s.piston_stroke <= T(0));
+    flag(s.push_rod_stroke >= p.pedal_cylinder.port_stroke);
+    flag(s.push_rod_stroke <= T(0));
+    flag(s.simulator_travel > p.simulator.knee);
+    for (int i = 0; i < p.circuit_count; ++i)
+      flag(s.wheel_pressure[i] < p.circuits[static_cast<std::size_t>(i)].clearance_pressure);
+    flag(s.omega > T(0));
+    flag(s.omega < T(0));
+    return bits;
+  }
+
+  /// Which of p_m, p_l, p_c, x_s rest on their floor at zero (the derivative's clamp
+  /// taken: dy = 0 there). A Jacobian taken on the floor sees a forward difference
+  /// leave it (a spurious ∂f/∂y of order f/δ), one taken off it the chamber's true
+  /// rate: each holds only on its own side.
+  static unsigned clamp_flags(const Vector& x, const Vector& f0) {
+    unsigned bits = 0, bit = 1u << 24;
+    for (int i : {kPm, kPl, kPc, kXs}) {
+      if (x(i) <= T(0) && !(f0(i) > T(0))) bits |= bit;
+      bit <<= 1;
+    }
+    return bits;
+  }
+
+  /// Halvings that bring a Rosenbrock sub-step of a tick split in `n` down to the
+  /// RK4 reference's sub-step (at most 10).
+  int event_split_depth(int n) const {
+    int depth = 0;
+    while (depth < 10 && (n << depth) < params_.substeps) ++depth;
+    return depth;
+  }
+
+  /// A Rosenbrock sub-step that does not step over a change of regime: its
+  /// Jacobian, taken at the start, knows only the start's regime (a nut contact of
+  /// 2e8 N/m that begins inside a 125 µs sub-step would be taken explicitly, at
+  /// h·ω ≈ 4). When the regime at the end differs, the sub-step is redone as two
+  /// halves, each again so, down to `depth` halvings: the change is located to the
+  /// reference's resolution and the work stays bounded (at most 2^depth sub-steps).
+  void event_aware_substep(State& s, const EhbInput<T>& input, T target_start, T target_rate,
+                           T t, T h, int depth, JacobianCache& jacobian) const {
+    const State before = s;
+    substep(s, input, target_start, target_rate, t, h, &jacobian);
+    if (depth == 0 || regime(s) == regime(before)) return;
+    s = before;
+    const T half = h / T(2);
+    event_aware_substep(s, input, target_start, target_rate, t, half, depth - 1, jacobian);
+    event_aware_substep(s, input, target_start, target_rate, t + half, half, depth - 1, jacobian);
   }
 
   static void clamp_stop(T& x, T& v, T lo, T hi) {
