@@ -24,7 +24,7 @@ for b in json.load(sys.stdin)["benchmarks"]:
     cpu, wall = b["cpu_time"] * scale, b["real_time"] * scale
     line = f"{bench:10s} {name:42s} median cpu {cpu:10.3f} us, wall {wall:10.3f} us"
     if "real_time_factor" in b:
-        # the counter is a rate over CPU time (Google Benchmark's default); over wall time:
+        # the counter is a rate over CPU time (the Google Benchmark default); over wall time:
         cpu_rtf = b["real_time_factor"]
         wall_rtf = cpu_rtf * b["cpu_time"] / b["real_time"]
         line += f"  real-time factor {cpu_rtf:7.0f}x (cpu), {wall_rtf:7.0f}x (wall)"

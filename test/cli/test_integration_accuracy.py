@@ -7,7 +7,10 @@ twice the sub-steps, and with `=rosenbrock` (its default sub-steps), all on the 
 seed. Every metric of the fast run must agree with the reference within the largest
 of: 0.5 % of it; 1 kPa for pressures, 1 ms for times; three times the reference's own
 change when its sub-steps double (RK4 at 50 sub-steps is itself only that close to
-the converged answer: e.g. ehb-rect pid overshoot 15.10 kPa, 17.20 kPa at 100).
+the converged answer: e.g. ehb-failsafe pid max error 657.4 kPa, 656.1 kPa at 100).
+Each compensated run identifies its compensator on the simulated rig first, with the
+integrator it runs: the RK4 rig (at most 5 sub-steps) is not converged on the circuit
+plant, and doubling plant.substeps does not reach it (docs/integration.md).
 Not covered, see docs/integration.md: the uncompensated EHB runs (SMC and fuzzy
 stick-slip hunting, where the fast method is up to 5 kPa off) and the EHS, whose
 RK4 reference moves by up to 5x between 20 and 40 sub-steps (the bristle split).

@@ -15,6 +15,9 @@
 ///   (see there); L-stable on the modes that block carries, explicit on the rest.
 ///   For a vector state whose fast modes (pressures of small oil volumes) would hold
 ///   an explicit method to sub-steps far below the time scale of interest.
+/// - `rosenbrock_held_step`: the same ROS2 step with a full Jacobian the caller holds
+///   over several steps (`HeldJacobian`, `hold_jacobian`): for a plant whose stiff
+///   states are driven by many others, so that every coupling is implicit.
 /// - `integration_step`: the one entry point a plant calls, RK4 or Rosenbrock as its
 ///   `IntegrationParams` say.
 ///

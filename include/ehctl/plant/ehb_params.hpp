@@ -170,9 +170,9 @@ struct EhbParams {
   /// RK4 sub-steps per tick [-]: the master chamber's time constant
   /// C_m/ΣK_mw ≈ 34 µs needs h ≲ 40 µs; 50 sub-steps of a 1 ms tick give 20 µs.
   int substeps = 50;
-  /// The integrator (RK4 with `substeps`, the reference, or Rosenbrock with the
-  /// pressures implicit and its own sub-step count: 8 keeps the compensated runs'
-  /// metrics within 0.5 % of RK4, docs/integration.md).
+  /// The integrator (RK4 with `substeps`, the reference, or Rosenbrock, linearly
+  /// implicit in every state, with its own sub-step count; 8 is where its accuracy
+  /// against RK4 stops improving fast, docs/integration.md).
   IntegrationParams integration{IntegrationMethod::kRk4, 8};
 
   /// Laminar coefficient of one circuit [m³/(s·Pa)]: K_mw = n·π·d⁴/(128·μ·L).

@@ -135,7 +135,7 @@ class EhbPlant {
     status_ = params_.validate();
     if (status_) status_ = friction_.status();
     k_ = params_.stroke_per_rad();
-    for (int i = 0; i < params_.circuit_count; ++i) laminar_[i] = params_.laminar_coefficient(i);
+    for (int i = 0; i < circuits(); ++i) laminar_[i] = params_.laminar_coefficient(i);
   }
 
   const Params& params() const { return params_; }
@@ -291,7 +291,7 @@ class EhbPlant {
     dy(kVp) = x_p <= T(0) && v_p <= T(0) && piston_force < T(0) ? T(0) : piston_force / p.piston_mass;
     // Master cylinder, lines and calipers.
     T outflow = T(0);
-    for (int i = 0; i < p.circuit_count; ++i) {
+    for (int i = 0; i < circuits(); ++i) {
       const T q = laminar_[i] * (l.p_m - y(kPw + i));
       outflow += q;
       dy(kPw + i) = q / p.circuits[static_cast<std::size_t>(i)].compliance(y(kPw + i));
@@ -324,7 +324,7 @@ class EhbPlant {
     x(kTheta) = s.theta;
     x(kOmega) = s.omega;
     x(kPm) = s.master_pressure;
-    for (int i = 0; i < params_.circuit_count; ++i) x(kPw + i) = s.wheel_pressure[i];
+    for (int i = 0; i < circuits(); ++i) x(kPw + i) = s.wheel_pressure[i];
     x(kXp) = s.piston_stroke;
     x(kVp) = s.piston_speed;
     x(kXr) = s.push_rod_stroke;
@@ -420,7 +420,7 @@ class EhbPlant {
       const Vector f0 = f(t, x);
       const unsigned key = regime(s) | clamp_flags(x, f0) | (u.stuck ? kStuckBit : 0u);
       if (!jacobian->valid || jacobian->regime != key) {
-        hold_jacobian(f, t, x, f0, h, kPw + p.circuit_count, jacobian->w);
+        hold_jacobian(f, t, x, f0, h, kPw + circuits(), jacobian->w);
         jacobian->regime = key;
         jacobian->valid = true;
       }
@@ -450,7 +450,7 @@ class EhbPlant {
     if (next(kXr) < p.pedal_cylinder.port_stroke) next(kPc) = T(0);
     for (int i : {kPl, kPc, kPm, kXs})
       if (next(i) < T(0)) next(i) = T(0);  // pressures and simulator travel
-    for (int i = 0; i < p.circuit_count; ++i)
+    for (int i = 0; i < circuits(); ++i)
       if (next(kPw + i) < T(0)) next(kPw + i) = T(0);
 
     s.energy.stops += T(0.5) * (p.inertia * (w_rk4 * w_rk4 - next(kOmega) * next(kOmega)) +
@@ -463,7 +463,7 @@ class EhbPlant {
     s.omega = next(kOmega);
     s.stuck = u.stuck;
     s.master_pressure = next(kPm);
-    for (int i = 0; i < p.circuit_count; ++i) s.wheel_pressure[i] = next(kPw + i);
+    for (int i = 0; i < circuits(); ++i) s.wheel_pressure[i] = next(kPw + i);
     s.piston_stroke = next(kXp);
     s.piston_speed = next(kVp);
     s.push_rod_stroke = next(kXr);
@@ -494,7 +494,7 @@ class EhbPlant {
     flag(s.push_rod_stroke >= p.pedal_cylinder.port_stroke);
     flag(s.push_rod_stroke <= T(0));
     flag(s.simulator_travel > p.simulator.knee);
-    for (int i = 0; i < p.circuit_count; ++i)
+    for (int i = 0; i < circuits(); ++i)
       flag(s.wheel_pressure[i] < p.circuits[static_cast<std::size_t>(i)].clearance_pressure);
     flag(s.omega > T(0));
     flag(s.omega < T(0));
@@ -527,7 +527,8 @@ class EhbPlant {
   /// 2e8 N/m that begins inside a 125 µs sub-step would be taken explicitly, at
   /// h·ω ≈ 4). When the regime at the end differs, the sub-step is redone as two
   /// halves, each again so, down to `depth` halvings: the change is located to the
-  /// reference's resolution and the work stays bounded (at most 2^depth sub-steps).
+  /// reference's resolution and the work stays bounded (at most 2^(depth+1) − 1
+  /// sub-steps for one).
   void event_aware_substep(State& s, const EhbInput<T>& input, T target_start, T target_rate,
                            T t, T h, int depth, JacobianCache& jacobian) const {
     const State before = s;
@@ -538,6 +539,10 @@ class EhbPlant {
     event_aware_substep(s, input, target_start, target_rate, t, half, depth - 1, jacobian);
     event_aware_substep(s, input, target_start, target_rate, t + half, half, depth - 1, jacobian);
   }
+
+  /// Circuits in use, bounded by the state's slots (validate() checks the count; the
+  /// bound also lets the compiler see every kPw + i inside the vector).
+  int circuits() const { return std::min(std::max(params_.circuit_count, 0), kMaxCircuits); }
 
   static void clamp_stop(T& x, T& v, T lo, T hi) {
     if (x < lo) {
