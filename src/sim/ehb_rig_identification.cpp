@@ -34,7 +34,7 @@ constexpr double kStartMargin = 0.5e-3;  // [m]: negative runs start this far fr
 constexpr double kSpeedWindow = 0.01;    // [s]: ±10 ms differences for the end speeds
 
 // Bump when the experiment changes, so that cached results of the old one are not used.
-constexpr const char* kExperimentVersion = "ehb-rig-v3";  // v3: shape-constrained fit
+constexpr const char* kExperimentVersion = "ehb-rig-v4";  // v4: the plant's sub-steps
 
 struct RunFigures {
   double v = 0, f = 0;   // mean piston speed [m/s], friction torque [N·m]
@@ -160,11 +160,9 @@ EhbRigIdentificationResult run_ehb_rig_identification(const EhbScenarioOptions& 
   rig.friction_scale = 1.0;
   // Vented: the compensation port stays open over the whole stroke (no pressure).
   rig.plant.idle_stroke = rig.plant.max_stroke * (1 - 1e-9);
-  // With no pressure there is no stiff hydraulic state (the 34 µs master chamber the
-  // default 50 sub-steps are for); the mechanics' fastest rate is the bristle damping,
-  // σ1·k/J ≈ 140 1/s, so 5 RK4 sub-steps of 200 µs integrate it to far below the
-  // sensor noise, ten times faster.
-  rig.plant.substeps = std::min(rig.plant.substeps, 5);
+  // The plant's own integration: vented, the circuit still has stiff states (the nut
+  // contact, h·ω = 7.1 at 5 RK4 sub-steps; the vented low chamber), which fewer
+  // sub-steps integrate wrongly without diverging (docs/integration.md).
   const EhbSimPlant plant = make_ehb_plant(rig);
 
   struct Run {
