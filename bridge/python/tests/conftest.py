@@ -58,6 +58,9 @@ class Namespace:
         kw.setdefault("stdout", subprocess.PIPE)
         kw.setdefault("stderr", subprocess.PIPE)
         kw.setdefault("text", True)
+        # stop() ends a process with SIGINT (a Python logger then closes its file); a
+        # suite started in the background (`cmd &`) inherits SIGINT ignored: restore it.
+        kw.setdefault("preexec_fn", lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
         p = subprocess.Popen(["ip", "netns", "exec", self.name, *map(str, argv)], **kw)
         self.procs.append(p)
         return p
