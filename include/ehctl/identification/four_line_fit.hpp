@@ -103,37 +103,33 @@ Line<T> flat_line(const DirectionSamples<T>& d, std::size_t begin, std::size_t e
   return {mean, T(0), sse};
 }
 
-template <typename T>
-LeastSquaresSolution<T> fit_hinge_at(const DirectionSamples<T>& d, T knot) {
-  const auto rows = static_cast<Eigen::Index>(d.size());
-  Matrix<T> a(rows, 3);
-  Vector<T> b(rows);
-  for (Eigen::Index i = 0; i < rows; ++i) {
-    const T s = d.speed[static_cast<std::size_t>(i)];
-    a(i, 0) = T(1);
-    a(i, 1) = s;
-    a(i, 2) = s > knot ? s - knot : T(0);
-    b(i) = d.magnitude[static_cast<std::size_t>(i)];
-  }
-  return solve_least_squares(a, b);
-}
+/// Which hinge a fit with a fixed knot k is: free, y = c0 + c1·s + c2·(s − k)+; or on
+/// the shape's boundary, the falling line flat (c1 = 0, y = c0 + c2·(s − k)+) or the
+/// rising one (c1 + c2 = 0, y = c0 + c1·min(s, k)).
+enum class HingeSide { kFree, kFlatFirst, kFlatAfter };
 
-/// The boundary of the shape with the knot fixed: `flat_first` fits y = c0 + c2·(s − k)+
-/// (c1 = 0), else y = c0 + c1·min(s, k) (c1 + c2 = 0).
+/// Least-squares hinge with the knot fixed; sse = +inf if the fit is not well posed.
 template <typename T>
-HingeFit<T> fit_flat_side_at(const DirectionSamples<T>& d, T knot, bool flat_first) {
+HingeFit<T> fit_hinge_at(const DirectionSamples<T>& d, T knot, HingeSide side) {
   const auto rows = static_cast<Eigen::Index>(d.size());
-  Matrix<T> a(rows, 2);
+  Matrix<T> a(rows, side == HingeSide::kFree ? 3 : 2);
   Vector<T> b(rows);
   for (Eigen::Index i = 0; i < rows; ++i) {
     const T s = d.speed[static_cast<std::size_t>(i)];
+    const T h = s > knot ? s - knot : T(0);
     a(i, 0) = T(1);
-    a(i, 1) = flat_first ? (s > knot ? s - knot : T(0)) : std::min(s, knot);
+    if (side == HingeSide::kFree) {
+      a(i, 1) = s;
+      a(i, 2) = h;
+    } else {
+      a(i, 1) = side == HingeSide::kFlatFirst ? h : std::min(s, knot);
+    }
     b(i) = d.magnitude[static_cast<std::size_t>(i)];
   }
   const auto x = solve_least_squares(a, b);
   if (!x.status) return {};
-  if (flat_first) return {x.x(0), T(0), x.x(1), knot, x.sse};
+  if (side == HingeSide::kFree) return {x.x(0), x.x(1), x.x(2), knot, x.sse};
+  if (side == HingeSide::kFlatFirst) return {x.x(0), T(0), x.x(1), knot, x.sse};
   return {x.x(0), x.x(1), -x.x(1), knot, x.sse};
 }
 
@@ -272,11 +268,8 @@ HingeFit<T> fit_hinge(const DirectionSamples<T>& d) {
   };
   for (const std::size_t j : gaps) {
     // Knot on the measured speed u_j: free, then either side flat.
-    const auto at_sample = fit_hinge_at(d, distinct(j));
-    if (at_sample.status)
-      keep_if_better({at_sample.x(0), at_sample.x(1), at_sample.x(2), distinct(j), at_sample.sse});
-    keep_if_better(fit_flat_side_at(d, distinct(j), true));
-    keep_if_better(fit_flat_side_at(d, distinct(j), false));
+    for (const HingeSide side : {HingeSide::kFree, HingeSide::kFlatFirst, HingeSide::kFlatAfter})
+      keep_if_better(fit_hinge_at(d, distinct(j), side));
     // Knot strictly inside (u_j, u_j+1): separate fits on each side, kept if they cross
     // there: two lines, or one of them flat (the shape's boundary).
     if (j + 2 < m) {
