@@ -5,8 +5,7 @@
 #   1. the library GoogleTest suites,
 #   2. the CLI suite's bad-input cases (test/cli: test_errors.py, test_bounded_input.py,
 #      test_outputs.py, test_metrics_finite.py and every test named bad/invalid/
-#      reject/malformed/unknown, but the whole `reproduce ehb` run: over a minute under
-#      ASan) against the sanitizer ehctl,
+#      reject/malformed/unknown) against the sanitizer ehctl,
 #   3. every fuzz harness for EHCTL_SANITIZE_FUZZ_S seconds (default 60; 0 skips),
 #      one after another on one core WHILE 1 and 2 run on the other (the job's wall
 #      time is the build plus the longer of the two lanes, not their sum).
@@ -77,7 +76,7 @@ log "library tests (ehctl_tests)"
 log "CLI bad-input cases against $build_dir/src/ehctl"
 EHCTL_BIN="$build_dir/src/ehctl" EHCTL_BUILD_DIR="$build_dir" EHCTL_REPO_ROOT="$repo_root" \
   MPLBACKEND=Agg "$venv/bin/python" -m pytest test/cli -q -rfE -p no:cacheprovider \
-  -k "(test_errors or test_bounded_input or test_outputs or test_metrics_finite or bad or invalid or reject or malformed or unknown) and not test_reproduce_without_plots" ||
+  -k "(test_errors or test_bounded_input or test_outputs or test_metrics_finite or bad or invalid or reject or malformed or unknown)" ||
   { echo "[sanitize] CLI bad-input cases failed"; failed=1; }
 phase_done "gtests+CLI"
 

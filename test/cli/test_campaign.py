@@ -93,7 +93,8 @@ def test_a_run_depends_only_on_the_seed_and_its_number(reference, ehctl_bin, tmp
     proc = campaign(ehctl_bin, fewer, tmp_path / "fewer")
     assert proc.returncode == 0, proc.stderr
     assert table(tmp_path / "fewer").equals(table(ref_out).slice(0, 6))
-    other = write(tmp_path / "other.yaml", SPEC.replace("seed: 11", "seed: 12"))
+    other = write(tmp_path / "other.yaml",
+                  SPEC.replace("seed: 11", "seed: 12").replace("samples: 9", "samples: 3"))
     assert campaign(ehctl_bin, other, tmp_path / "other").returncode == 0
     a = table(tmp_path / "other").column("plant.friction.scale").to_pylist()
     assert not set(a) & set(table(ref_out).column("plant.friction.scale").to_pylist())
@@ -301,6 +302,7 @@ def test_the_example_spec_checks_and_has_2001_runs(ehctl_bin, tmp_path):
 
 def test_a_journal_of_another_spec_is_refused(reference, ehctl_bin, tmp_path):
     spec, ref_out = reference
-    other = write(tmp_path / "other.yaml", SPEC.replace("seed: 11", "seed: 12"))
+    other = write(tmp_path / "other.yaml",
+                  SPEC.replace("seed: 11", "seed: 12").replace("samples: 9", "samples: 3"))
     proc = campaign(ehctl_bin, other, ref_out)
     assert proc.returncode == 2 and "journal of another campaign" in proc.stderr

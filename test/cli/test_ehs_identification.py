@@ -93,6 +93,8 @@ def test_rig_identification_recovers_lugre_steady_four_line_and_sigma0(ehctl_bin
                         "--seed", str(seed)], cwd=tmp_path, capture_output=True, text=True,
                        encoding="utf-8", timeout=600)
     assert r.returncode == 0, r.stderr
+    assert not list((tmp_path / "rep").glob("*.png")), "--no-plots drew plots"
+    assert list((tmp_path / "rep").glob("*.csv")), "the traces are written without plots"
     report = (tmp_path / "rep" / "report.md").read_text(encoding="utf-8")
     rows = identification_rows(report)
 

@@ -7,11 +7,22 @@ import sys
 import pytest
 
 
-def test_reproduce_ehb_writes_report_tables_and_plots(ehctl, tmp_path):
-    os.environ.setdefault("EHCTL_PYTHON", sys.executable)
-    r = ehctl("reproduce", "ehb", "--out", "rep", "--seeds", "1-4", timeout=900)
+@pytest.fixture(scope="module")
+def ehb_report(ehctl_bin, tmp_path_factory):
+    """One `reproduce ehb --seeds 1-4` run (with plots) for every test of this file: the
+    run takes minutes, so the tests read the same output folder."""
+    import subprocess
+    out = tmp_path_factory.mktemp("reproduce-ehb") / "rep"
+    env = dict(os.environ)
+    env.setdefault("EHCTL_PYTHON", sys.executable)
+    r = subprocess.run([str(ehctl_bin), "reproduce", "ehb", "--out", str(out), "--seeds", "1-4"],
+                       capture_output=True, text=True, encoding="utf-8", timeout=900, env=env)
     assert r.returncode == 0, r.stderr
-    out = tmp_path / "rep"
+    return out
+
+
+def test_reproduce_ehb_writes_report_tables_and_plots(ehb_report):
+    out = ehb_report
     report = (out / "report.md").read_text(encoding="utf-8")
     # paper A's figures stand beside ours, row by row
     for paper_value in ("0.200", "0.100", "0.05", "0.18", "0.86", "79.1 %"):
@@ -33,24 +44,20 @@ def test_reproduce_ehb_writes_report_tables_and_plots(ehctl, tmp_path):
         assert (out / name).stat().st_size > 0
 
 
-def test_reproduce_without_plots_and_bad_input(ehctl, tmp_path):
-    r = ehctl("reproduce", "ehb", "--out", "rep", "--no-plots", "--seeds", "1-4", timeout=900)
-    assert r.returncode == 0, r.stderr
-    assert not (tmp_path / "rep" / "fig16_rect.png").exists()
+def test_reproduce_bad_input(ehctl, tmp_path):
+    # --no-plots is checked on `reproduce ehs` (test_ehs_identification.py): one code path
     r = ehctl("reproduce", "nope", "--out", "rep")
     assert r.returncode == 2 and "nope" in r.stderr
     r = ehctl("reproduce", "ehb", "--out", "rep", "--set", "plant.inertia=0")
     assert r.returncode == 2 and "plant.inertia" in r.stderr
 
 
-def test_reproduce_ehb_seed_sweep_row_matches_separate_sim_runs(ehctl, tmp_path):
+def test_reproduce_ehb_seed_sweep_row_matches_separate_sim_runs(ehctl, ehb_report):
     """The float table's seed sweep, recomputed from 40 `ehctl sim` runs: the seed means of
     ehb-step's settled RMSE and the paired difference's mean ± standard error."""
     import json
     import math
-    r = ehctl("reproduce", "ehb", "--out", "rep", "--no-plots", "--seeds", "1-4", timeout=900)
-    assert r.returncode == 0, r.stderr
-    report = (tmp_path / "rep" / "report.md").read_text(encoding="utf-8")
+    report = (ehb_report / "report.md").read_text(encoding="utf-8")
     assert "#### The same over seeds 1–20" in report
     sweep = report.split("#### The same over seeds 1–20", 1)[1]
     row = re.search(r"^\| ehb-step \| rmse_mpa \| ([^|]*)\| ([^|]*)\| ([^|]*)\| ([^|]*)\| ([^|]*)\|",
