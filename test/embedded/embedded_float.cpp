@@ -171,3 +171,22 @@ template class ehctl::control::EhbBooster<float>;
 template class ehctl::vehicle::LongitudinalVehicle<float>;
 template class ehctl::vehicle::RegenLimit<float>;
 template ehctl::control::BrakeSplit<float> ehctl::control::blend_brakes<float>(float, float, float);
+
+// The DC-motor servo: plant, sensors and its cascaded position controller, for float.
+#include "ehctl/control/dcm_controller.hpp"
+#include "ehctl/plant/dcm_plant.hpp"
+#include "ehctl/plant/dcm_sensors.hpp"
+
+template class ehctl::plant::DcmPlant<float>;
+template class ehctl::plant::DcmSensors<float>;
+template class ehctl::control::DcmPositionController<float>;
+
+// A 1 kHz servo tick: encoder angle and current in, bridge voltage out.
+extern "C" float ehctl_embedded_dcm_task(const float* angle, const float* current, int n) {
+  using Servo = ehctl::control::DcmPositionController<float>;
+  const Servo servo(Servo::Params::from_plant(ehctl::plant::DcmParams<float>{}));
+  auto state = servo.initial_state();
+  float sum = 0.0f;
+  for (int k = 0; k < n; ++k) sum += servo.step(state, {1.0f, angle[k], current[k], 1e-3f}).command;
+  return sum;
+}
