@@ -26,12 +26,16 @@ EHB_COMP = ["on", "off"]
 EHS_SCENARIOS = ["ehs-sine", "ehs-square"]
 EHS_CONTROLLERS = ["pid", "fuzzy", "smc"]
 EHS_COMP = ["none", "steady", "dynamic"]
+DCM_SCENARIOS = ["dcm-step"]
+DCM_CONTROLLERS = ["cascade"]
+DCM_COMP = ["on", "off"]
 SCALARS = ["double", "float"]
 
 
 def sim_cases():
     for scenarios, controllers, comps in ((EHB_SCENARIOS, EHB_CONTROLLERS, EHB_COMP),
-                                          (EHS_SCENARIOS, EHS_CONTROLLERS, EHS_COMP)):
+                                          (EHS_SCENARIOS, EHS_CONTROLLERS, EHS_COMP),
+                                          (DCM_SCENARIOS, DCM_CONTROLLERS, DCM_COMP)):
         for s in scenarios:
             for c in controllers:
                 for f in comps:

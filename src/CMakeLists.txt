@@ -54,6 +54,8 @@ add_library(ehctl_cli_core STATIC
   sim/ehs_identification.cpp
   sim/ehs_rig_identification.cpp
   sim/ehs_relay_test.cpp
+  dcm_params_yaml.cpp
+  sim/dcm_scenario.cpp
   sim/seed_statistics.cpp)
 target_include_directories(ehctl_cli_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ehctl_cli_core PUBLIC ehctl::ehctl CLI11::CLI11 ${EHCTL_YAML_TARGET}

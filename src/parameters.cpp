@@ -11,6 +11,8 @@ ParameterStore::ParameterStore(const std::string& set) {
     register_ehb_parameters(schema_, values_.ehb);
   else if (set == "ehs")
     register_ehs_parameters(schema_, values_.ehs);
+  else if (set == "dcm")
+    register_dcm_parameters(schema_, values_.dcm);
   else
     register_friction_parameters(schema_, values_.friction);
 }
@@ -55,6 +57,10 @@ const std::vector<ParameterSetInfo>& parameter_sets() {
        "EHS plant, true friction, sensors and controllers (paper B); keys plant.*, sensors.*, "
        "controller.* of `ehctl sim ehs-*`",
        &ehs_parameter_header},
+      {"dcm", "", true,
+       "DC-motor position servo: motor, true friction, sensors and controller; keys plant.*, "
+       "sensors.*, controller.* of `ehctl sim dcm-*`",
+       &dcm_parameter_header},
   };
   return sets;
 }

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "dcm_params_yaml.hpp"
 #include "ehb_params_yaml.hpp"
 #include "ehs_params_yaml.hpp"
 #include "friction_params_yaml.hpp"
@@ -27,6 +28,7 @@ struct Parameters {
   FrictionParameters friction{};
   EhbParameters ehb{};
   EhsParameters ehs{};
+  DcmParameters dcm{};
 };
 
 /// Parameters plus the schema that points into them (hence not copyable or movable).
@@ -64,7 +66,7 @@ std::unique_ptr<ParameterStore> load_parameters(const ParamOptions& options,
 
 /// A named set printed by `ehctl params NAME`.
 struct ParameterSetInfo {
-  std::string name;                                ///< "friction", "ehb", "ehs"
+  std::string name;                                ///< "friction", "ehb", "ehs", "dcm"
   std::string section;                             ///< key prefix printed ("" = whole store)
   bool available = false;                          ///< false: specified, not implemented yet
   std::string description;                         ///< one line for --help

@@ -10,7 +10,8 @@
 namespace ehctl::cli {
 
 void check_run_duration(double duration_s, const char* option) {
-  static_assert(sim::kEhbTick == sim::kEhsTick, "one tick for both plants");
+  static_assert(sim::kEhbTick == sim::kEhsTick && sim::kEhbTick == sim::kDcmTick,
+                "one tick for every plant");
   const std::string given = std::string(option) + " " + format_double(duration_s);
   if (!std::isfinite(duration_s) || duration_s < 0)
     throw InputError(given + ": must be a finite number of seconds >= 0 (0: the scenario's length)");
@@ -20,7 +21,19 @@ void check_run_duration(double duration_s, const char* option) {
 
 ScenarioChoice resolve_scenario_choice(const std::string& scenario, const std::string& controller,
                                        const std::string& friction_comp) {
-  ScenarioChoice c{scenario, controller, friction_comp, sim::is_ehs_scenario(scenario) ? "ehs" : "ehb"};
+  ScenarioChoice c{scenario, controller, friction_comp,
+                   sim::is_ehs_scenario(scenario)   ? "ehs"
+                   : sim::is_dcm_scenario(scenario) ? "dcm"
+                                                    : "ehb"};
+  if (c.plant == "dcm") {
+    if (c.friction_comp.empty()) c.friction_comp = "on";
+    if (c.controller.empty()) c.controller = "cascade";
+    if (c.friction_comp != "on" && c.friction_comp != "off")
+      throw InputError("--friction-comp " + c.friction_comp + ": the DC-motor scenarios take on|off");
+    if (c.controller != "cascade")
+      throw InputError("--controller " + c.controller + ": the DC-motor scenarios take cascade");
+    return c;
+  }
   if (c.plant == "ehs") {
     if (c.friction_comp.empty()) c.friction_comp = "steady";
     if (c.controller.empty()) c.controller = "pid";
@@ -39,7 +52,7 @@ ScenarioChoice resolve_scenario_choice(const std::string& scenario, const std::s
   if (c.controller.empty()) c.controller = "smc";
   if (!sim::is_ehb_scenario(c.scenario)) {
     throw InputError("unknown scenario '" + c.scenario +
-                     "' (available: ehb-rect, ehb-step, ehb-pedal, ehb-can-aeb, ehs-sine, ehs-square)");
+                     "' (available: ehb-rect, ehb-step, ehb-pedal, ehb-can-aeb, ehs-sine, ehs-square, dcm-step)");
   }
   if (c.friction_comp != "on" && c.friction_comp != "off") {
     throw InputError("--friction-comp " + c.friction_comp +
@@ -60,6 +73,8 @@ Options base_options(const ScenarioChoice& c, const ParamOptions& params, std::u
   Options options;
   if constexpr (std::is_same_v<Options, sim::EhsScenarioOptions>)
     options = values.ehs.scenario_options();
+  else if constexpr (std::is_same_v<Options, sim::DcmScenarioOptions>)
+    options = values.dcm.scenario_options();
   else
     options = values.ehb.scenario_options();
   options.scenario = c.scenario;
@@ -92,6 +107,13 @@ sim::EhsScenarioOptions ehs_scenario_options(const ScenarioChoice& c, const Para
   options.controller.type = c.controller == "fuzzy" ? control::EhsControllerType::kFuzzy
                             : c.controller == "smc" ? control::EhsControllerType::kSlidingMode
                                                     : control::EhsControllerType::kPid;
+  return options;
+}
+
+sim::DcmScenarioOptions dcm_scenario_options(const ScenarioChoice& c, const ParamOptions& params,
+                                             std::uint64_t seed, sim::Scalar scalar) {
+  auto options = base_options<sim::DcmScenarioOptions>(c, params, seed, scalar);
+  options.controller.friction_compensation = c.friction_comp == "on";
   return options;
 }
 

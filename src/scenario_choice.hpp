@@ -6,6 +6,7 @@
 #include <string>
 
 #include "parameters.hpp"
+#include "sim/dcm_scenario.hpp"
 #include "sim/ehb_scenario.hpp"
 #include "sim/ehs_scenario.hpp"
 
@@ -13,17 +14,17 @@ namespace ehctl::cli {
 
 struct ScenarioChoice {
   std::string scenario;
-  std::string controller;     ///< resolved: EHB smc|pid|fuzzy, EHS pid|fuzzy|smc
-  std::string friction_comp;  ///< resolved: EHB on|off, EHS none|steady|dynamic
-  /// The plant the scenario runs, "ehb" (paper A) or "ehs" (paper B); also the name of
-  /// the parameter set it reads (`ehctl params ehb|ehs`).
+  std::string controller;     ///< resolved: EHB smc|pid|fuzzy, EHS pid|fuzzy|smc, DCM cascade
+  std::string friction_comp;  ///< resolved: EHB on|off, EHS none|steady|dynamic, DCM on|off
+  /// The plant the scenario runs, "ehb" (paper A), "ehs" (paper B) or "dcm" (the DC-motor
+  /// servo); also the name of the parameter set it reads (`ehctl params ehb|ehs|dcm`).
   std::string plant;
   const char* parameter_set() const { return plant.c_str(); }
 };
 
 /// Fills in the scenario's defaults for empty `controller` / `friction_comp` (EHB smc
-/// and on, EHS pid and steady; on the EHS `off` means none) and checks the
-/// combination. Throws InputError naming the option.
+/// and on, EHS pid and steady, DCM cascade and on; on the EHS `off` means none) and
+/// checks the combination. Throws InputError naming the option.
 ScenarioChoice resolve_scenario_choice(const std::string& scenario, const std::string& controller,
                                        const std::string& friction_comp);
 
@@ -42,6 +43,10 @@ sim::EhbScenarioOptions ehb_scenario_options(const ScenarioChoice& choice,
                                              const std::string& compensator_file = "");
 /// The same for an EHS scenario (the `ehs` parameter set).
 sim::EhsScenarioOptions ehs_scenario_options(const ScenarioChoice& choice,
+                                             const ParamOptions& params, std::uint64_t seed,
+                                             sim::Scalar scalar);
+/// The same for a DC-motor servo scenario (the `dcm` parameter set).
+sim::DcmScenarioOptions dcm_scenario_options(const ScenarioChoice& choice,
                                              const ParamOptions& params, std::uint64_t seed,
                                              sim::Scalar scalar);
 

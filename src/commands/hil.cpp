@@ -1,5 +1,5 @@
 // ehctl hil [--scenario S] [--duration SEC] [--mode lockstep|realtime] [--rt] [--seed N]
-//   [--controller smc|pid|fuzzy] [--friction-comp on|off|none|steady|dynamic]
+//   [--controller smc|pid|fuzzy|cascade] [--friction-comp on|off|none|steady|dynamic]
 //   [--summary OUT.json] [--log OUT.lcmlog] [--params F] [--set k=v]...
 //
 // Launcher of the HIL bridge: a private network namespace so LCM's multicast stays on
@@ -198,6 +198,9 @@ void run_hil(const HilOptions& o) {
                      "socketcan:can0) with an ehb-* scenario");
   if (!o.can.empty() && o.controller == "pil")
     throw InputError("--can: the CAN endpoint is controller_node's, not the PIL adapter's");
+  if (!o.compensator.empty() && choice.plant == "dcm")
+    throw InputError("--compensator: the DC-motor scenarios compensate with the "
+                     "controller.compensator parameters");
 
   install_interrupt_handlers();
   for (const auto& what : remove_stale_runs())
@@ -249,7 +252,7 @@ void run_hil(const HilOptions& o) {
                                                       {"ehctl hil: " + compensator_source}));
     }
     common.insert(common.end(), {"--compensator", file});
-  } else {
+  } else if (choice.plant == "ehs") {
     // The EHS controller's LuGre compensator, likewise resolved once here.
     std::string file = o.compensator;
     if (file.empty()) {
@@ -259,6 +262,9 @@ void run_hil(const HilOptions& o) {
       compensator_source = "file " + file;
     }
     common.insert(common.end(), {"--compensator", file});
+  } else {
+    // The DC-motor servo compensates with its parameter set's controller.compensator.
+    compensator_source = "parameters (controller.compensator)";
   }
   if (!o.params.file.empty()) common.insert(common.end(), {"--params", o.params.file});
   for (const auto& s : o.params.sets) common.insert(common.end(), {"--set", s});
@@ -415,10 +421,11 @@ void register_hil_command(CLI::App& app) {
       "hil", "Run the plant and controller processes over LCM (hardware-in-the-loop bridge)");
   std::vector<std::string> scenarios = sim::ehb_scenarios();
   for (const auto& s : sim::ehs_scenarios()) scenarios.push_back(s);
+  for (const auto& s : sim::dcm_scenarios()) scenarios.push_back(s);
   command
       ->add_option("--scenario", o->scenario,
                    "ehb-rect | ehb-step | ehb-pedal (default; paper A's EHB) | ehb-can-aeb | ehs-sine | "
-                   "ehs-square (paper B's EHS), as `ehctl sim`")
+                   "ehs-square (paper B's EHS) | dcm-step (the DC-motor servo), as `ehctl sim`")
       ->check(CLI::IsMember(scenarios));
   command->add_option("--duration", o->duration,
                       "seconds (default: the scenario's length; longer runs repeat it)");
@@ -435,18 +442,19 @@ void register_hil_command(CLI::App& app) {
       ->type_name("OUT.lcmlog");
   command->add_option("--watchdog-ticks", o->watchdog_ticks,
                       "ticks without a valid command before the fail-safe: EHB backup mode, EHS "
-                      "valve centred (default 5)")
+                      "valve centred, DCM 0 V (default 5)")
       ->check(CLI::Range(1, 100000));
   command->add_option("--controller", o->controller,
                       "as `ehctl sim`: EHB smc (default) | pid | fuzzy; EHS pid (default) | "
-                      "fuzzy | smc; or pil: the ECU image under QEMU (examples/ecu_m4f)");
+                      "fuzzy | smc; DCM cascade (default); or pil: the ECU image under QEMU "
+                      "(examples/ecu_m4f)");
   command->add_option("--compensator", o->compensator,
                       "EHB: the four lines to compensate with (`ehctl identify rig ehb --out`); "
                       "default: that identification run first on this plant, cached")
       ->type_name("FILE");
   command->add_option("--friction-comp", o->friction_comp,
                       "as `ehctl sim`: EHB on (default) | off; EHS none | steady (default) | "
-                      "dynamic (off = none)");
+                      "dynamic (off = none); DCM on (default) | off");
   command->add_option("--can", o->can,
                       "EHB: the pressure request comes over CAN (bridge/can/ehb.dbc): start "
                       "ehctl-can-gateway on this python-can bus, e.g. "
@@ -459,7 +467,8 @@ void register_hil_command(CLI::App& app) {
       "traffic (udpm://239.255.76.67:7667?ttl=0) never leaves its loopback. The nodes\n"
       "plant_node and controller_node also run on their own with --lcm-url. EHB channels\n"
       "EHCTL_EHB_{SENSORS,COMMAND,PLANT_STATUS} (mode 3: backup), EHS\n"
-      "EHCTL_EHS_{SENSORS,COMMAND,PLANT_STATUS} (mode 1: valve centred), both\n"
+      "EHCTL_EHS_{SENSORS,COMMAND,PLANT_STATUS} (mode 1: valve centred), DCM\n"
+      "EHCTL_DCM_{SENSORS,COMMAND,PLANT_STATUS} (mode 1: 0 V), all\n"
       "EHCTL_CONTROLLER_STATUS. Every message is signed with a key made for the run\n"
       "(HMAC-SHA-256, 128 bits; --log OUT keeps it in OUT.key, mode 0600).\n"
       "Summary: {ticks, deadline_misses, rtt_us{p50,p99,p999,max}, watchdog_trips,\n"

@@ -1,5 +1,5 @@
 // ehctl sim SCENARIO [--params F] [--set K=V]... [--seed N | --seeds A-B] [--scalar double|float]
-//   [--friction-comp on|off] [--controller smc|pid|fuzzy] [--compensator FILE]
+//   [--friction-comp on|off] [--controller smc|pid|fuzzy|cascade] [--compensator FILE]
 //   [--csv OUT.csv] [--json OUT.json]
 #include <CLI/CLI.hpp>
 
@@ -30,8 +30,8 @@ struct SimOptions {
   ParamOptions params;
   std::uint64_t seed = 1;
   std::string scalar = "double";
-  std::string friction_comp;  // empty: the scenario's default (EHB on, EHS steady)
-  std::string controller;     // empty: the scenario's default (EHB smc, EHS pid)
+  std::string friction_comp;  // empty: the scenario's default (EHB on, EHS steady, DCM on)
+  std::string controller;     // empty: the scenario's default (EHB smc, EHS pid, DCM cascade)
   std::string seeds;        // "A-B": the metrics as mean ± standard error over the seeds
   std::string compensator;  // identify rig ehb|ehs output; empty: identify first (cached)
   std::string csv;
@@ -58,7 +58,13 @@ nlohmann::json compensator_json(const sim::EhbScenarioOptions& options) {
 
 // One seed's metrics as `ehctl sim --json` writes them.
 nlohmann::json seed_metrics(std::uint64_t seed, const sim::EhbScenarioOptions* ehb_base,
-                            const sim::EhsScenarioOptions* ehs_base) {
+                            const sim::EhsScenarioOptions* ehs_base,
+                            const sim::DcmScenarioOptions* dcm_base) {
+  if (dcm_base) {
+    auto options = *dcm_base;
+    options.seed = seed;
+    return dcm_metrics_json(sim::run_dcm_scenario(options).metrics);
+  }
   if (ehs_base) {
     auto options = *ehs_base;
     options.seed = seed;
@@ -109,7 +115,13 @@ void run_sim(const SimOptions& o) {
   // any seed runs.
   std::optional<sim::EhbScenarioOptions> ehb;
   std::optional<sim::EhsScenarioOptions> ehs;
-  if (choice.plant == "ehb") {
+  std::optional<sim::DcmScenarioOptions> dcm;
+  if (choice.plant == "dcm") {
+    if (!o.compensator.empty())
+      throw InputError("--compensator: the DC-motor scenarios compensate with the "
+                       "controller.compensator parameters");
+    dcm = dcm_scenario_options(choice, o.params, o.seed, scalar_of(o));
+  } else if (choice.plant == "ehb") {
     ehb = ehb_scenario_options(choice, o.params, o.seed, scalar_of(o), o.compensator);
     summary["compensator"] = compensator_json(*ehb);  // identifies first if needed
   } else {
@@ -126,7 +138,10 @@ void run_sim(const SimOptions& o) {
     if (!o.csv.empty()) throw InputError("--csv: one trace per run; not with --seeds");
     const sim::SeedRange range = sim::parse_seed_range(o.seeds);
     const auto runs = sim::run_seeds<nlohmann::json>(
-        range, [&](std::uint64_t seed) { return seed_metrics(seed, ehb ? &*ehb : nullptr, ehs ? &*ehs : nullptr); });
+        range, [&](std::uint64_t seed) {
+          return seed_metrics(seed, ehb ? &*ehb : nullptr, ehs ? &*ehs : nullptr,
+                              dcm ? &*dcm : nullptr);
+        });
     summary.erase("seed");
     summary["seeds"] = {{"first", range.first}, {"last", range.last}, {"count", range.count()}};
     summary["metrics"] = seed_table(runs);
@@ -145,7 +160,11 @@ void run_sim(const SimOptions& o) {
     }
     return;
   }
-  if (ehs) {
+  if (dcm) {
+    const sim::DcmRunResult result = sim::run_dcm_scenario(*dcm);
+    if (!o.csv.empty()) write_dcm_trace_csv(o.csv, result.trace);
+    summary["metrics"] = dcm_metrics_json(result.metrics);
+  } else if (ehs) {
     const sim::EhsRunResult result = sim::run_ehs_scenario(*ehs);
     // The trace first: when a metric is not finite (exit 1) it shows what happened.
     if (!o.csv.empty()) write_ehs_trace_csv(o.csv, result.trace);
@@ -176,7 +195,9 @@ void register_sim_command(CLI::App& app) {
                    "ehb-failsafe: the controller fails mid-pedal (scenario.fault), backup, "
                    "release (2.6 s)\n"
                    "ehs-sine: paper B force command 300-3000 N sine, period 6 s (12 s)\n"
-                   "ehs-square: paper B 300/3000 N square wave, period 6 s, starts low (12 s)")
+                   "ehs-square: paper B 300/3000 N square wave, period 6 s, starts low (12 s)\n"
+                   "dcm-step: DC-motor servo, quarter-turn angle steps 0 -> 90 -> 180 -> 90 -> 0 "
+                   "deg every 0.5 s from 0.1 s (2.5 s)")
       ->required()
       ->type_name("SCENARIO");
   add_param_options(*command, options->params);
@@ -206,10 +227,10 @@ void register_sim_command(CLI::App& app) {
       ->check(CLI::IsMember({"double", "float"}));
   command->add_option("--friction-comp", options->friction_comp,
                       "friction compensation: EHB on|off (default on); EHS none|steady|dynamic "
-                      "(off = none; default steady)");
+                      "(off = none; default steady); DCM on|off (default on)");
   command->add_option("--controller", options->controller,
                       "EHB smc (paper A, default) | pid | fuzzy (paper B's, on the EHB); EHS pid "
-                      "(default) | fuzzy (paper B) | smc");
+                      "(default) | fuzzy (paper B) | smc; DCM cascade (default)");
   command->add_option("--csv", options->csv, "write the 1 kHz trace here")->type_name("OUT.csv");
   command->add_option("--json", options->json, "write the summary here")->type_name("OUT.json");
   command->footer(
@@ -223,7 +244,10 @@ void register_sim_command(CLI::App& app) {
       "The error is judged at each 1 ms sampling instant: true p_m minus p_des.\n"
       "EHS (`ehctl params ehs`): rmse_n and max_abs_error_n over the run, error_at_max_force_n\n"
       "(sine: mean |error| within 50 ms of each maximum; square: last 10 % of each high\n"
-      "plateau), all of F_cmd minus the LOAD-CELL force; the controllers feed back (p1-p2)*A.");
+      "plateau), all of F_cmd minus the LOAD-CELL force; the controllers feed back (p1-p2)*A.\n"
+      "DCM (`ehctl params dcm`): the step figures of ehb-step in rad (rmse_rad settled,\n"
+      "rmse_total_rad, max_abs_error_rad, time_to_target_s, rise_time_10_90_s, overshoot_rad,\n"
+      "steady_state_error_rad) of the TRUE shaft angle minus the reference.");
   command->callback([options] { run_sim(*options); });
 }
 

@@ -80,6 +80,33 @@ void write_ehs_trace_csv(const std::string& path, const sim::EhsTrace& tr) {
   out.close();
 }
 
+nlohmann::json dcm_metrics_json(const sim::DcmMetrics& m) {
+  const bool na = !m.step_figures;
+  return {{"rmse_rad", metric("rmse_rad", m.rmse_rad, na || !m.target_reached)},
+          {"rmse_total_rad", metric("rmse_total_rad", m.rmse_total_rad, false)},
+          {"max_abs_error_rad", metric("max_abs_error_rad", m.max_abs_error_rad, false)},
+          {"time_to_target_s", metric("time_to_target_s", m.time_to_target_s, !m.target_reached)},
+          {"rise_time_10_90_s", metric("rise_time_10_90_s", m.rise_time_10_90_s, !m.risen)},
+          {"overshoot_rad", metric("overshoot_rad", m.overshoot_rad, na)},
+          {"steady_state_error_rad",
+           metric("steady_state_error_rad", m.steady_state_error_rad, na)}};
+}
+
+void write_dcm_trace_csv(const std::string& path, const sim::DcmTrace& tr) {
+  CsvWriter out(path, {"t_s", "position_reference_rad", "position_rad", "position_measured_rad",
+                       "error_rad", "velocity_rad_s", "velocity_estimate_rad_s",
+                       "velocity_reference_rad_s", "current_a", "current_measured_a", "voltage_v",
+                       "friction_torque_nm", "friction_compensation_nm", "fault"});
+  for (std::size_t k = 0; k < tr.t_s.size(); ++k) {
+    out.row({tr.t_s[k], tr.position_reference_rad[k], tr.position_rad[k],
+             tr.position_measured_rad[k], tr.position_rad[k] - tr.position_reference_rad[k],
+             tr.velocity_rad_s[k], tr.velocity_estimate_rad_s[k], tr.velocity_reference_rad_s[k],
+             tr.current_a[k], tr.current_measured_a[k], tr.voltage_v[k], tr.friction_torque_nm[k],
+             tr.friction_compensation_nm[k], double(tr.fault[k])});
+  }
+  out.close();
+}
+
 void print_metrics(std::ostream& out, const nlohmann::json& summary) {
   for (const char* key : {"scenario", "controller", "friction_comp", "scalar", "seed"}) {
     if (!summary.contains(key)) continue;

@@ -8,6 +8,7 @@
 #include <ostream>
 #include <string>
 
+#include "sim/dcm_scenario.hpp"
 #include "sim/ehb_scenario.hpp"
 #include "sim/ehs_scenario.hpp"
 
@@ -17,6 +18,8 @@ nlohmann::json ehb_metrics_json(const sim::EhbMetrics& m);
 void write_ehb_trace_csv(const std::string& path, const sim::EhbTrace& trace);
 nlohmann::json ehs_metrics_json(const sim::EhsMetrics& m);
 void write_ehs_trace_csv(const std::string& path, const sim::EhsTrace& trace);
+nlohmann::json dcm_metrics_json(const sim::DcmMetrics& m);
+void write_dcm_trace_csv(const std::string& path, const sim::DcmTrace& trace);
 /// "scenario ... seed ..." then one "key value" line per metric, 6 significant digits.
 void print_metrics(std::ostream& out, const nlohmann::json& summary);
 

@@ -7,11 +7,14 @@
 #include <type_traits>
 #include <vector>
 
+#include "ehctl/control/dcm_controller.hpp"
 #include "ehctl/control/ehb_pressure_controller.hpp"
 #include "ehctl/control/ehs_force_controller.hpp"
 #include "ehctl/core/fields.hpp"
 #include "ehctl/friction/lugre.hpp"
 #include "ehctl/friction/tustin.hpp"
+#include "ehctl/plant/dcm_params.hpp"
+#include "ehctl/plant/dcm_sensors.hpp"
 #include "ehctl/plant/ehb_params.hpp"
 #include "ehctl/plant/ehb_sensors.hpp"
 #include "ehctl/plant/ehs_params.hpp"
@@ -192,6 +195,15 @@ TEST(FieldList, EhsPlantSensorsAndController) {
   expect_single_place<plant::EhsParams>("plant");
   expect_single_place<plant::EhsSensorParams>("sensors");
   expect_single_place<EhsController>("controller");
+}
+
+template <typename T>
+using DcmController = typename control::DcmPositionController<T>::Params;
+
+TEST(FieldList, DcmPlantSensorsAndController) {
+  expect_single_place<plant::DcmParams>("plant");
+  expect_single_place<plant::DcmSensorParams>("sensors");
+  expect_single_place<DcmController>("controller");
 }
 
 TEST(FieldList, FrictionModels) {
