@@ -16,7 +16,7 @@ find_library(SODIUM_LIBRARY sodium REQUIRED)
 
 # Per plant: lcmt_<plant>_{sensors,command,plant_status}; one controller status for all.
 set(EHCTL_LCM_TYPES ehb_sensors ehb_command ehb_plant_status ehs_sensors ehs_command
-    ehs_plant_status controller_status)
+    ehs_plant_status dcm_sensors dcm_command dcm_plant_status controller_status)
 set(lcm_cpp_dir ${CMAKE_CURRENT_BINARY_DIR}/lcmtypes_cpp)
 set(lcm_py_dir ${CMAKE_CURRENT_BINARY_DIR}/python)
 set(lcm_sources)
@@ -67,9 +67,11 @@ add_library(ehctl_bridge_core STATIC
   src/plant_loop.cpp
   src/plant_node.cpp
   src/ehs_plant_node.cpp
+  src/dcm_plant_node.cpp
   src/controller_loop.cpp
   src/controller_node.cpp
   src/ehs_controller_node.cpp
+  src/dcm_controller_node.cpp
   src/node_main.cpp
   src/can_endpoint.cpp)
 add_dependencies(ehctl_bridge_core ehctl_lcmtypes)
@@ -97,7 +99,7 @@ install(TARGETS pil_adapter RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(EHCTL_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_executable(bridge_test test/message_gate_test.cpp test/memq_nodes_test.cpp
-                 test/memq_ehs_nodes_test.cpp test/message_auth_test.cpp
+                 test/memq_ehs_nodes_test.cpp test/memq_dcm_nodes_test.cpp test/message_auth_test.cpp
                  test/alloc_free_loops_test.cpp test/can_endpoint_test.cpp
                  ${PROJECT_SOURCE_DIR}/test/support/malloc_counter.cpp)
   target_link_libraries(bridge_test PRIVATE ehctl_bridge_core GTest::gtest_main)

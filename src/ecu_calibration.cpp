@@ -227,6 +227,11 @@ constexpr const char* kImageCompensation[2] = {"on", "steady"};
 
 ScenarioChoice pil_scenario_choice(const std::string& scenario, const std::string& friction_comp) {
   const bool ehs = sim::is_ehs_scenario(scenario);
+  if (!ehs && !sim::is_ehb_scenario(scenario)) {
+    resolve_scenario_choice(scenario, "", "");  // an unknown scenario: its own message
+    throw InputError("--controller pil: the ECU images run the EHB and EHS chains; " + scenario +
+                     " has no image");
+  }
   const ScenarioChoice choice =
       resolve_scenario_choice(scenario, kImageController[ehs], friction_comp);
   if (choice.friction_comp != kImageCompensation[ehs])

@@ -3,13 +3,15 @@
 by hand) with the PyPI `lcm` package and the Python types lcm-gen generated at build
 time (<build>/bridge/python/ehctl_lcm), summarise it, plot it and replay it. The plant
 is told by the channels the log holds: EHB (paper A: EHCTL_EHB_SENSORS /
-EHCTL_EHB_COMMAND) or EHS (paper B: EHCTL_EHS_SENSORS / EHCTL_EHS_COMMAND); a log with
-neither is an error.
+EHCTL_EHB_COMMAND), EHS (paper B: EHCTL_EHS_SENSORS / EHCTL_EHS_COMMAND) or the DC-motor
+servo (EHCTL_DCM_SENSORS / EHCTL_DCM_COMMAND); a log with none is an error.
 
   hil_log.py summary LOG [--json OUT.json]   plant, channels, ticks, answered samples, latency
   hil_log.py plot LOG --out OUT.png          EHB: pressures and p_des, motor torque, latency;
                                              EHS: force command vs load cell, valve command
-                                             and friction estimate, p1/p2/supply, latency
+                                             and friction estimate, p1/p2/supply, latency;
+                                             DCM: angle reference vs encoder, voltage and
+                                             friction estimate, current, latency
   hil_log.py replay LOG --key-file KEY --lcm-url URL [--speed S]
                                              publish the log's sensor samples again, each
                                              with a new freshness value and MAC
@@ -107,12 +109,31 @@ def _ehs_panels(sensors):
             Panel("pressure [MPa]", pressures)]
 
 
+# The default encoder (sensors.encoder_counts_per_rev = 2000); the log does not say.
+_DCM_RAD_PER_COUNT = 2 * math.pi / 2000
+
+
+def _dcm_panels(sensors):
+    angle = (Trace("θ* (scenario)", lambda s, c: s.position_reference_rad, style="k--"),
+             Trace("encoder (sensor)", lambda s, c: s.encoder_counts * _DCM_RAD_PER_COUNT))
+    voltage = (Trace("voltage u", lambda s, c: c.voltage_v, of="command"),
+               Trace("friction estimate T̂_f (right axis)", lambda s, c: c.friction_estimate_nm,
+                     of="command", style="C1-", right=True))
+    current = (Trace("current (sensor)", lambda s, c: s.current_a),)
+    return [Panel("angle [rad]", angle),
+            Panel("voltage [V]", voltage, ylabel_right="friction estimate T̂_f [N·m]", faults=True),
+            Panel("current [A]", current)]
+
+
 PLANTS = (
     Plant("ehb", "EHCTL_EHB_SENSORS", "EHCTL_EHB_COMMAND", "EHCTL_EHB_PLANT_STATUS",
           "lcmt_ehb_sensors", "lcmt_ehb_command", "lcmt_ehb_plant_status", _ehb_panels),
     Plant("ehs", "EHCTL_EHS_SENSORS", "EHCTL_EHS_COMMAND", "EHCTL_EHS_PLANT_STATUS",
           "lcmt_ehs_sensors", "lcmt_ehs_command", "lcmt_ehs_plant_status", _ehs_panels,
           fault_label="fault (valve centred)"),
+    Plant("dcm", "EHCTL_DCM_SENSORS", "EHCTL_DCM_COMMAND", "EHCTL_DCM_PLANT_STATUS",
+          "lcmt_dcm_sensors", "lcmt_dcm_command", "lcmt_dcm_plant_status", _dcm_panels,
+          fault_label="fault (0 V)"),
 )
 
 

@@ -19,7 +19,8 @@ using namespace ehctl::bridge;
 int main(int argc, char** argv) {
   CLI::App app{"controller_node: the scenario's controller on float, answering each sensor "
                "message with a command echoing its seq: EHB EHCTL_EHB_SENSORS -> "
-               "EHCTL_EHB_COMMAND, EHS EHCTL_EHS_SENSORS -> EHCTL_EHS_COMMAND"};
+               "EHCTL_EHB_COMMAND, EHS EHCTL_EHS_SENSORS -> EHCTL_EHS_COMMAND, DCM "
+               "EHCTL_DCM_SENSORS -> EHCTL_DCM_COMMAND"};
   CommonNodeOptions common;
   double duration = 0;
   add_common_options(app, common);

@@ -34,10 +34,10 @@ void add_common_options(CLI::App& app, CommonNodeOptions& o) {
   app.add_option("--cpu", o.cpu, "with --rt: pin the node (and LCM's receive thread) to this CPU");
   app.add_option("--controller", o.controller,
                  "as `ehctl sim`: EHB smc (default) | pid | fuzzy; EHS pid (default) | fuzzy | "
-                 "smc");
+                 "smc; DCM cascade (default)");
   app.add_option("--friction-comp", o.friction_comp,
                  "as `ehctl sim`: EHB on (default) | off; EHS none | steady (default) | dynamic "
-                 "(off = none)");
+                 "(off = none); DCM on (default) | off");
   app.add_option("--summary", o.summary, "write the node's summary JSON here")->type_name("OUT.json");
   app.add_option("--key-file", o.key_file,
                  "the run's 32-byte MAC key (mode 0600; `ehctl hil` makes one per run): every "
@@ -81,6 +81,13 @@ sim::EhsScenarioOptions ehs_scenario_options(const CommonNodeOptions& o) {
   auto options = cli::ehs_scenario_options(scenario_choice(o), o.params, o.seed, sim::Scalar::kFloat);
   cli::use_rig_ehs_compensator(options, o.params, o.compensator);
   return options;
+}
+
+sim::DcmScenarioOptions dcm_scenario_options(const CommonNodeOptions& o) {
+  if (!o.compensator.empty())
+    throw cli::InputError("--compensator: the DC-motor scenarios compensate with the "
+                          "controller.compensator parameters");
+  return cli::dcm_scenario_options(scenario_choice(o), o.params, o.seed, sim::Scalar::kFloat);
 }
 
 nlohmann::json apply_rt(const CommonNodeOptions& o, const char* node) {

@@ -44,6 +44,8 @@ cli::ScenarioChoice scenario_choice(const CommonNodeOptions& options);
 sim::EhbScenarioOptions scenario_options(const CommonNodeOptions& options);
 /// The same for an EHS scenario (the `ehs` parameter set).
 sim::EhsScenarioOptions ehs_scenario_options(const CommonNodeOptions& options);
+/// The same for a DC-motor servo scenario (the `dcm` parameter set).
+sim::DcmScenarioOptions dcm_scenario_options(const CommonNodeOptions& options);
 /// The run's key from --key-file; disabled with --no-auth; InputError without either.
 MessageAuth node_auth(const CommonNodeOptions& options);
 /// The reject counts by category, for a node's summary.

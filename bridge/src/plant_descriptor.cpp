@@ -2,6 +2,8 @@
 
 #include "commands/sim_output.hpp"
 #include "controller_node.hpp"
+#include "dcm_controller_node.hpp"
+#include "dcm_plant_node.hpp"
 #include "ehs_controller_node.hpp"
 #include "ehs_plant_node.hpp"
 #include "errors.hpp"
@@ -67,10 +69,35 @@ const PlantDescriptor kEhs{
       return cli::ehs_metrics_json(static_cast<const EhsPlantNode&>(p).metrics());
     }};
 
+const PlantDescriptor kDcm{
+    "dcm",
+    "the DC-motor position servo",
+    &sim::dcm_scenarios,
+    "cascade (default)",
+    kDcmSensorsChannel,
+    kDcmCommandChannel,
+    kDcmPlantStatusChannel,
+    "lcmt_dcm_sensors",
+    "lcmt_dcm_command",
+    "lcmt_dcm_plant_status",
+    [](LcmInterface& lcm, const CommonNodeOptions& common, const PlantLoopOptions& loop)
+        -> std::unique_ptr<PlantLoop> {
+      auto o = with_loop<DcmPlantNodeOptions>(loop);
+      o.scenario = dcm_scenario_options(common);
+      return std::make_unique<DcmPlantNode>(lcm, o);
+    },
+    [](LcmInterface& lcm, const CommonNodeOptions& common, const MessageAuth& auth)
+        -> std::unique_ptr<ControllerLoop> {
+      return std::make_unique<DcmControllerNode>(lcm, dcm_scenario_options(common), auth);
+    },
+    [](const PlantLoop& p) {
+      return cli::dcm_metrics_json(static_cast<const DcmPlantNode&>(p).metrics());
+    }};
+
 }  // namespace
 
 const std::vector<const PlantDescriptor*>& plant_descriptors() {
-  static const std::vector<const PlantDescriptor*> plants{&kEhb, &kEhs};
+  static const std::vector<const PlantDescriptor*> plants{&kEhb, &kEhs, &kDcm};
   return plants;
 }
 

@@ -17,7 +17,7 @@ using namespace ehctl::bridge;
 int main(int argc, char** argv) {
   CLI::App app{"plant_node: the scenario's plant (double) + DAQ emulation at 1 kHz on LCM: "
                "EHB EHCTL_EHB_SENSORS -> EHCTL_EHB_COMMAND, EHS EHCTL_EHS_SENSORS -> "
-               "EHCTL_EHS_COMMAND"};
+               "EHCTL_EHS_COMMAND, DCM EHCTL_DCM_SENSORS -> EHCTL_DCM_COMMAND"};
   CommonNodeOptions common;
   PlantLoopOptions loop;
   std::string mode = "lockstep";
@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1.0, 20000.0));
   app.add_option("--watchdog-ticks", loop.watchdog_ticks,
                  "ticks without a valid command before the fail-safe: EHB backup mode, EHS valve "
-                 "centred (default 5)")
+                 "centred, DCM 0 V (default 5)")
       ->check(CLI::Range(1, 100000));
   app.add_option("--lockstep-timeout", loop.lockstep_timeout_s,
                  "lockstep: seconds to wait for a command before counting a miss (default 1)");

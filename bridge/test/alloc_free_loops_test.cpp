@@ -8,6 +8,8 @@
 
 #include "../../test/support/malloc_counter.hpp"
 #include "controller_node.hpp"
+#include "dcm_controller_node.hpp"
+#include "dcm_plant_node.hpp"
 #include "ehs_controller_node.hpp"
 #include "ehs_plant_node.hpp"
 #include "fake_bus.hpp"
@@ -78,6 +80,22 @@ TEST(AllocationFreeLoops, EhsPlantAndControllerLoops10000Ticks) {
   o.auth = test_auth();
   EhsControllerNode controller(bus, o.scenario, o.auth);
   EhsPlantNode plant(bus, o);
+  EXPECT_EQ(allocations_of_run(plant, controller), 0u);
+  EXPECT_EQ(plant.stats().ticks, 10000);
+  EXPECT_EQ(plant.stats().commands_applied, 10000);
+  EXPECT_EQ(plant.stats().rejected.total(), 0);
+  EXPECT_EQ(bus.dropped(), 0);
+}
+
+TEST(AllocationFreeLoops, DcmPlantAndControllerLoops10000Ticks) {
+  test::FakeBus bus;
+  DcmPlantNodeOptions o;
+  o.scenario.scalar = sim::Scalar::kFloat;
+  o.duration_s = 9.999;  // t = 0 … 9.999 s: 10,000 samples (the 2.5 s scenario repeated)
+  o.wait_controller_s = 1;
+  o.auth = test_auth();
+  DcmControllerNode controller(bus, o.scenario, o.auth);
+  DcmPlantNode plant(bus, o);
   EXPECT_EQ(allocations_of_run(plant, controller), 0u);
   EXPECT_EQ(plant.stats().ticks, 10000);
   EXPECT_EQ(plant.stats().commands_applied, 10000);

@@ -1,0 +1,34 @@
+#pragma once
+/// @file
+/// The controller side of the bridge for the DC-motor servo:
+/// DcmPositionController<float> (the embedded side on float, as the other plants')
+/// behind LCM, built as `ehctl sim dcm-* --scalar float` builds it. One accepted
+/// EHCTL_DCM_SENSORS message → one EHCTL_DCM_COMMAND echoing its seq and utime.
+#include "controller_loop.hpp"
+#include "dcm_lcm.hpp"
+
+namespace ehctl::bridge {
+
+class DcmControllerNode final : public ControllerLoop {
+ public:
+  using Controller = control::DcmPositionController<float>;
+
+  /// Subscribes to EHCTL_DCM_SENSORS of `lcm`. Throws cli::InputError for invalid
+  /// parameters.
+  DcmControllerNode(LcmInterface& lcm, const sim::DcmScenarioOptions& options,
+                    const MessageAuth& auth = MessageAuth{});
+
+  /// Every value finite and within the sensors' ranges; otherwise the safe command
+  /// (0 V) and the fault flag, the controller's state untouched.
+  bool sample_in_range(const DcmSensorsMessage& m) const;
+
+ private:
+  void compute(const DcmSensorsMessage& m, DcmCommandMessage& cmd);
+
+  sim::DcmScenarioOptions options_;
+  Controller controller_;
+  Controller::State state_;
+  Controller::Output last_{};  ///< published again (with the safe command) for a rejected sample
+};
+
+}  // namespace ehctl::bridge

@@ -1,0 +1,154 @@
+// The DC-motor servo's plant and controller nodes over memq:// (in-process LCM, nothing
+// on the network): a lockstep run equal to `ehctl sim dcm-step --scalar float`, the
+// fail-safe (0 V) on a silent controller and its end, and corrupted samples never
+// reaching the voltage command.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "dcm_controller_node.hpp"
+#include "dcm_plant_node.hpp"
+#include "rt_util.hpp"
+
+namespace ehctl::bridge {
+namespace {
+
+using ehctl_lcm::lcmt_dcm_command;
+using ehctl_lcm::lcmt_dcm_sensors;
+
+sim::DcmScenarioOptions step(bool compensation) {
+  sim::DcmScenarioOptions o;
+  o.seed = 5;
+  o.scalar = sim::Scalar::kFloat;
+  o.controller.friction_compensation = compensation;
+  return o;
+}
+
+void pump(LcmInterface& lcm) {
+  while (lcm.handle_until(monotonic_ns()) > 0) {
+  }
+}
+
+TEST(DcmLockstep, BothNodesOverMemqEqualTheOfflineSimulation) {
+  for (const bool compensation : {true, false}) {
+    Lcm lcm("memq://");
+    DcmPlantNodeOptions po;
+    po.scenario = step(compensation);
+    po.wait_controller_s = 0;
+    DcmPlantNode plant(lcm, po);
+    DcmControllerNode controller(lcm, po.scenario);
+    std::string error;
+    ASSERT_TRUE(plant.run(error)) << error;
+    const auto offline = sim::run_dcm_scenario(po.scenario).metrics;
+    const auto hil = plant.metrics();
+    EXPECT_EQ(plant.stats().ticks, 2501);
+    EXPECT_EQ(plant.stats().deadline_misses, 0);
+    EXPECT_EQ(hil.rmse_rad, offline.rmse_rad);
+    EXPECT_EQ(hil.rmse_total_rad, offline.rmse_total_rad);
+    EXPECT_EQ(hil.max_abs_error_rad, offline.max_abs_error_rad);
+    EXPECT_EQ(hil.time_to_target_s, offline.time_to_target_s);
+    EXPECT_EQ(hil.overshoot_rad, offline.overshoot_rad);
+    EXPECT_EQ(hil.steady_state_error_rad, offline.steady_state_error_rad);
+  }
+}
+
+TEST(DcmPlantNode, SilentControllerGivesZeroVoltsAndTheNextCommandResumes) {
+  Lcm lcm("memq://");
+  DcmPlantNodeOptions po;
+  po.scenario = step(true);
+  po.watchdog_ticks = 5;
+  DcmPlantNode plant(lcm, po);
+  std::vector<std::uint8_t> buf;
+  const auto answer = [&](std::int64_t k, double u) {
+    lcmt_dcm_command c{};
+    c.seq = k;
+    c.utime = k * 1000;
+    c.voltage_v = u;
+    publish_message(lcm, kDcmCommandChannel, c, buf);
+    pump(lcm);
+  };
+  std::int64_t k = 0;
+  plant.publish_sample(k);
+  answer(k, 3.0);
+  plant.finish_tick(k++);
+  EXPECT_EQ(plant.applied_voltage(), 3.0);
+  for (int silent = 1; silent <= 5; ++silent, ++k) {
+    plant.publish_sample(k);
+    plant.finish_tick(k);
+    EXPECT_EQ(plant.fail_safe(), silent == 5) << silent;
+    EXPECT_EQ(plant.applied_voltage(), silent < 5 ? 3.0 : 0.0) << silent;  // held, then 0 V
+  }
+  plant.publish_sample(k);
+  answer(k, 30.0);  // beyond the 24 V supply: refused, still the fail-safe
+  plant.finish_tick(k++);
+  EXPECT_TRUE(plant.fail_safe());
+  EXPECT_EQ(plant.stats().rejected.invalid, 1);
+  plant.publish_sample(k);
+  answer(k, -2.0);
+  plant.finish_tick(k);
+  EXPECT_FALSE(plant.fail_safe());
+  EXPECT_EQ(plant.applied_voltage(), -2.0);
+}
+
+TEST(DcmControllerNode, CorruptedSampleGivesZeroVoltsAndAFaultAndIsCounted) {
+  Lcm lcm("memq://");
+  DcmControllerNode node(lcm, step(true));
+  std::vector<lcmt_dcm_command> commands;
+  lcm.subscribe(kDcmCommandChannel, [&](const void* d, int n) {
+    lcmt_dcm_command c;
+    ASSERT_TRUE(decode_message(d, n, c));
+    commands.push_back(c);
+  });
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<std::uint8_t> buf;
+  std::int64_t seq = 0;
+  std::vector<bool> bad;
+  const auto send = [&](lcmt_dcm_sensors m, bool is_bad) {
+    m.seq = seq;
+    m.utime = seq * 1000;
+    ++seq;
+    publish_message(lcm, kDcmSensorsChannel, m, buf);
+    bad.push_back(is_bad);
+  };
+  lcmt_dcm_sensors good{};
+  good.position_reference_rad = 1.0;
+  good.encoder_counts = 100;
+  good.current_a = 0.2;
+  send(good, false);
+  for (double lcmt_dcm_sensors::* field :
+       {&lcmt_dcm_sensors::position_reference_rad, &lcmt_dcm_sensors::current_a}) {
+    for (const double value : {nan, inf, -inf}) {
+      auto m = good;
+      m.*field = value;
+      send(m, true);
+      send(good, false);
+    }
+  }
+  auto far = good;
+  far.current_a = 500;  // beyond the sensor's ±12 A
+  send(far, true);
+  far = good;
+  far.encoder_counts = std::int64_t(1) << 50;  // not a word the encoder makes
+  send(far, true);
+  send(good, false);
+  pump(lcm);
+  ASSERT_EQ(commands.size(), bad.size());
+  for (std::size_t i = 0; i < commands.size(); ++i) {
+    const auto& c = commands[i];
+    EXPECT_EQ(c.seq, std::int64_t(i));
+    EXPECT_TRUE(std::isfinite(c.voltage_v)) << i;
+    EXPECT_LE(std::abs(c.voltage_v), 24.0) << i;
+    EXPECT_EQ(bool(c.fault), bool(bad[i])) << i;
+    if (bad[i]) {
+      EXPECT_EQ(c.voltage_v, 0.0) << i;
+    }
+  }
+  EXPECT_EQ(node.fault_count(), 8);
+  EXPECT_GT(commands.back().voltage_v, 0.0);  // the good samples still drive the motor
+}
+
+}  // namespace
+}  // namespace ehctl::bridge
