@@ -65,8 +65,9 @@ def set_text(value):
 
 
 def family_of(scenario):
-    """The parameter set an `ehctl sim` scenario reads: ehs-* the `ehs` set, else `ehb`."""
-    return "ehs" if scenario.startswith("ehs") else "ehb"
+    """The parameter set an `ehctl sim` scenario reads: the plant its name starts with
+    (ehb-* the `ehb` set, ehs-* `ehs`, dcm-* `dcm`)."""
+    return scenario.split("-", 1)[0]
 
 
 def flatten(tree, prefix=""):
