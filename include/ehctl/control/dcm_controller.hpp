@@ -67,9 +67,10 @@ class DcmPositionController {
     /// `τ_m·s² + (1 + kp/k)·s + ki/k`; both poles at −ω_v (critically damped) give
     /// `kp = k·(2·ω_v·τ_m − 1)`, `ki = k·ω_v²·τ_m`. The outer P loop crosses over at
     /// ω_v/4 (`position.kp`), where the inner loop is all but transparent. ω_v =
-    /// 2π·30 Hz: a tenth of the 1 kHz rate's Nyquist band with the tick's delay and the
-    /// speed filter costing < 20° there. The compensator is the plant's nominal
-    /// friction (a toy plant: no identification run).
+    /// 2π·30 Hz: below a tenth of the 500 Hz Nyquist frequency, where the hold's half
+    /// tick, the difference's half tick and the 1 ms speed filter cost ≈ 21° of phase
+    /// (5° + 5° + 11°). The compensator is the plant's nominal friction (a toy plant:
+    /// no identification run).
     static Params from_plant(const plant::DcmParams<T>& plant,
                              T velocity_bandwidth = T(2) * kPi<T> * T(30)) {
       Params p;
