@@ -9,42 +9,32 @@
 #include <cstdint>
 
 #include "dcm_lcm.hpp"
-#include "plant_loop.hpp"
+#include "held_command_plant_node.hpp"
 
 namespace ehctl::bridge {
 
-struct DcmPlantNodeOptions : PlantLoopOptions {
-  sim::DcmScenarioOptions scenario{};
-};
+using DcmPlantNodeOptions = ScenarioPlantNodeOptions<sim::DcmScenarioOptions>;
 
-class DcmPlantNode final : public PlantLoop {
+class DcmPlantNode final
+    : public HeldCommandPlantNode<DcmPlantNode, sim::DcmScenarioOptions, plant::DcmPlant<double>,
+                                  plant::DcmSensors<double>, sim::DcmMetricsAccumulator,
+                                  DcmPlantStatusMessage> {
  public:
   /// Throws cli::InputError for invalid parameters.
   DcmPlantNode(LcmInterface& lcm, const DcmPlantNodeOptions& options);
 
-  bool fail_safe() const { return watchdog_.tripped(); }
   /// The voltage applied over the last tick [V].
   double applied_voltage() const { return applied_; }
-  /// The scenario's metrics (its first pass) so far.
-  sim::DcmMetrics metrics() const { return scoring_.metrics(); }
 
   void publish_sample(std::int64_t k) override;
   void publish_status(std::int64_t k) override;
 
- private:
-  void watchdog_changed(bool tripped) override;
-  void apply_tick(std::int64_t k, bool fresh) override;
-  const char* mode_name() const override { return fail_safe() ? "fail-safe" : "active"; }
-
-  DcmPlantNodeOptions options_;
-  plant::DcmPlant<double> plant_;
-  plant::DcmPlant<double>::State state_;
-  plant::DcmSensors<double> sensors_;
-  sim::DcmMetricsAccumulator scoring_;
-  DcmPlantStatusMessage status_{};
-  std::int64_t scenario_ticks_ = 0;
-  double voltage_ = 0;  ///< newest valid command [V]
-  double applied_ = 0;  ///< what the plant got over the last tick [V]
+  // The pieces HeldCommandPlantNode asks for.
+  static std::int64_t scenario_ticks(const sim::DcmScenarioOptions& o);
+  static plant::DcmPlant<double> make_plant(const sim::DcmScenarioOptions& o);
+  static plant::DcmPlant<double>::State initial_state(const plant::DcmPlant<double>& plant,
+                                                      const sim::DcmScenarioOptions& o);
+  static void check(const sim::DcmScenarioOptions& o);
 };
 
 }  // namespace ehctl::bridge

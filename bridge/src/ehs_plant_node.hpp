@@ -9,42 +9,32 @@
 #include <cstdint>
 
 #include "ehs_lcm.hpp"
-#include "plant_loop.hpp"
+#include "held_command_plant_node.hpp"
 
 namespace ehctl::bridge {
 
-struct EhsPlantNodeOptions : PlantLoopOptions {
-  sim::EhsScenarioOptions scenario{};
-};
+using EhsPlantNodeOptions = ScenarioPlantNodeOptions<sim::EhsScenarioOptions>;
 
-class EhsPlantNode final : public PlantLoop {
+class EhsPlantNode final
+    : public HeldCommandPlantNode<EhsPlantNode, sim::EhsScenarioOptions, plant::EhsPlant<double>,
+                                  plant::EhsSensors<double>, sim::EhsMetricsAccumulator,
+                                  EhsPlantStatusMessage> {
  public:
   /// Throws cli::InputError for invalid parameters.
   EhsPlantNode(LcmInterface& lcm, const EhsPlantNodeOptions& options);
 
-  bool fail_safe() const { return watchdog_.tripped(); }
   /// The valve command applied over the last tick [-1..1].
   double applied_valve_command() const { return applied_; }
-  /// The scenario's metrics (its first pass) so far.
-  sim::EhsMetrics metrics() const { return scoring_.metrics(); }
 
   void publish_sample(std::int64_t k) override;
   void publish_status(std::int64_t k) override;
 
- private:
-  void watchdog_changed(bool tripped) override;
-  void apply_tick(std::int64_t k, bool fresh) override;
-  const char* mode_name() const override { return fail_safe() ? "fail-safe" : "active"; }
-
-  EhsPlantNodeOptions options_;
-  plant::EhsPlant<double> plant_;
-  plant::EhsPlant<double>::State state_;
-  plant::EhsSensors<double> sensors_;
-  sim::EhsMetricsAccumulator scoring_;
-  EhsPlantStatusMessage status_{};
-  std::int64_t scenario_ticks_ = 0;
-  double valve_ = 0;    ///< newest valid valve command
-  double applied_ = 0;  ///< what the plant got over the last tick
+  // The pieces HeldCommandPlantNode asks for.
+  static std::int64_t scenario_ticks(const sim::EhsScenarioOptions& o);
+  static plant::EhsPlant<double> make_plant(const sim::EhsScenarioOptions& o);
+  static plant::EhsPlant<double>::State initial_state(const plant::EhsPlant<double>& plant,
+                                                      const sim::EhsScenarioOptions& o);
+  static void check(const sim::EhsScenarioOptions& o);
 };
 
 }  // namespace ehctl::bridge
