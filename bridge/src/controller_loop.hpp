@@ -4,6 +4,7 @@
 /// EHS): the sensor channel's sequence check and rejection counts, compute-time
 /// accounting, and the status channel (EHCTL_CONTROLLER_STATUS). A controller node
 /// adds only its message types, its range check and its controller.
+#include <cmath>
 #include <cstdint>
 #include <type_traits>
 #include <vector>
@@ -15,6 +16,23 @@
 #include "rt_util.hpp"
 
 namespace ehctl::bridge {
+
+/// What a controller node sends: a command and its fault flag. The default is the safe
+/// command (0) with the fault set, for a sample the node refuses.
+struct GuardedCommand {
+  double command = 0;
+  bool fault = true;
+};
+
+/// A controller output as sent by the nodes whose safe command is 0 (EHS, DC motor):
+/// the controller's command, or the safe command with the fault set when the controller
+/// reports a fault or its command is not finite.
+template <typename Output>
+GuardedCommand guarded_command(const Output& out) {
+  const double command = double(out.command);
+  if (!std::isfinite(command) || out.fault) return {};
+  return {command, false};
+}
 
 class ControllerLoop {
  public:

@@ -26,22 +26,16 @@ bool DcmControllerNode::sample_in_range(const DcmSensorsMessage& m) const {
 }
 
 void DcmControllerNode::compute(const DcmSensorsMessage& m, DcmCommandMessage& cmd) {
-  double voltage = 0;  // the safe command: 0 V
-  bool fault = true;
+  GuardedCommand sent;  // the safe command: 0 V
   if (sample_in_range(m)) {
     const auto sample =
         dcm_from_sensors_message(m, options_.sensors.encoder_resolution());
     auto input = sim::dcm_controller_input<float>(m.position_reference_rad, sample);
     input.dt = float(sim::kDcmTick);
     last_ = controller_.step(state_, input);
-    voltage = double(last_.command);
-    fault = last_.fault;
-    if (!std::isfinite(voltage) || last_.fault) {
-      voltage = 0;
-      fault = true;
-    }
+    sent = guarded_command(last_);
   }
-  dcm_fill_command(voltage, double(last_.velocity), double(last_.estimate), fault, cmd);
+  dcm_fill_command(sent.command, double(last_.velocity), double(last_.estimate), sent.fault, cmd);
 }
 
 }  // namespace ehctl::bridge

@@ -37,22 +37,17 @@ bool ehs_sample_in_range(const EhsSensorsMessage& m, const sim::EhsScenarioOptio
 
 void EhsControllerNode::compute(const EhsSensorsMessage& m,
                                 EhsCommandMessage& cmd) {
-  double valve = 0;  // the safe command: valve centre, the cylinder holds
-  bool fault = true;
+  GuardedCommand sent;  // the safe command: valve centre, the cylinder holds
   if (sample_in_range(m)) {
     const auto sample = ehs_from_sensors_message(m, options_.sensors.encoder_resolution);
     auto input =
         sim::ehs_controller_input<float>(m.force_command_n, m.force_command_rate_n_s, sample);
     input.dt = float(sim::kEhsTick);
     last_ = controller_.step(state_, input);
-    valve = double(last_.command);
-    fault = last_.fault;
-    if (!std::isfinite(valve) || last_.fault) {
-      valve = 0;
-      fault = true;
-    }
+    sent = guarded_command(last_);
   }
-  ehs_fill_command(valve, double(last_.pressure_force), double(last_.estimate), fault, cmd);
+  ehs_fill_command(sent.command, double(last_.pressure_force), double(last_.estimate), sent.fault,
+                   cmd);
 }
 
 }  // namespace ehctl::bridge

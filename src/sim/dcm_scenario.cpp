@@ -105,12 +105,7 @@ DcmMetrics DcmMetricsAccumulator::metrics() const {
 
 template <typename T>
 control::DcmPositionController<T> make_dcm_controller(const DcmScenarioOptions& o) {
-  if (const Status s = o.sensors.validate(); !s) bad_input("sensors", s);
-  if (const Status s = o.controller.validate(); !s) bad_input("controller", s);
-  control::DcmPositionController<T> controller(
-      field_cast<typename control::DcmPositionController<T>::Params>(o.controller));
-  if (const Status s = controller.status(); !s) bad_input("controller", s);
-  return controller;
+  return make_checked_controller<control::DcmPositionController<T>>(o);
 }
 
 template control::DcmPositionController<double> make_dcm_controller<double>(

@@ -101,12 +101,7 @@ EhsMetrics EhsMetricsAccumulator::metrics() const {
 
 template <typename T>
 control::EhsForceController<T> make_ehs_controller(const EhsScenarioOptions& o) {
-  if (const Status s = o.sensors.validate(); !s) bad_input("sensors", s);
-  if (const Status s = o.controller.validate(); !s) bad_input("controller", s);
-  control::EhsForceController<T> controller(
-      field_cast<typename control::EhsForceController<T>::Params>(o.controller));
-  if (const Status s = controller.status(); !s) bad_input("controller", s);
-  return controller;
+  return make_checked_controller<control::EhsForceController<T>>(o);
 }
 
 template control::EhsForceController<double> make_ehs_controller<double>(

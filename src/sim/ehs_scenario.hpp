@@ -108,4 +108,16 @@ plant::EhsPlant<double> make_ehs_plant(const plant::EhsParams<double>& params,
 /// Throws InputError "what.field: rule".
 [[noreturn]] void bad_input(const std::string& what, const Status& s);
 
+/// A plant's controller (one library class, as the EHS's and the DC motor's) built from
+/// the scenario's controller parameters cast to its scalar; throws InputError for
+/// invalid sensors or controller parameters.
+template <typename Controller, typename Scenario>
+Controller make_checked_controller(const Scenario& o) {
+  if (const Status s = o.sensors.validate(); !s) bad_input("sensors", s);
+  if (const Status s = o.controller.validate(); !s) bad_input("controller", s);
+  Controller controller(field_cast<typename Controller::Params>(o.controller));
+  if (const Status s = controller.status(); !s) bad_input("controller", s);
+  return controller;
+}
+
 }  // namespace ehctl::sim
