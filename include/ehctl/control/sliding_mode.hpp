@@ -147,7 +147,10 @@ class SlidingModePressureController {
 
   explicit SlidingModePressureController(const Params& params = Params{},
                                          const Compensator& compensator = Compensator{})
-      : params_(params), compensator_(compensator) {
+      : params_(params),
+        compensator_(compensator),
+        rest_{params.rest_speed, params.hydraulic_gain, params.stroke_per_rad,
+              params.rest_speed_band} {
     status_ = params_.validate();
     if (status_) status_ = compensator_.status();
   }
@@ -180,20 +183,13 @@ class SlidingModePressureController {
     const T s = error_rate + p.lambda * error;
 
     // The piston's motion, or at rest the motion the surface asks for.
-    T speed = in.motor_speed * p.stroke_per_rad;
-    T weight = T(1);
-    if (std::abs(in.motor_speed) < p.rest_speed) {
-      speed = (in.pressure_desired_rate - p.lambda * error) / p.hydraulic_gain * p.stroke_per_rad;
-      if (p.rest_speed_band > T(0)) weight = std::fmin(T(1), std::abs(speed) / p.rest_speed_band);
-    }
-    const T load_per_pa = speed < T(0) ? p.load_torque_per_pa - weight * (p.load_torque_per_pa -
-                                                                           p.back_drive_torque_per_pa)
-                                       : p.load_torque_per_pa;
-    T friction_torque = T(0);
-    if (p.friction_compensation) {
-      friction_torque = weight * compensator_.force(state.compensator, speed);
-      compensator_.step(state.compensator, speed, dt);
-    }
+    const auto motion = rest_.motion(in.motor_speed, in.pressure_desired_rate - p.lambda * error);
+    const T load_per_pa =
+        motion.speed < T(0)
+            ? p.load_torque_per_pa - motion.weight * (p.load_torque_per_pa - p.back_drive_torque_per_pa)
+            : p.load_torque_per_pa;
+    const T friction_torque =
+        p.friction_compensation ? rest_.torque(compensator_, state.compensator, motion, dt) : T(0);
 
     const T equivalent = load_per_pa * in.pressure + p.damping * in.motor_speed +
                          p.inertia / p.hydraulic_gain *
@@ -208,6 +204,7 @@ class SlidingModePressureController {
  private:
   Params params_;
   Compensator compensator_;
+  RestCompensation<T> rest_;
   Status status_;
 };
 
