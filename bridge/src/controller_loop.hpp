@@ -137,6 +137,30 @@ class ControllerLoop {
   ehctl_lcm::lcmt_controller_status status_{};
 };
 
+/// What the controller nodes of the plants with one library controller share (EHS, DC
+/// motor): the scenario's options, the controller built as `ehctl sim --scalar float`
+/// builds it, its state and its last output. A plant adds the sample subscription
+/// (answer_samples), its range check and the command message.
+template <typename Scenario, typename ControllerType>
+class ScenarioControllerNode : public ControllerLoop {
+ public:
+  using Controller = ControllerType;
+
+ protected:
+  ScenarioControllerNode(LcmInterface& lcm, const Scenario& options, const MessageAuth& auth,
+                         Controller controller)
+      : ControllerLoop(lcm, auth),
+        options_(options),
+        controller_(controller),
+        state_(controller_.initial_state()) {}
+
+  Scenario options_;
+  Controller controller_;
+  typename Controller::State state_;
+  /// published again (with the safe command) for a rejected sample
+  typename Controller::Output last_{};
+};
+
 /// An encoder word within ±2^40 counts (far beyond any piston's travel); beyond it, a
 /// corrupted one.
 inline bool plausible_encoder_counts(std::int64_t counts) {

@@ -6,10 +6,7 @@ namespace ehctl::bridge {
 
 DcmControllerNode::DcmControllerNode(LcmInterface& lcm, const sim::DcmScenarioOptions& options,
                                      const MessageAuth& auth)
-    : ControllerLoop(lcm, auth),
-      options_(options),
-      controller_(sim::make_dcm_controller<float>(options)),
-      state_(controller_.initial_state()) {
+    : ScenarioControllerNode(lcm, options, auth, sim::make_dcm_controller<float>(options)) {
   answer_samples<DcmSensorsMessage, DcmCommandMessage>(
       kDcmSensorsChannel, kDcmCommandChannel,
       [this](const auto& m, auto& cmd) { compute(m, cmd); });

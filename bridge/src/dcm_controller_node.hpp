@@ -9,10 +9,9 @@
 
 namespace ehctl::bridge {
 
-class DcmControllerNode final : public ControllerLoop {
+class DcmControllerNode final
+    : public ScenarioControllerNode<sim::DcmScenarioOptions, control::DcmPositionController<float>> {
  public:
-  using Controller = control::DcmPositionController<float>;
-
   /// Subscribes to EHCTL_DCM_SENSORS of `lcm`. Throws cli::InputError for invalid
   /// parameters.
   DcmControllerNode(LcmInterface& lcm, const sim::DcmScenarioOptions& options,
@@ -24,11 +23,6 @@ class DcmControllerNode final : public ControllerLoop {
 
  private:
   void compute(const DcmSensorsMessage& m, DcmCommandMessage& cmd);
-
-  sim::DcmScenarioOptions options_;
-  Controller controller_;
-  Controller::State state_;
-  Controller::Output last_{};  ///< published again (with the safe command) for a rejected sample
 };
 
 }  // namespace ehctl::bridge

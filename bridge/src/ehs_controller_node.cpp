@@ -6,10 +6,7 @@ namespace ehctl::bridge {
 
 EhsControllerNode::EhsControllerNode(LcmInterface& lcm, const sim::EhsScenarioOptions& options,
                                      const MessageAuth& auth)
-    : ControllerLoop(lcm, auth),
-      options_(options),
-      controller_(sim::make_ehs_controller<float>(options)),
-      state_(controller_.initial_state()) {
+    : ScenarioControllerNode(lcm, options, auth, sim::make_ehs_controller<float>(options)) {
   answer_samples<EhsSensorsMessage, EhsCommandMessage>(
       kEhsSensorsChannel, kEhsCommandChannel,
       [this](const auto& m, auto& cmd) { compute(m, cmd); });

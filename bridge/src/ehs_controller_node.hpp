@@ -9,10 +9,9 @@
 
 namespace ehctl::bridge {
 
-class EhsControllerNode final : public ControllerLoop {
+class EhsControllerNode final
+    : public ScenarioControllerNode<sim::EhsScenarioOptions, control::EhsForceController<float>> {
  public:
-  using Controller = control::EhsForceController<float>;
-
   /// Subscribes to EHCTL_EHS_SENSORS of `lcm`. Throws cli::InputError for invalid
   /// parameters.
   EhsControllerNode(LcmInterface& lcm, const sim::EhsScenarioOptions& options,
@@ -24,11 +23,6 @@ class EhsControllerNode final : public ControllerLoop {
 
  private:
   void compute(const EhsSensorsMessage& m, EhsCommandMessage& cmd);
-
-  sim::EhsScenarioOptions options_;
-  Controller controller_;
-  Controller::State state_;
-  Controller::Output last_{};  ///< published again (with the safe command) for a rejected sample
 };
 
 /// The bounds of EhsControllerNode::sample_in_range (the PIL adapter checks the same).
