@@ -4,6 +4,7 @@
 /// EHS): the sensor channel's sequence check and rejection counts, compute-time
 /// accounting, and the status channel (EHCTL_CONTROLLER_STATUS). A controller node
 /// adds only its message types, its range check and its controller.
+#include <cmath>
 #include <cstdint>
 #include <type_traits>
 #include <vector>
@@ -15,6 +16,23 @@
 #include "rt_util.hpp"
 
 namespace ehctl::bridge {
+
+/// What a controller node sends: a command and its fault flag. The default is the safe
+/// command (0) with the fault set, for a sample the node refuses.
+struct GuardedCommand {
+  double command = 0;
+  bool fault = true;
+};
+
+/// A controller output as sent by the nodes whose safe command is 0 (EHS, DC motor):
+/// the controller's command, or the safe command with the fault set when the controller
+/// reports a fault or its command is not finite.
+template <typename Output>
+GuardedCommand guarded_command(const Output& out) {
+  const double command = double(out.command);
+  if (!std::isfinite(command) || out.fault) return {};
+  return {command, false};
+}
 
 class ControllerLoop {
  public:
@@ -117,6 +135,30 @@ class ControllerLoop {
   int command_size_ = 0;
   std::int64_t commands_resent_ = 0, late_copies_ = 0;
   ehctl_lcm::lcmt_controller_status status_{};
+};
+
+/// What the controller nodes of the plants with one library controller share (EHS, DC
+/// motor): the scenario's options, the controller built as `ehctl sim --scalar float`
+/// builds it, its state and its last output. A plant adds the sample subscription
+/// (answer_samples), its range check and the command message.
+template <typename Scenario, typename ControllerType>
+class ScenarioControllerNode : public ControllerLoop {
+ public:
+  using Controller = ControllerType;
+
+ protected:
+  ScenarioControllerNode(LcmInterface& lcm, const Scenario& options, const MessageAuth& auth,
+                         Controller controller)
+      : ControllerLoop(lcm, auth),
+        options_(options),
+        controller_(controller),
+        state_(controller_.initial_state()) {}
+
+  Scenario options_;
+  Controller controller_;
+  typename Controller::State state_;
+  /// published again (with the safe command) for a rejected sample
+  typename Controller::Output last_{};
 };
 
 /// An encoder word within ±2^40 counts (far beyond any piston's travel); beyond it, a
