@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "ehctl/control/fuzzy/partition_engine.hpp"
 #include "ehctl/core/crc.hpp"
 #include "csv.hpp"
 #include "errors.hpp"
@@ -16,18 +17,23 @@ namespace {
 // bit for bit (a float widened to double is exact, %a prints it exactly).
 class Assignments {
  public:
-  void f(const std::string& target, float value) {
-    char text[48];
-    if (std::isinf(value))
-      std::snprintf(text, sizeof text, "%sstd::numeric_limits<float>::infinity()",
-                    value < 0 ? "-" : "");
-    else if (std::isnan(value))
-      throw InputError(target + ": not a number, no calibration can hold it");
-    else
-      std::snprintf(text, sizeof text, "%af", double(value));
-    line(target, text);
-  }
+  void f(const std::string& target, float value) { line(target, literal(target, value)); }
   void b(const std::string& target, bool value) { line(target, value ? "true" : "false"); }
+  void i(const std::string& target, unsigned long long value) {
+    line(target, std::to_string(value));
+  }
+  /// A term from its factory, which computes the inverse edge widths from the corners
+  /// in float, as it did here.
+  void term(const std::string& target, const control::fuzzy::Term<float>& t) {
+    const bool triangle = t.shape() == control::fuzzy::TermShape::kTriangle;
+    if (!t.piecewise_linear() || (triangle && t.b() != t.c()))
+      throw InputError(target + ": only trimf / trapmf terms go into a calibration");
+    std::string call = std::string("ehctl::control::fuzzy::Term<float>::") +
+                       (triangle ? "triangle(" : "trapezoid(") + literal(target, t.a()) + ", " +
+                       literal(target, t.b()) + ", ";
+    if (!triangle) call += literal(target, t.c()) + ", ";
+    line(target, call + literal(target, t.d()) + ")");
+  }
   template <typename Enum>
   void e(const std::string& target, Enum value, const char* type) {
     line(target, std::string("static_cast<") + type + ">(" +
@@ -36,6 +42,17 @@ class Assignments {
   const std::string& text() const { return text_; }
 
  private:
+  static std::string literal(const std::string& target, float value) {
+    char text[48];
+    if (std::isinf(value))
+      std::snprintf(text, sizeof text, "%sstd::numeric_limits<float>::infinity()",
+                    value < 0 ? "-" : "");
+    else if (std::isnan(value))
+      throw InputError(target + ": not a number, no calibration can hold it");
+    else
+      std::snprintf(text, sizeof text, "%af", double(value));
+    return text;
+  }
   void line(const std::string& target, const std::string& value) {
     text_ += "  " + target + " = " + value + ";\n";
   }
@@ -88,6 +105,82 @@ void lugre_branch(Assignments& a, const std::string& p,
   a.f(p + ".sigma0", q.sigma0);
   a.f(p + ".sigma1", q.sigma1);
   a.f(p + ".sigma2", q.sigma2);
+}
+
+using FuzzyModule = control::fuzzy::PartitionEngine<float, 7>;
+
+void overlap(Assignments& a, const std::string& p, const FuzzyModule::Centroid::Overlap& o) {
+  a.f(p + ".a", o.a);
+  a.f(p + ".width", o.width);
+  a.f(p + ".sum", o.sum);
+  a.f(p + ".fall", o.fall);
+  a.f(p + ".rise", o.rise);
+  a.f(p + ".apex", o.apex);
+  a.f(p + ".a0", o.a0);
+  a.f(p + ".a1", o.a1);
+  a.f(p + ".m0", o.m0);
+  a.f(p + ".m1", o.m1);
+  a.f(p + ".m2", o.m2);
+  a.i(p + ".left", o.left);
+  a.i(p + ".right", o.right);
+  a.i(p + ".middle", o.middle);
+}
+
+std::string at(const std::string& p, std::size_t i) { return p + "[" + std::to_string(i) + "]"; }
+
+// One fuzzy module's precomputed tables (fuzzy/partition_engine.hpp), every field.
+void fuzzy_module(Assignments& a, const std::string& p, const FuzzyModule::Tables& t) {
+  for (std::size_t i = 0; i < 2; ++i) {
+    a.f(at(p + ".input_minimum", i), t.input_minimum[i]);
+    a.f(at(p + ".input_maximum", i), t.input_maximum[i]);
+  }
+  a.f(p + ".fallback", t.fallback);
+  a.e(p + ".conjunction", t.conjunction, "ehctl::control::fuzzy::TNorm");
+  const auto& r = t.rules;
+  a.i(p + ".rules.window", r.window);
+  a.i(p + ".rules.outputs", r.outputs);
+  for (std::size_t i = 0; i < r.inputs.size(); ++i) {
+    const std::string q = at(p + ".rules.inputs", i);
+    const auto& in = r.inputs[i];
+    for (std::size_t s = 0; s < in.foot.size(); ++s) {
+      a.f(at(q + ".foot", s), in.foot[s]);
+      a.term(at(q + ".term", s), in.term[s]);
+      a.i(at(q + ".original", s), in.original[s]);
+    }
+    a.i(q + ".last_first", in.last_first);
+  }
+  for (std::size_t k = 0; k < r.cells.size(); ++k) {
+    a.i(at(p + ".rules.cells", k) + ".term[0]", r.cells[k].term[0]);
+    a.f(at(p + ".rules.cells", k) + ".weight[0]", r.cells[k].weight[0]);
+  }
+  const auto& c = t.centroid;
+  for (std::size_t k = 0; k < c.term_a0.size(); ++k) {
+    a.f(at(p + ".centroid.term_a0", k), c.term_a0[k]);
+    a.f(at(p + ".centroid.term_a1", k), c.term_a1[k]);
+    a.f(at(p + ".centroid.term_m0", k), c.term_m0[k]);
+    a.f(at(p + ".centroid.term_m1", k), c.term_m1[k]);
+    a.f(at(p + ".centroid.term_m2", k), c.term_m2[k]);
+  }
+  for (std::size_t i = 0; i < c.pair_count; ++i) overlap(a, at(p + ".centroid.pair", i), c.pair[i]);
+  for (std::size_t i = 0; i < c.triple_count; ++i)
+    overlap(a, at(p + ".centroid.triple", i), c.triple[i]);
+  a.i(p + ".centroid.count", c.count);
+  a.i(p + ".centroid.pair_count", c.pair_count);
+  a.i(p + ".centroid.triple_count", c.triple_count);
+  a.f(p + ".centroid.center", c.center);
+  a.b(p + ".centroid.product", c.product);
+  a.b(p + ".centroid.valid", c.valid);
+}
+
+// The tables of a module the host built; the image runs only the engine's fast path.
+FuzzyModule::Tables fuzzy_tables(const control::FuzzyFrictionController<float>::Engine& engine,
+                                 const char* module) {
+  FuzzyModule::Tables t;
+  if (!FuzzyModule::tables_of(engine, t))
+    throw InputError(std::string("--emit-c: the fuzzy ") + module +
+                     " module does not take the engine's fast path (a partition of triangles; "
+                     "see fuzzy/partition_engine.hpp), the only one the ECU image runs");
+  return t;
 }
 
 CalibrationHeader header(const char* what, const char* command, const char* name_space,
@@ -207,17 +300,25 @@ CalibrationHeader ehs_calibration_header(const sim::EhsScenarioOptions& options)
   a.f("c.params.smc.switching_gain", s.switching_gain);
   a.f("c.params.smc.boundary_layer", s.boundary_layer);
   a.f("c.sample_time", float(sim::kEhsTick));
+  // The two fuzzy modules as the engine's fast path precomputes them (the centroid
+  // tables in double): the image builds its PartitionEngines from these.
+  fuzzy_module(a, "c.friction_module", fuzzy_tables(controller.fuzzy().friction_module(), "friction"));
+  fuzzy_module(a, "c.pd_module", fuzzy_tables(controller.fuzzy().pd_module(), "PD"));
   return header("the EHS force controller's calibration (float)", "ehctl params ehs --emit-c",
                 "ehs_calibration",
                 "#include \"ehctl/control/ehs_force_controller.hpp\"\n",
-                "/// EhsForceController's parameters and the loop's constants.\n"
-                "template <typename Chain = ehctl::control::EhsForceController<float>>\n"
+                "/// Everything EhsForceController's calibration constructor takes; `Chain` is an\n"
+                "/// EhsForceController<float, ...> (CompiledEhsForceController: the fuzzy\n"
+                "/// modules run from the tables), and the loop's constants.\n"
+                "template <typename Chain = ehctl::control::CompiledEhsForceController<float>>\n"
                 "struct Calibration {\n"
                 "  typename Chain::Params params;\n"
+                "  /// The fuzzy modules' tables (module 1 friction, module 2 PD).\n"
+                "  ehctl::control::fuzzy::PartitionEngine<float, 7>::Tables friction_module, pd_module;\n"
                 "  float sample_time;  ///< dt of each step [s]\n"
                 "};\n",
-                "template <typename Chain = ehctl::control::EhsForceController<float>>\n"
-                "Calibration<Chain> calibration()", a);
+                "template <typename Chain = ehctl::control::CompiledEhsForceController<float>>\n"
+                "constexpr Calibration<Chain> calibration()", a);
 }
 
 // The images' chains: EHB SMC with compensation, EHS two-module fuzzy with the steady

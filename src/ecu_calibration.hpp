@@ -3,9 +3,10 @@
 // header. Everything the float controller chain's setup computes (in double or in
 // float) on the host — the pedal filter's steady Kalman gain, the four-line
 // compensator fitted to the friction model, the plant-derived model terms of the SMC,
-// the pressure map — is written as exact hexadecimal float literals, so the firmware
-// builds the same controller from constants (EhbPressureController's calibration
-// constructor) without running the setup.
+// the pressure map, the EHS fuzzy modules' rule, membership and centroid tables — is
+// written as exact hexadecimal float literals, so the firmware builds the same
+// controller from constants (the calibration constructors of EhbPressureController and
+// EhsForceController) without running the setup.
 #include <cstdint>
 #include <string>
 

@@ -46,8 +46,9 @@ set(no_heap_flags
     -Wl,--wrap=_malloc_r -Wl,--wrap=_calloc_r -Wl,--wrap=_realloc_r -Wl,--wrap=_free_r
     -Wl,--wrap=_sbrk -Wl,--wrap=printf -Wl,--wrap=puts -Wl,--wrap=fwrite -Wl,--wrap=fputs)
 
-function(ecu_image name stack_bytes)
-  add_executable(${name} ecu_loop.cpp board_mps2_an386.cpp startup.cpp ${ARGN})
+# An executable with the images' flags, startup and board support.
+function(ecu_executable name stack_bytes)
+  add_executable(${name} board_mps2_an386.cpp startup.cpp ${ARGN})
   set_target_properties(${name} PROPERTIES SUFFIX .elf LINK_DEPENDS ${link_script})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${gen}
                              ${EHCTL_ROOT}/include)
@@ -58,13 +59,22 @@ function(ecu_image name stack_bytes)
   target_link_options(${name} PRIVATE -T${link_script} -Wl,--defsym=__stack_size=${stack_bytes}
                       -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/${name}.map ${no_heap_flags})
   target_link_libraries(${name} PRIVATE m)
+endfunction()
+
+# An image: the 1 kHz loop (ecu_loop.cpp) around one controller chain.
+function(ecu_image name stack_bytes)
+  ecu_executable(${name} ${stack_bytes} ecu_loop.cpp ${ARGN})
   add_custom_command(TARGET ${name} POST_BUILD COMMAND ${CMAKE_SIZE} $<TARGET_FILE:${name}>
                      VERBATIM)
 endfunction()
 
 ecu_image(ehb_smc 2048 ehb_smc.cpp ${gen}/ehb_calibration.hpp)
-# The fuzzy engines are built at boot (their setup temporaries are on the stack).
-ecu_image(ehs_fuzzy 8192 ehs_fuzzy.cpp ${gen}/ehs_calibration.hpp)
+ecu_image(ehs_fuzzy 2048 ehs_fuzzy.cpp ${gen}/ehs_calibration.hpp)
+
+# Proof that the image-wide checks bite: the EHS controller set up at boot (fuzzy
+# engines, centroid tables in double), which tests/check_image.py must report.
+ecu_executable(setup_probe 8192 tests/setup_probe.cpp ${gen}/ehs_calibration.hpp)
+set_target_properties(setup_probe PROPERTIES EXCLUDE_FROM_ALL ON)
 
 # Proof that the no-heap rule bites: this links malloc and must FAIL to link
 # (tests/check_image.py builds it and expects the failure).

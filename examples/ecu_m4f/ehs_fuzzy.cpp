@@ -1,17 +1,21 @@
 // Image `ehs_fuzzy`: paper B's two-module fuzzy force controller with the steady LuGre
-// friction estimate and the command-rate feed-forward (EhsForceController on float).
+// friction estimate and the command-rate feed-forward (EhsForceController on float),
+// its fuzzy modules run from the calibration's precomputed tables
+// (CompiledEhsForceController), so neither the fuzzy engine nor its setup is linked.
 #include "board.hpp"
 #include "ecu_image.hpp"
 #include "ehs_calibration.hpp"
 
 namespace {
 
-using Controller = ehctl::control::EhsForceController<float>;
+using Controller = ehctl::control::CompiledEhsForceController<float>;
 using ehctl::pil::EhsSample;
 using ehctl::pil::Reply;
 
-const auto g_calibration = ehs_calibration::calibration<Controller>();
-const Controller g_controller(g_calibration.params);
+// In flash: the controller copies its tables from here, nothing is computed at boot.
+constexpr auto kCalibration = ehs_calibration::calibration<Controller>();
+const Controller g_controller(kCalibration.params, kCalibration.friction_module,
+                              kCalibration.pd_module);
 Controller::State g_state{};
 bool g_ok = false;
 
@@ -26,7 +30,7 @@ extern "C" __attribute__((noinline)) void ecu_controller_step(const EhsSample& s
   in.p2 = s.p2;
   in.supply_pressure = s.supply_pressure;
   in.position = s.position;
-  in.dt = g_calibration.sample_time;
+  in.dt = kCalibration.sample_time;
   const std::uint32_t start = board::counter();
   __asm volatile("" ::: "memory");
   const Controller::Output out = g_controller.step(g_state, in);

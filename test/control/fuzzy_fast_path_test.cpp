@@ -2,16 +2,21 @@
 // centroid): which term sets and rule bases take it, and that it gives the general
 // path's results — the same activations bit for bit, the same centroid to 1e-12 — on
 // the PD table and on random irregular partitions (trapezoids, shoulders, gaps,
-// shuffled terms, weights), for every AND/implication combination.
+// shuffled terms, weights), for every AND/implication combination. And PartitionEngine,
+// the fast path run from the tables an engine precomputed: the engine's outputs bit for
+// bit on the same systems.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <random>
 #include <vector>
 
 #include "ehctl/control/fuzzy/engine.hpp"
+#include "ehctl/control/fuzzy/partition_engine.hpp"
 #include "ehctl/control/fuzzy_friction_controller.hpp"
 
 namespace {
@@ -433,6 +438,154 @@ TEST(FuzzyFastPath, PartitionCentroidAgainstExactCentroidDirectly) {
       EXPECT_NEAR(got.value, want.value, 1e-12);
     }
   }
+}
+
+// ---- PartitionEngine: the fast path from its precomputed tables ----------------------
+
+template <typename T>
+bool same_bits(T a, T b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+// The module from `engine`'s tables gives engine.evaluate() bit for bit: outputs,
+// fault and fallback flag, on `xs` and on non-finite inputs.
+template <typename E>
+void expect_tables_give_the_engine(const E& engine, std::vector<std::array<double, 2>> xs) {
+  using T = typename E::Scalar;
+  using Module = PartitionEngine<T, E::kMaxTerms>;
+  typename Module::Tables tables;
+  ASSERT_TRUE(Module::tables_of(engine, tables));
+  const Module module(tables);
+  ASSERT_TRUE(module.status()) << module.status().field();
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const double bad : {nan, inf, -inf}) {
+    xs.push_back({bad, 0.0});
+    xs.push_back({0.0, bad});
+  }
+  int fired = 0;
+  for (const auto& x : xs) {
+    const typename E::Inputs in{static_cast<T>(x[0]), static_cast<T>(x[1])};
+    const auto want = engine.evaluate(in);
+    const auto got = module.evaluate({in[0], in[1]});
+    ASSERT_TRUE(same_bits(want.outputs[0], got.outputs[0]))
+        << x[0] << ", " << x[1] << ": " << want.outputs[0] << " vs " << got.outputs[0];
+    ASSERT_EQ(want.fault, got.fault) << x[0] << ", " << x[1];
+    ASSERT_EQ(want.defaulted, got.defaulted) << x[0] << ", " << x[1];
+    fired += want.ok();
+  }
+  EXPECT_GT(fired, 0);
+}
+
+TEST(FuzzyPartitionEngine, FrictionControllerModulesFromTablesBitForBit) {
+  auto xs = random_inputs(-1, 1, 5000, 21);  // 10 % past the universe on each side
+  for (int i = -12; i <= 12; ++i)
+    for (int j = -12; j <= 12; ++j) xs.push_back({i / 12.0, j / 12.0});  // feet and centres
+  using F = FuzzyFrictionController<float>;
+  using D = FuzzyFrictionController<double>;
+  for (const TNorm and_ : {TNorm::kMinimum, TNorm::kProduct})
+    for (const auto& table : {&kFuzzyPdRules, &ehctl::control::kFuzzyFrictionRules}) {
+      // The uniform output terms and the EHS chain's gentler inner ones.
+      expect_tables_give_the_engine(F::Engine(F::module_params(*table, and_)), xs);
+      expect_tables_give_the_engine(F::Engine(F::module_params(*table, and_, 0.05f, 0.12f)), xs);
+      expect_tables_give_the_engine(D::Engine(D::module_params(*table, and_)), xs);
+      expect_tables_give_the_engine(D::Engine(D::module_params(*table, and_, 0.05, 0.12)), xs);
+    }
+}
+
+using IrregularOne = Engine<double, 2, 1, 9, 81>;
+
+TEST(FuzzyPartitionEngine, IrregularPartitionsFromTablesBitForBit) {
+  std::mt19937_64 rng(20261217);
+  int systems = 0;
+  for (int trial = 0; trial < 20; ++trial)
+    for (const Method m : kMethods) {
+      const auto two = random_system(rng, m);  // keep its first output
+      IrregularOne::Params p;
+      p.add_input(two.inputs[0]);
+      p.add_input(two.inputs[1]);
+      p.add_output(two.outputs[0]);
+      for (std::size_t r = 0; r < two.rule_count; ++r)
+        p.add_rule(IrregularOne::RuleType::make({two.rules[r].antecedent[0], two.rules[r].antecedent[1]},
+                                                {two.rules[r].consequent[0]}, two.rules[r].weight));
+      p.conjunction = m.conjunction;
+      p.implication = m.implication;
+      const IrregularOne e(p);
+      ASSERT_TRUE(e.status());
+      ASSERT_TRUE(e.fast_rules() && e.fast_centroid(0));
+      expect_tables_give_the_engine(e, probing_inputs(two, 300 + trial));
+      ++systems;
+    }
+  EXPECT_EQ(systems, 80);
+}
+
+TEST(FuzzyPartitionEngine, NoFiredRuleGivesTheFallbackAsTheEngine) {
+  // Rules only in the first row: inputs elsewhere fire nothing.
+  auto p = grid(triangles(-1, 1, 5), triangles(-1, 1, 5), triangles(0, 1, 5));
+  p.rule_count = 5;
+  p.outputs[0].default_value = 0.25;
+  const Small e(p);
+  ASSERT_TRUE(e.fast_rules() && e.fast_centroid(0));
+  expect_tables_give_the_engine(e, {{0.5, 0.5}, {-1.0, 0.3}, {1.0, 1.0}, {-0.9, -0.2}});
+  using Module = PartitionEngine<double, 5>;
+  Module::Tables t;
+  ASSERT_TRUE(Module::tables_of(e, t));
+  const auto r = Module(t).evaluate({0.5, 0.5});
+  EXPECT_EQ(r.outputs[0], 0.25);
+  EXPECT_EQ(r.defaulted, 1u);
+  EXPECT_FALSE(r.ok());
+}
+
+TEST(FuzzyPartitionEngine, EnginesOffTheFastPathHaveNoTables) {
+  using Module = PartitionEngine<double, 5>;
+  Module::Tables t;
+  t.fallback = 42;
+  auto p = grid(triangles(-1, 1, 5), triangles(-1, 1, 5), triangles(0, 1, 5));
+  p.fast_path = false;
+  EXPECT_FALSE(Module::tables_of(Small(p), t));
+  p.fast_path = true;
+  p.outputs[0].terms[1] = Term<double>::trapezoid(0, 0.25, 0.4, 0.4);  // general centroid
+  EXPECT_FALSE(Module::tables_of(Small(p), t));
+  p = grid(triangles(-1, 1, 5), triangles(-1, 1, 5), triangles(0, 1, 5));
+  p.rules[3].connective = Connective::kOr;  // general rules
+  EXPECT_FALSE(Module::tables_of(Small(p), t));
+  p.rules[3].antecedent[0] = 9;  // invalid engine
+  EXPECT_FALSE(Module::tables_of(Small(p), t));
+  EXPECT_EQ(t.fallback, 42) << "untouched on failure";
+}
+
+TEST(FuzzyPartitionEngine, TablesIndexingPastTheArraysAreRefused) {
+  using Module = PartitionEngine<double, 5>;
+  Module::Tables good;
+  ASSERT_TRUE(Module::tables_of(
+      Small(grid(triangles(-1, 1, 5), triangles(-1, 1, 5), triangles(0, 1, 5))), good));
+  ASSERT_TRUE(Module(good).status());
+  auto refused = [](const Module::Tables& t, const char* field) {
+    const Module m(t);
+    EXPECT_FALSE(m.status());
+    EXPECT_STREQ(m.status().field(), field);
+    const auto r = m.evaluate({0.1, 0.2});
+    EXPECT_TRUE(std::isnan(r.outputs[0]));
+    EXPECT_EQ(r.fault, EvaluationFault::kInvalidEngine);
+  };
+  auto t = good;
+  t.rules.window = 4;
+  refused(t, "rules");
+  t = good;
+  t.rules.inputs[1].last_first = 4;
+  refused(t, "rules.last_first");
+  t = good;
+  t.rules.cells[7].term[0] = 5;
+  refused(t, "rules.cells");
+  t = good;
+  t.centroid.pair[0].right = 5;
+  refused(t, "centroid.pair");
+  t = good;
+  t.centroid.valid = false;
+  refused(t, "centroid");
+  t = good;
+  t.input_maximum[0] = t.input_minimum[0];
+  refused(t, "input range");
 }
 
 }  // namespace

@@ -90,19 +90,34 @@ TEST(EcuCalibration, EhbPedalSameControllerBitForBit) { expect_same_ehb_run("ehb
 TEST(EcuCalibration, EhbRectSameControllerBitForBit) { expect_same_ehb_run("ehb-rect"); }
 TEST(EcuCalibration, EhbStepSameControllerBitForBit) { expect_same_ehb_run("ehb-step"); }
 
+// The image's chain as ehs_fuzzy.cpp builds it: the fuzzy modules from the
+// calibration's tables (a constant expression there, in flash), no fuzzy setup.
+control::CompiledEhsForceController<float> ehs_from_calibration() {
+  using Image = control::CompiledEhsForceController<float>;
+  static constexpr auto c = ehs_calibration::calibration<Image>();
+  return Image(c.params, c.friction_module, c.pd_module);
+}
+
 TEST(EcuCalibration, EhsFuzzySameControllerBitForBit) {
   const auto o = cli::ehs_scenario_options(cli::pil_scenario_choice("ehs-sine", ""), {}, 1,
                                            sim::Scalar::kFloat);
   const auto host = sim::make_ehs_controller<float>(o);
-  const auto c = ehs_calibration::calibration();
-  const control::EhsForceController<float> image(c.params);
-  ASSERT_TRUE(image.status());
+  const auto image = ehs_from_calibration();
+  ASSERT_TRUE(host.fuzzy().friction_module().fast_rules());
+  ASSERT_TRUE(image.status()) << image.status().field() << ": " << image.status().rule();
+  EXPECT_EQ(image.params().type, control::EhsControllerType::kFuzzy);
+  EXPECT_EQ(image.params().compensation, control::EhsFrictionCompensation::kSteady);
+  const float dt = ehs_calibration::calibration().sample_time;
+  EXPECT_EQ(dt, 1e-3f);
   auto hs = host.initial_state();
   auto is = image.initial_state();
   // A force sine with noise on the pressures and a creeping, reversing position: the
-  // fuzzy tables, the steady LuGre estimate in both directions and the feed-forward.
+  // fuzzy tables, the steady LuGre estimate in both directions and the feed-forward;
+  // then force steps past both modules' universes (clamped inputs, saturated tables)
+  // and a few non-finite samples (the held command).
   Random rng(7);
-  for (int k = 0; k < 12000; ++k) {
+  int saturated = 0, faults = 0;
+  for (int k = 0; k < 16000; ++k) {
     const double t = k * 1e-3;
     control::EhsForceController<float>::Input in;
     in.force_command = float(1500 + 1500 * std::sin(2 * M_PI * 0.5 * t));
@@ -111,13 +126,24 @@ TEST(EcuCalibration, EhsFuzzySameControllerBitForBit) {
     in.p2 = float(1e6 + 2e4 * rng.gaussian());
     in.supply_pressure = float(9e6 + 1e4 * rng.gaussian());
     in.position = float(1e-5 * std::floor(0.002 * std::sin(2 * M_PI * 0.5 * t) / 1e-5));
-    in.dt = c.sample_time;
+    if (k >= 12000) {  // ±8 kN steps every 0.25 s against the same pressures
+      in.force_command = float(((k / 250) % 2 ? 8000 : -8000) + 50 * rng.gaussian());
+      in.force_command_rate = 0;
+    }
+    if (k % 997 == 500) in.p1 = std::numeric_limits<float>::quiet_NaN();
+    in.dt = dt;
     const auto uh = host.step(hs, in);
     const auto ui = image.step(is, in);
     ASSERT_TRUE(same_bits(uh.command, ui.command))
         << "tick " << k << ": " << uh.command << " vs " << ui.command;
     ASSERT_TRUE(same_bits(uh.estimate, ui.estimate)) << "tick " << k;
+    ASSERT_EQ(uh.fault, ui.fault) << "tick " << k;
+    saturated += std::fabs(uh.command) == 1.0f;
+    faults += uh.fault;
   }
+  EXPECT_GT(saturated, 100) << "the steps must drive the tables into saturation";
+  EXPECT_EQ(faults, 16);
+  EXPECT_EQ(hs.fault_count, is.fault_count);
 }
 
 TEST(EcuCalibration, ChainWithoutFuzzyRefusesTheFuzzyController) {

@@ -71,6 +71,7 @@ template struct ehctl::control::fuzzy::Variable<float, 7>;
 template struct ehctl::control::fuzzy::Rule<float, 2, 1>;
 template struct ehctl::control::fuzzy::ImpliedTerm<float>;
 template class ehctl::control::fuzzy::Engine<float, 2, 1, 7, 49>;
+template class ehctl::control::fuzzy::PartitionEngine<float, 7>;
 template class ehctl::control::FuzzyFrictionController<float>;
 
 // A 1 kHz force-control tick: force error and friction estimate in, valve command out.
@@ -133,14 +134,12 @@ template class ehctl::plant::EhsSensors<float>;
 template class ehctl::control::EhsForceSmc<float>;
 template class ehctl::control::EhsForceController<float>;
 
-extern "C" float ehctl_embedded_ehs_task(const float* p1, const float* p2, const float* position,
-                                         int n) {
-  using Chain = ehctl::control::EhsForceController<float>;
-  const Chain chain(Chain::Params::from_plant(ehctl::plant::EhsParams<float>{}));
+template <typename Chain>
+float run_ehs(const Chain& chain, const float* p1, const float* p2, const float* position, int n) {
   auto state = chain.initial_state();
   float sum = 0.0f;
   for (int k = 0; k < n; ++k) {
-    Chain::Input in;
+    typename Chain::Input in;
     in.force_command = 3000.0f;
     in.p1 = p1[k];
     in.p2 = p2[k];
@@ -150,6 +149,23 @@ extern "C" float ehctl_embedded_ehs_task(const float* p1, const float* p2, const
     sum += chain.step(state, in).command;
   }
   return sum;
+}
+
+// The host's chain, and the one an ECU image runs: the fuzzy modules from tables
+// computed elsewhere (here: read out of the host chain's engines).
+extern "C" float ehctl_embedded_ehs_task(const float* p1, const float* p2, const float* position,
+                                         int n) {
+  using Chain = ehctl::control::EhsForceController<float>;
+  const Chain chain(Chain::Params::from_plant(ehctl::plant::EhsParams<float>{}));
+  using Module = ehctl::control::fuzzy::PartitionEngine<float, 7>;
+  Module::Tables friction, pd;
+  if (!Module::tables_of(chain.fuzzy().friction_module(), friction) ||
+      !Module::tables_of(chain.fuzzy().pd_module(), pd))
+    return 0.0f;
+  auto fuzzy = chain.params();
+  fuzzy.type = ehctl::control::EhsControllerType::kFuzzy;
+  const ehctl::control::CompiledEhsForceController<float> compiled(fuzzy, friction, pd);
+  return run_ehs(chain, p1, p2, position, n) + run_ehs(compiled, p1, p2, position, n);
 }
 
 #include "ehctl/plant/ehb_control_model.hpp"

@@ -5,11 +5,22 @@
   + .data, RAM = .data + .bss + the main stack);
 - no heap and no stdio linked anywhere (arm-none-eabi-nm: malloc, free, _sbrk, printf,
   puts, ... neither defined nor referenced);
-- no double-precision routine on the per-step path: the call graph from
-  `ecu_controller_step` (arm-none-eabi-objdump -d: bl/b to other functions) reaches
-  no __aeabi_d*, __aeabi_*2d, __*df* (libgcc soft double) and no indirect call;
-- the rules bite: `malloc_probe` (calls malloc) must fail to link, and `double_probe`
-  (a step with double arithmetic) must be caught by the call-graph check.
+- no double precision anywhere in the image, boot and setup included: no libgcc
+  soft-double routine (__aeabi_d*, __aeabi_cd*, __aeabi_*2d, __*df2/3, ...) and no
+  double libm function (sqrt, pow, exp, __ieee754_pow, ...; the f-suffixed float ones
+  are fine) defined or referenced (arm-none-eabi-nm; with --gc-sections whatever is
+  linked is reachable from the vector table);
+- none of the setup the host computes the calibration with is linked (the Riccati
+  iteration, the four-line fit, the fuzzy engine with its rule compiler, partition
+  builders, term bounds and general defuzzifier; arm-none-eabi-nm -C);
+- no double-precision routine and no indirect call on the per-step path either: the
+  call graph from `ecu_controller_step` (arm-none-eabi-objdump -d: bl/b to other
+  functions), reported separately;
+- the rules bite: `malloc_probe` (calls malloc) must fail to link, `double_probe`
+  (a step with double arithmetic) must be caught by the call-graph check and by the
+  image-wide one, and `setup_probe` (the EHS controller set up at boot from its
+  parameters, as ehs_fuzzy once was: float step, fuzzy engines compiled and centroid
+  tables computed in double at boot) by the image-wide double and setup checks.
 
 Prints a JSON report; exits 1 if a check fails.
     check_image.py BUILD_DIR [--json OUT] [--skip-probes]
@@ -31,7 +42,21 @@ FORBIDDEN_ANYWHERE = re.compile(
     r"puts|fputs|fwrite|_fwrite_r|iprintf|fiprintf|_vfiprintf_r|__assert_func|abort|"
     r"_Znwj|_Znaj|_ZdlPv|_ZdaPv|__cxa_throw|__cxa_allocate_exception)$")
 DOUBLE_ROUTINE = re.compile(
-    r"^(__aeabi_d\w+|__aeabi_\w+2d|__\w*df[23]|__float\w*df|__fix(uns)?df\w+|__extendsfdf2|__truncdfsf2)$")
+    r"^(__aeabi_d\w+|__aeabi_cd\w+|__aeabi_\w+2d|__\w*df[23]|__float\w*df|__fix(uns)?df\w+|"
+    r"__extendsfdf2|__truncdfsf2)$")
+# newlib's double libm (the float functions carry an f suffix: sqrtf, __ieee754_expf).
+DOUBLE_LIBM = re.compile(
+    r"^(__ieee754_\w*[^f]|__kernel_\w*[^f]|__fpclassifyd|__isinfd|__isnand|"
+    r"(sqrt|cbrt|hypot|pow|exp|exp2|expm1|log|log2|log10|log1p|sin|cos|tan|asin|acos|atan|"
+    r"atan2|sinh|cosh|tanh|fmod|remainder|floor|ceil|trunc|round|lround|llround|rint|lrint|"
+    r"nearbyint|fabs|ldexp|frexp|modf|scalbn|copysign|nextafter|fma|fmax|fmin))$")
+# What the host runs to compute the calibration (demangled names): linked, it would run
+# on the ECU instead of the calibration.
+SETUP_CODE = re.compile(
+    r"steady_state_gain<|fit_four_line|ehctl::control::fuzzy::Engine<|"
+    r"ehctl::control::fuzzy::Partition(Centroid|Rules)<[^(]*>::build\(|"
+    r"ehctl::control::fuzzy::TermBounds<|ehctl::control::fuzzy::Defuzzifier<|"
+    r"ehctl::control::fuzzy::exact_centroid<|::module_params\(")
 STEP_ENTRY = "ecu_controller_step"
 
 
@@ -59,6 +84,22 @@ def symbols(elf):
         if parts:
             out.add(parts[-1])
     return out
+
+
+def demangled(elf):
+    out = set()
+    for line in run(["arm-none-eabi-nm", "-C", str(elf)]).splitlines():
+        parts = line.split(None, 2)
+        if len(parts) == 3:
+            out.add(parts[2])
+        elif len(parts) == 2:  # undefined: "U name"
+            out.add(parts[1])
+    return out
+
+
+def image_doubles(elf):
+    """Every double-precision routine the image defines or references."""
+    return sorted(s for s in symbols(elf) if DOUBLE_ROUTINE.match(s) or DOUBLE_LIBM.match(s))
 
 
 def call_graph(elf):
@@ -118,7 +159,13 @@ def check_image(elf, name):
     if indirect:
         problems.append("indirect calls on the per-step path (not checkable): " + ", ".join(indirect))
     report["step_path_functions"] = len(path)
-    report["double_routines_in_image"] = sorted(s for s in symbols(elf) if DOUBLE_ROUTINE.match(s))
+    report["double_routines_in_image"] = image_doubles(elf)
+    if report["double_routines_in_image"]:
+        problems.append("double-precision routines in the image: " +
+                        ", ".join(report["double_routines_in_image"]))
+    report["setup_code_in_image"] = sorted(s for s in demangled(elf) if SETUP_CODE.search(s))
+    if report["setup_code_in_image"]:
+        problems.append("host-side setup linked: " + "; ".join(report["setup_code_in_image"]))
     report["problems"] = problems
     return report
 
@@ -154,10 +201,24 @@ def main():
             out["double_probe"] = {"problem": "did not build: " + text[-2000:]}
         else:
             _, doubles, _ = step_path(a.build / "double_probe.elf")
-            out["double_probe"] = {"caught": doubles}
-            if not doubles:
+            anywhere = image_doubles(a.build / "double_probe.elf")
+            out["double_probe"] = {"caught": doubles, "caught_in_image": anywhere}
+            if not doubles or not anywhere:
                 ok = False
                 out["double_probe"]["problem"] = "double arithmetic on the step path went unseen"
+        rc, text = build_probe(a.build, "setup_probe")
+        if rc != 0:
+            ok = False
+            out["setup_probe"] = {"problem": "did not build: " + text[-2000:]}
+        else:
+            elf = a.build / "setup_probe.elf"
+            _, step_doubles, _ = step_path(elf)
+            probe = {"step_path_doubles": step_doubles, "caught_in_image": image_doubles(elf),
+                     "setup_code": sorted(s for s in demangled(elf) if SETUP_CODE.search(s))}
+            if not probe["caught_in_image"] or not probe["setup_code"]:
+                ok = False
+                probe["problem"] = "double setup at boot went unseen"
+            out["setup_probe"] = probe
     out["ok"] = ok
     text = json.dumps(out, indent=2)
     print(text)

@@ -68,11 +68,10 @@ constexpr const char* to_string(EhsFrictionCompensation c) {
   return "unknown";
 }
 
+/// The chain's parameters, inputs, outputs and state, whichever fuzzy controller it
+/// holds (so the calibrated chain takes the same Params as the host's).
 template <typename T>
-class EhsForceController {
- public:
-  using Scalar = T;
-
+struct EhsForceControllerTypes {
   struct Params {
     EhsControllerType type = EhsControllerType::kPid;
     EhsFrictionCompensation compensation = EhsFrictionCompensation::kSteady;
@@ -84,7 +83,7 @@ class EhsForceController {
     T rate_feedforward = T(0);
     friction::LugreParams<T> compensator{};  ///< estimated friction (paper B Table 2)
     typename Pid<T>::Params pid{};
-    typename FuzzyFrictionController<T>::Params fuzzy{};
+    typename FuzzyFrictionControllerTypes<T>::Params fuzzy{};
     typename EhsForceSmc<T>::Params smc{};
 
     /// Plant-derived fields (area, SMC model) and the hand-tuned defaults; why these
@@ -170,7 +169,7 @@ class EhsForceController {
 
   struct State {
     typename Pid<T>::State pid{};
-    typename FuzzyFrictionController<T>::State fuzzy{};
+    typename FuzzyFrictionControllerTypes<T>::State fuzzy{};
     typename EhsForceSmc<T>::State smc{};
     typename friction::Lugre<T>::State lugre{};
     T last_position = T(0);
@@ -179,6 +178,21 @@ class EhsForceController {
     bool initialized = false;
     unsigned fault_count = 0;    ///< faulted calls (control_output.hpp)
   };
+};
+
+/// `Fuzzy`: FuzzyFrictionController<T> (its engines built at construction), or
+/// CompiledFuzzyFrictionController<T> for a chain that takes the fuzzy modules as
+/// precomputed tables (CompiledEhsForceController below, the ECU image's).
+template <typename T, typename Fuzzy = FuzzyFrictionController<T>>
+class EhsForceController {
+ public:
+  using Scalar = T;
+  using FuzzyController = Fuzzy;
+
+  using Params = typename EhsForceControllerTypes<T>::Params;
+  using Input = typename EhsForceControllerTypes<T>::Input;
+  using Output = typename EhsForceControllerTypes<T>::Output;
+  using State = typename EhsForceControllerTypes<T>::State;
 
   explicit EhsForceController(const Params& params)
       : params_(params),
@@ -191,8 +205,27 @@ class EhsForceController {
     if (status_) status_ = fuzzy_.status();
   }
 
+  /// From a calibration computed elsewhere (`ehctl params ehs --emit-c`): the fuzzy
+  /// controller's two modules are given, or what they are constructed from (for
+  /// CompiledEhsForceController: their tables, fuzzy/partition_engine.hpp), so
+  /// construction runs no fuzzy setup and no double arithmetic; with the modules the
+  /// constructor above builds from `params.fuzzy`, it is the same controller, bit for bit.
+  template <typename ModuleSource>
+  EhsForceController(const Params& params, const ModuleSource& friction_module,
+                     const ModuleSource& pd_module)
+      : params_(params),
+        status_(params.validate()),
+        steady_(params.compensator),
+        dynamic_(params.compensator),
+        pid_(params.pid),
+        fuzzy_(params.fuzzy, friction_module, pd_module),
+        smc_(params.smc) {
+    if (status_) status_ = fuzzy_.status();
+  }
+
   const Params& params() const { return params_; }
   Status status() const { return status_; }
+  const Fuzzy& fuzzy() const { return fuzzy_; }
   State initial_state() const { return {}; }
 
   Output step(State& state, const Input& in) const {
@@ -276,11 +309,16 @@ class EhsForceController {
   friction::LugreSteady<T> steady_;
   friction::Lugre<T> dynamic_;
   Pid<T> pid_;
-  FuzzyFrictionController<T> fuzzy_;
+  Fuzzy fuzzy_;
   EhsForceSmc<T> smc_;
 };
 
 using EhsForceControllerd = EhsForceController<double>;
 using EhsForceControllerf = EhsForceController<float>;
+
+/// The chain with the fuzzy modules from precomputed tables: the ECU image's
+/// (examples/ecu_m4f/ehs_fuzzy.cpp), built with the calibration constructor.
+template <typename T>
+using CompiledEhsForceController = EhsForceController<T, CompiledFuzzyFrictionController<T>>;
 
 }  // namespace ehctl::control

@@ -92,13 +92,10 @@ inline constexpr std::int8_t kFuzzyPdRules[7][7] = {
     {0, 0, 0, 0, 1, 2, 3}, {0, 0, 0, 1, 2, 3, 4}, {0, 0, 1, 2, 3, 4, 5}, {0, 1, 2, 3, 4, 5, 6},
     {1, 2, 3, 4, 5, 6, 6}, {2, 3, 4, 5, 6, 6, 6}, {3, 4, 5, 6, 6, 6, 6}};
 
+/// The controller's parameters, inputs, outputs and state, whatever runs its modules
+/// (so a calibrated controller takes the same Params as the host's).
 template <typename T>
-class FuzzyFrictionController {
- public:
-  using Scalar = T;
-  /// Two inputs, one output, seven terms, 49 rules.
-  using Engine = fuzzy::Engine<T, 2, 1, 7, 49>;
-
+struct FuzzyFrictionControllerTypes {
   struct Params {
     T error_scale = T(500);         ///< E [N]: force error at the edge of the error universe
     T friction_scale = T(500);      ///< E_f [N]: keep = E for m ≈ (e + F̂)/E (see above)
@@ -166,6 +163,23 @@ class FuzzyFrictionController {
     bool initialized = false;
     unsigned fault_count = 0;  ///< faulted calls (control_output.hpp)
   };
+};
+
+/// `Module`: how the two modules run — the Engine (built from the rule tables above
+/// at construction), or fuzzy::PartitionEngine<T, 7> from tables precomputed elsewhere
+/// (CompiledFuzzyFrictionController below: an ECU's calibration, no setup there).
+template <typename T, typename Module = fuzzy::Engine<T, 2, 1, 7, 49>>
+class FuzzyFrictionController {
+ public:
+  using Scalar = T;
+  /// Two inputs, one output, seven terms, 49 rules: the modules' setup.
+  using Engine = fuzzy::Engine<T, 2, 1, 7, 49>;
+  using ModuleType = Module;
+
+  using Params = typename FuzzyFrictionControllerTypes<T>::Params;
+  using Input = typename FuzzyFrictionControllerTypes<T>::Input;
+  using Output = typename FuzzyFrictionControllerTypes<T>::Output;
+  using State = typename FuzzyFrictionControllerTypes<T>::State;
 
   explicit FuzzyFrictionController(const Params& params = Params{})
       : params_(params),
@@ -173,19 +187,27 @@ class FuzzyFrictionController {
         friction_module_(module_params(kFuzzyFrictionRules, params.conjunction)),
         pd_module_(module_params(kFuzzyPdRules, params.conjunction, params.output_small,
                                  params.output_medium)) {
-    if (status_) status_ = friction_module_.status();
-    if (status_) status_ = pd_module_.status();
-    if (status_) {
-      inv_error_scale_ = T(1) / params.error_scale;
-      inv_friction_scale_ = T(1) / params.friction_scale;
-      inv_error_rate_scale_ = T(1) / params.error_rate_scale;
-    }
+    finish_setup();
+  }
+
+  /// From modules built elsewhere, or what they are constructed from (for
+  /// PartitionEngine: its Tables, e.g. a calibration's, `ehctl params ehs --emit-c`):
+  /// with the modules the constructor above builds for `params`, the same controller,
+  /// bit for bit; no fuzzy setup runs here.
+  template <typename ModuleSource>
+  FuzzyFrictionController(const Params& params, const ModuleSource& friction_module,
+                          const ModuleSource& pd_module)
+      : params_(params),
+        status_(params.validate()),
+        friction_module_(friction_module),
+        pd_module_(pd_module) {
+    finish_setup();
   }
 
   const Params& params() const { return params_; }
   Status status() const { return status_; }
-  const Engine& friction_module() const { return friction_module_; }
-  const Engine& pd_module() const { return pd_module_; }
+  const Module& friction_module() const { return friction_module_; }
+  const Module& pd_module() const { return pd_module_; }
   State initial_state() const { return {}; }
   void reset(State& state) const { state = State{}; }
 
@@ -278,10 +300,20 @@ class FuzzyFrictionController {
   }
 
  private:
+  void finish_setup() {
+    if (status_) status_ = friction_module_.status();
+    if (status_) status_ = pd_module_.status();
+    if (status_) {
+      inv_error_scale_ = T(1) / params_.error_scale;
+      inv_friction_scale_ = T(1) / params_.friction_scale;
+      inv_error_rate_scale_ = T(1) / params_.error_rate_scale;
+    }
+  }
+
   Params params_;
   Status status_;
-  Engine friction_module_;
-  Engine pd_module_;
+  Module friction_module_;
+  Module pd_module_;
   T inv_error_scale_ = T(0);
   T inv_friction_scale_ = T(0);
   T inv_error_rate_scale_ = T(0);
@@ -289,5 +321,10 @@ class FuzzyFrictionController {
 
 using FuzzyFrictionControllerd = FuzzyFrictionController<double>;
 using FuzzyFrictionControllerf = FuzzyFrictionController<float>;
+
+/// The controller on modules run from precomputed tables (fuzzy/partition_engine.hpp):
+/// what an ECU image links instead of the engine and its setup.
+template <typename T>
+using CompiledFuzzyFrictionController = FuzzyFrictionController<T, fuzzy::PartitionEngine<T, 7>>;
 
 }  // namespace ehctl::control

@@ -243,6 +243,14 @@ class Engine {
     // (j % MaxOutputs == j here; the modulo lets GCC see the index in bounds.)
     return j < params_.output_count && fast_centroid_[j % MaxOutputs].valid();
   }
+  /// The fast paths' precomputed tables (meaningful when fast_rules() / fast_centroid(j)
+  /// hold): what PartitionEngine (partition_engine.hpp) runs from.
+  const PartitionRules<T, MaxInputs, MaxOutputs, MaxTerms>& partition_rules() const {
+    return partition_rules_;
+  }
+  const PartitionCentroid<T, MaxTerms>& partition_centroid(std::size_t j) const {
+    return fast_centroid_[j % MaxOutputs];
+  }
 
   /// Fuzzify and fire the rules: the aggregated clip level of every output term.
   /// Inputs beyond input_count() are ignored. Non-finite inputs or an invalid engine

@@ -4,6 +4,7 @@
 #include "ehctl/control/fuzzy/defuzzify.hpp"
 #include "ehctl/control/fuzzy/engine.hpp"
 #include "ehctl/control/fuzzy/norms.hpp"
+#include "ehctl/control/fuzzy/partition_engine.hpp"
 #include "ehctl/control/fuzzy/partition_rules.hpp"
 #include "ehctl/control/fuzzy/rule.hpp"
 #include "ehctl/control/fuzzy/sugeno.hpp"

@@ -47,18 +47,46 @@ class PartitionCentroid {
   static_assert(MaxTerms >= 1 && MaxTerms <= 255, "term indices are stored as uint8");
 
  public:
+  struct Overlap {  // [a, a + width]: where terms left and right (and middle) meet
+    T a = T(0), width = T(0), sum = T(0), fall = T(0), rise = T(0), apex = T(0);
+    // Min implication: 2∫ = h(a0 + h·a1), 6∫x = h(m0 + h(m1 + h·m2)).
+    T a0 = T(0), a1 = T(0), m0 = T(0), m1 = T(0), m2 = T(0);
+    std::uint8_t left = 0, right = 0, middle = 0;
+  };
+
+  /// Everything build() precomputes, as plain data: what a calibration computed on
+  /// another machine holds (fuzzy/partition_engine.hpp).
+  struct Tables {
+    // Per term (by index, zero past the count): 2∫ = α(a0 + α·a1), 6∫x = α(m0 + α(m1 + α·m2)).
+    std::array<T, MaxTerms> term_a0{}, term_a1{}, term_m0{}, term_m1{}, term_m2{};
+    std::array<Overlap, MaxTerms> pair{};    // neighbours
+    std::array<Overlap, MaxTerms> triple{};  // next-but-one, around a middle term
+    std::size_t count = 0;
+    std::size_t pair_count = 0;
+    std::size_t triple_count = 0;
+    T center = T(0);
+    bool product = false;
+    bool valid = false;
+  };
+
+  PartitionCentroid() = default;
+  /// From tables another PartitionCentroid built (tables()): the same centroid, no
+  /// setup (build() computes in double).
+  explicit PartitionCentroid(const Tables& tables) : t_(tables) {}
+  const Tables& tables() const { return t_; }
+
   /// Precompute for `terms[0..count)` over [lo, hi]; false (and valid() false) when the
   /// preconditions above do not hold.
   bool build(const Term<T>* terms, std::size_t count, T lo, T hi, Implication implication) {
-    valid_ = false;
-    count_ = 0;
-    pair_count_ = 0;
-    triple_count_ = 0;
-    term_a0_.fill(T(0));
-    term_a1_.fill(T(0));
-    term_m0_.fill(T(0));
-    term_m1_.fill(T(0));
-    term_m2_.fill(T(0));
+    t_.valid = false;
+    t_.count = 0;
+    t_.pair_count = 0;
+    t_.triple_count = 0;
+    t_.term_a0.fill(T(0));
+    t_.term_a1.fill(T(0));
+    t_.term_m0.fill(T(0));
+    t_.term_m1.fill(T(0));
+    t_.term_m2.fill(T(0));
     if (count == 0 || count > MaxTerms || !(lo < hi)) return false;
     std::array<std::size_t, MaxTerms> order;
     for (std::size_t k = 0; k < count; ++k) order[k] = k;
@@ -72,15 +100,15 @@ class PartitionCentroid {
         order[j - 1] = t;
       }
     if (terms[order[0]].a() < lo || terms[order[count - 1]].d() > hi) return false;
-    center_ = (lo + hi) / T(2);
-    product_ = implication == Implication::kProduct;
+    t_.center = (lo + hi) / T(2);
+    t_.product = implication == Implication::kProduct;
     for (std::size_t s = 0; s < count; ++s) {
       if (s + 3 < count && !(terms[order[s]].d() <= terms[order[s + 3]].a())) return false;
       for (std::size_t gap = 1; gap <= 2 && s + gap < count; ++gap) {
         const Term<T>& l = terms[order[s]];
         const Term<T>& r = terms[order[s + gap]];
         if (!(l.d() > r.a())) continue;  // touching at most
-        if (product_ && gap == 2) return false;
+        if (t_.product && gap == 2) return false;
         if (!(l.d() <= r.d() && l.d() > l.c() && r.b() > r.a())) return false;
         // (In Wide: a float overlap can be one ulp wide, its apex not representable.)
         const T fall = l.fall_gain();
@@ -89,7 +117,7 @@ class PartitionCentroid {
         const Wide run = Wide(l.d()) - Wide(r.a());
         const Wide xs = Wide(r.a()) + run * share;
         const Wide ys = run * share * Wide(rise);
-        if (product_) {
+        if (t_.product) {
           if (!(l.b() <= r.a() && l.d() <= r.c())) return false;
         } else {
           // The tent is under l's falling and r's rising edge by construction.
@@ -102,12 +130,12 @@ class PartitionCentroid {
           }
         }
         if (!(T(ys) > T(0))) return false;  // an apex that underflows
-        Overlap& o = gap == 1 ? pair_[pair_count_++] : triple_[triple_count_++];
+        Overlap& o = gap == 1 ? t_.pair[t_.pair_count++] : t_.triple[t_.triple_count++];
         o.left = static_cast<std::uint8_t>(order[s]);
         o.right = static_cast<std::uint8_t>(order[s + gap]);
         o.middle = static_cast<std::uint8_t>(order[s + 1]);
-        const Wide oa = Wide(r.a()) - Wide(center_);
-        const Wide od = Wide(l.d()) - Wide(center_);
+        const Wide oa = Wide(r.a()) - Wide(t_.center);
+        const Wide od = Wide(l.d()) - Wide(t_.center);
         const Wide ow = od - oa;
         o.a = T(oa);
         o.width = T(ow);
@@ -130,7 +158,7 @@ class PartitionCentroid {
         o.m0 = T(ow * (s_ad + oa) + ow * (oa + 2 * od));
         o.m1 = T(ia * (ow * lr + ow * (lr - rr) - runs * (oa + 2 * od)));
         o.m2 = T(-ia * ia * runs * (lr - rr));
-        if (!product_ && !(std::isfinite(o.a1) && std::isfinite(o.m1) && std::isfinite(o.m2)))
+        if (!t_.product && !(std::isfinite(o.a1) && std::isfinite(o.m1) && std::isfinite(o.m2)))
           return false;
       }
     }
@@ -138,15 +166,15 @@ class PartitionCentroid {
       // Corners p = p0 + α·p1, q = q0 + α·q1 (min: p = a + α(b − a), q = d − α(d − c);
       // product: p = b, q = c), so 2∫ and 6∫x are polynomials in α.
       const Term<T>& t = terms[k];
-      const Wide a = Wide(t.a()) - Wide(center_);
-      const Wide d = Wide(t.d()) - Wide(center_);
+      const Wide a = Wide(t.a()) - Wide(t_.center);
+      const Wide d = Wide(t.d()) - Wide(t_.center);
       const Wide w = d - a;
       const Wide sum = d + a;
       Wide p0, p1, q0, q1;
-      if (product_) {
-        p0 = Wide(t.b()) - Wide(center_);
+      if (t_.product) {
+        p0 = Wide(t.b()) - Wide(t_.center);
         p1 = 0;
-        q0 = Wide(t.c()) - Wide(center_);
+        q0 = Wide(t.c()) - Wide(t_.center);
         q1 = 0;
       } else {
         p0 = a;
@@ -155,18 +183,18 @@ class PartitionCentroid {
         q1 = -(Wide(t.d()) - Wide(t.c()));
       }
       const Wide t0 = q0 - p0, t1 = q1 - p1, u0 = q0 + p0 + d, u1 = q1 + p1;
-      term_a0_[k] = T(w + t0);
-      term_a1_[k] = T(t1);
-      term_m0_[k] = T(w * (sum + p0) + t0 * u0);
-      term_m1_[k] = T(w * p1 + t0 * u1 + t1 * u0);
-      term_m2_[k] = T(t1 * u1);
+      t_.term_a0[k] = T(w + t0);
+      t_.term_a1[k] = T(t1);
+      t_.term_m0[k] = T(w * (sum + p0) + t0 * u0);
+      t_.term_m1[k] = T(w * p1 + t0 * u1 + t1 * u0);
+      t_.term_m2[k] = T(t1 * u1);
     }
-    count_ = count;
-    valid_ = true;
+    t_.count = count;
+    t_.valid = true;
     return true;
   }
 
-  bool valid() const { return valid_; }
+  bool valid() const { return t_.valid; }
 
   /// Centroid of max_k y_k(α_k) over the universe; `alpha[k]` is the level of term k,
   /// `alpha[0..MaxTerms)` readable, 0 past the term count.
@@ -177,15 +205,15 @@ class PartitionCentroid {
     // Every term, at level 0 or not: a fixed-length loop the compiler vectorises.
     for (std::size_t k = 0; k < MaxTerms; ++k) {
       const T h = alpha[k];
-      area2 += h * (term_a0_[k] + h * term_a1_[k]);
-      moment6 += h * (term_m0_[k] + h * (term_m1_[k] + h * term_m2_[k]));
+      area2 += h * (t_.term_a0[k] + h * t_.term_a1[k]);
+      moment6 += h * (t_.term_m0[k] + h * (t_.term_m1[k] + h * t_.term_m2[k]));
     }
-    if (product_) {
+    if (t_.product) {
       // Scaled ramps (d − x)·α_l·fall and (x − a)·α_r·rise, crossing at the apex height
       // w·u·v/(u + v) (u, v the scaled slopes); clipped at min(α_l, α_r), which only
       // matters when the overlap reaches a plateau.
-      for (std::size_t i = 0; i < pair_count_; ++i) {
-        const Overlap& c = pair_[i];
+      for (std::size_t i = 0; i < t_.pair_count; ++i) {
+        const Overlap& c = t_.pair[i];
         const T hl = alpha[c.left];
         const T hr = alpha[c.right];
         const T u = hl * c.fall;
@@ -205,8 +233,8 @@ class PartitionCentroid {
     } else {
       // Pairs: −tent(min(α_l, α_r)); next-but-one: −tent(min(α_l, α_r)) +
       // tent(min(α_l, α_m, α_r)), i.e. zero unless the middle term is the lowest.
-      for (std::size_t i = 0; i < pair_count_; ++i) {
-        const Overlap& c = pair_[i];
+      for (std::size_t i = 0; i < t_.pair_count; ++i) {
+        const Overlap& c = t_.pair[i];
         const T hl = alpha[c.left];
         const T hr = alpha[c.right];
         T h = hl < hr ? hl : hr;
@@ -214,8 +242,8 @@ class PartitionCentroid {
         area2 -= h * (c.a0 + h * c.a1);
         moment6 -= h * (c.m0 + h * (c.m1 + h * c.m2));
       }
-      for (std::size_t i = 0; i < triple_count_; ++i) {
-        const Overlap& c = triple_[i];
+      for (std::size_t i = 0; i < t_.triple_count; ++i) {
+        const Overlap& c = t_.triple[i];
         const T hl = alpha[c.left];
         const T hr = alpha[c.right];
         const T hm = alpha[c.middle];
@@ -228,7 +256,7 @@ class PartitionCentroid {
     }
     if (area2 > T(0)) {
       result.area = area2 / T(2);
-      result.value = center_ + moment6 / (T(3) * area2);
+      result.value = t_.center + moment6 / (T(3) * area2);
     }
     return result;
   }
@@ -236,12 +264,6 @@ class PartitionCentroid {
  private:
   // Setup arithmetic in at least double, so float coefficients are correctly rounded.
   using Wide = std::conditional_t<(sizeof(T) < sizeof(double)), double, T>;
-
-  struct Overlap {  // [a, a + width]: where terms left and right (and middle) meet
-    T a, width, sum, fall, rise, apex;
-    T a0, a1, m0, m1, m2;  // min implication: 2∫ = h(a0 + h·a1), 6∫x = h(m0 + h(m1 + h·m2))
-    std::uint8_t left, right, middle;
-  };
 
   // The tent (apex (xs, ys)) under the rising / falling edge of t over an overlap that
   // lies in t's support: the difference is piecewise linear, >= 0 at the overlap's
@@ -253,16 +275,7 @@ class PartitionCentroid {
     return !(t.d() > t.c()) || ys <= (Wide(t.d()) - xs) * Wide(t.fall_gain());
   }
 
-  // Per term (by index, zero past the count): 2∫ = α(a0 + α·a1), 6∫x = α(m0 + α(m1 + α·m2)).
-  std::array<T, MaxTerms> term_a0_{}, term_a1_{}, term_m0_{}, term_m1_{}, term_m2_{};
-  std::array<Overlap, MaxTerms> pair_{};    // neighbours
-  std::array<Overlap, MaxTerms> triple_{};  // next-but-one, around a middle term
-  std::size_t count_ = 0;
-  std::size_t pair_count_ = 0;
-  std::size_t triple_count_ = 0;
-  T center_ = T(0);
-  bool product_ = false;
-  bool valid_ = false;
+  Tables t_{};
 };
 
 }  // namespace ehctl::control::fuzzy

@@ -103,9 +103,9 @@ class Term {
   constexpr Term() = default;
 
   /// Triangle with feet a, c and peak b (MATLAB trimf [a b c]).
-  static Term triangle(T a, T b, T c) { return Term(TermShape::kTriangle, a, b, b, c); }
+  static constexpr Term triangle(T a, T b, T c) { return Term(TermShape::kTriangle, a, b, b, c); }
   /// Trapezoid with feet a, d and plateau [b, c] (MATLAB trapmf [a b c d]).
-  static Term trapezoid(T a, T b, T c, T d) { return Term(TermShape::kTrapezoid, a, b, c, d); }
+  static constexpr Term trapezoid(T a, T b, T c, T d) { return Term(TermShape::kTrapezoid, a, b, c, d); }
   /// Any shape from its MATLAB parameters (`parameter_count(shape)` of them).
   static Term from_parameters(TermShape shape, const T* p) {
     if (shape == TermShape::kTriangle) return triangle(p[0], p[1], p[2]);
@@ -156,6 +156,13 @@ class Term {
 
   T membership(T x) const {
     if (!piecewise_linear()) return curved_membership(x);
+    return linear_membership(x);
+  }
+
+  /// membership() of a trimf / trapmf (piecewise_linear() true), without the curved
+  /// shapes' code: what the partition fast path calls, so that an image using only it
+  /// links no exp / pow.
+  T linear_membership(T x) const {
     // Branch-free (the same values as the case analysis above): both edges as lines,
     // a vertical edge as a step of height 1, then clip to [0, 1]. Inputs sweep across
     // the terms, so branches here would be mispredicted on almost every call.
@@ -253,7 +260,7 @@ class Term {
     return Status::ok();
   }
 
-  Term(TermShape shape, T a, T b, T c, T d)
+  constexpr Term(TermShape shape, T a, T b, T c, T d)
       : shape_(shape),
         a_(a),
         b_(b),
