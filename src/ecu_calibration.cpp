@@ -6,6 +6,7 @@
 
 #include "ehctl/control/fuzzy/partition_engine.hpp"
 #include "ehctl/core/crc.hpp"
+#include "commands/ehs_compensator.hpp"
 #include "csv.hpp"
 #include "errors.hpp"
 #include "scenario_choice.hpp"
@@ -348,7 +349,11 @@ CalibrationHeader ecu_calibration_header(const std::string& set, const ParamOpti
   }
   if (set == "ehs") {
     const auto choice = pil_scenario_choice("ehs-sine", "");
-    return ehs_calibration_header(ehs_scenario_options(choice, params, 1, sim::Scalar::kFloat));
+    auto options = ehs_scenario_options(choice, params, 1, sim::Scalar::kFloat);
+    // The compensator `ehctl sim` and controller_node estimate with: identified on the
+    // simulated rig (cached), not the parameter set's controller.compensator.
+    use_rig_ehs_compensator(options, params, "");
+    return ehs_calibration_header(options);
   }
   throw InputError("--emit-c: only the ehb and ehs parameter sets have an ECU image, not '" +
                    set + "'");

@@ -32,7 +32,8 @@ CalibrationHeader ehb_calibration_header(const sim::EhbScenarioOptions& options)
 CalibrationHeader ehs_calibration_header(const sim::EhsScenarioOptions& options);
 
 /// The header of parameter set `set` (ehb: the SMC chain with compensation; ehs: the
-/// fuzzy controller with the steady LuGre estimate) with --params/--set applied.
+/// fuzzy controller with the steady LuGre estimate) with --params/--set applied, and
+/// the compensator `ehctl sim` uses (identified on the simulated rig, cached).
 /// Throws InputError (another set, invalid parameters).
 CalibrationHeader ecu_calibration_header(const std::string& set, const ParamOptions& params);
 /// The chain an image runs for `scenario` (ehb-*: smc with compensation on, ehs-*:

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <limits>
 
+#include "commands/ehs_compensator.hpp"
 #include "ecu_calibration.hpp"
 #include "ehb_calibration.hpp"
 #include "ehs_calibration.hpp"
@@ -99,8 +100,13 @@ control::CompiledEhsForceController<float> ehs_from_calibration() {
 }
 
 TEST(EcuCalibration, EhsFuzzySameControllerBitForBit) {
-  const auto o = cli::ehs_scenario_options(cli::pil_scenario_choice("ehs-sine", ""), {}, 1,
-                                           sim::Scalar::kFloat);
+  // The host chain as `ehctl sim ehs-sine --scalar float --controller fuzzy
+  // --friction-comp steady` builds it: with the compensator identified on the rig.
+  auto o = cli::ehs_scenario_options(cli::pil_scenario_choice("ehs-sine", ""), {}, 1,
+                                     sim::Scalar::kFloat);
+  const auto table2 = o.controller.compensator.negative.f_c;
+  cli::use_rig_ehs_compensator(o, {}, "");
+  ASSERT_NE(o.controller.compensator.negative.f_c, table2) << "identified, not paper B's Table 2";
   const auto host = sim::make_ehs_controller<float>(o);
   const auto image = ehs_from_calibration();
   ASSERT_TRUE(host.fuzzy().friction_module().fast_rules());

@@ -55,3 +55,29 @@ def test_pil_refuses_another_compensation(ehctl):
     hil = ehctl("hil", "--scenario", "ehb-pedal", "--controller", "pil", "--friction-comp", "off")
     assert hil.returncode == 2
     assert "--friction-comp on" in hil.stderr
+
+
+def test_pil_lockstep_ehs_fuzzy_image_runs_beside_sim_float(ehctl, tmp_path):
+    """The fuzzy image (its modules from the calibration's tables, 2 KB of stack) over the
+    whole ehs-sine run. Not equal to the host to every digit: from tick 28 newlib's expf
+    in the steady LuGre estimate is one ulp off glibc's (README, "ECU image"), and the
+    stick-slip loop amplifies that; the metrics stay within 2 %."""
+    elf = ECU_DIR / "ehs_fuzzy.elf"
+    assert elf.exists(), f"{elf} not built (install gcc-arm-none-eabi, rebuild; README 'ECU image')"
+    hil = ehctl("hil", "--scenario", "ehs-sine", "--mode", "lockstep", "--controller", "pil",
+                "--summary", tmp_path / "pil.json", env={**os.environ, "EHCTL_ECU_DIR": str(ECU_DIR)},
+                timeout=600)
+    assert hil.returncode == 0, hil.stderr
+    sim = ehctl("sim", "ehs-sine", "--scalar", "float", "--controller", "fuzzy",
+                "--friction-comp", "steady", "--json", tmp_path / "sim.json")
+    assert sim.returncode == 0, sim.stderr
+    h, s = read_json(tmp_path / "pil.json"), read_json(tmp_path / "sim.json")
+    assert h["ticks"] == 12001 and h["deadline_misses"] == 0 and h["rejected_messages"] == 0
+    pil = h["pil"]
+    assert pil["image"] == "ehs_fuzzy.elf" and pil["link_crc_errors"] == 0
+    steps = pil["step_instructions"]
+    assert steps["count"] == 12001
+    assert 100 < steps["mean"] <= steps["max"] <= 10000
+    assert 0 < pil["stack_used_bytes"] <= 2048  # the image's whole stack
+    for key, value in s["metrics"].items():
+        assert h["metrics"][key] == pytest.approx(value, rel=0.02), key
