@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// Two-module friction-compensating fuzzy force controller (paper B §4.2), on the
-/// exact Mamdani engine of ehctl/control/fuzzy/.
+/// exact Mamdani engine of ehctl/control/fuzzy/ (or on its fast path alone, run from
+/// tables precomputed elsewhere: CompiledFuzzyFrictionController, for an ECU).
 ///
 ///   module 1 (friction):  (e/E, F̂/E_f)          → m      modified error
 ///   module 2 (PD):        (m, ė_filtered/E_d)    → u_n    normalised command
