@@ -3,9 +3,10 @@
 // header. Everything the float controller chain's setup computes (in double or in
 // float) on the host — the pedal filter's steady Kalman gain, the four-line
 // compensator fitted to the friction model, the plant-derived model terms of the SMC,
-// the pressure map — is written as exact hexadecimal float literals, so the firmware
-// builds the same controller from constants (EhbPressureController's calibration
-// constructor) without running the setup.
+// the pressure map, the EHS fuzzy modules' rule, membership and centroid tables — is
+// written as exact hexadecimal float literals, so the firmware builds the same
+// controller from constants (the calibration constructors of EhbPressureController and
+// EhsForceController) without running the setup.
 #include <cstdint>
 #include <string>
 
@@ -31,7 +32,8 @@ CalibrationHeader ehb_calibration_header(const sim::EhbScenarioOptions& options)
 CalibrationHeader ehs_calibration_header(const sim::EhsScenarioOptions& options);
 
 /// The header of parameter set `set` (ehb: the SMC chain with compensation; ehs: the
-/// fuzzy controller with the steady LuGre estimate) with --params/--set applied.
+/// fuzzy controller with the steady LuGre estimate) with --params/--set applied, and
+/// the compensator `ehctl sim` uses (identified on the simulated rig, cached).
 /// Throws InputError (another set, invalid parameters).
 CalibrationHeader ecu_calibration_header(const std::string& set, const ParamOptions& params);
 /// The chain an image runs for `scenario` (ehb-*: smc with compensation on, ehs-*:
