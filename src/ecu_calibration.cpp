@@ -322,29 +322,44 @@ CalibrationHeader ehs_calibration_header(const sim::EhsScenarioOptions& options)
                 "constexpr Calibration<Chain> calibration()", a);
 }
 
-// The images' chains: EHB SMC with compensation, EHS two-module fuzzy with the steady
-// LuGre estimate; every gain and model value as --params/--set leave them.
-constexpr const char* kImageController[2] = {"smc", "fuzzy"};
-constexpr const char* kImageCompensation[2] = {"on", "steady"};
+// The images: EHB SMC with compensation, EHS two-module fuzzy with the steady LuGre
+// estimate; every gain and model value as --params/--set leave them.
+struct EcuImage {
+  const char* plant;
+  const char* controller;
+  const char* friction_comp;
+  const char* file;
+};
+constexpr EcuImage kEcuImages[] = {
+    {"ehb", "smc", "on", "ehb_smc.elf"},
+    {"ehs", "fuzzy", "steady", "ehs_fuzzy.elf"},
+};
+
+const EcuImage* ecu_image_of(const std::string& plant) {
+  for (const auto& image : kEcuImages)
+    if (plant == image.plant) return &image;
+  return nullptr;
+}
 
 ScenarioChoice pil_scenario_choice(const std::string& scenario, const std::string& friction_comp) {
-  const bool ehs = sim::is_ehs_scenario(scenario);
-  if (!ehs && !sim::is_ehb_scenario(scenario)) {
-    resolve_scenario_choice(scenario, "", "");  // an unknown scenario: its own message
+  // An unknown scenario gets resolve_scenario_choice's own message.
+  const EcuImage* image = ecu_image_of(resolve_scenario_choice(scenario, "", "").plant);
+  if (image == nullptr)
     throw InputError("--controller pil: the ECU images run the EHB and EHS chains; " + scenario +
                      " has no image");
-  }
-  const ScenarioChoice choice =
-      resolve_scenario_choice(scenario, kImageController[ehs], friction_comp);
-  if (choice.friction_comp != kImageCompensation[ehs])
-    throw InputError(std::string("--controller pil: the ") + (ehs ? "ehs_fuzzy" : "ehb_smc") +
-                     " image is built with --friction-comp " + kImageCompensation[ehs] +
-                     ", not " + choice.friction_comp);
+  const ScenarioChoice choice = resolve_scenario_choice(scenario, image->controller, friction_comp);
+  if (choice.friction_comp != image->friction_comp)
+    throw InputError(std::string("--controller pil: the ") + image->file +
+                     " image is built with --friction-comp " + image->friction_comp + ", not " +
+                     choice.friction_comp);
   return choice;
 }
 
 std::string pil_image_file(const ScenarioChoice& choice) {
-  return choice.plant == "ehs" ? "ehs_fuzzy.elf" : "ehb_smc.elf";
+  const EcuImage* image = ecu_image_of(choice.plant);
+  if (image == nullptr)
+    throw InputError("--controller pil: plant " + choice.plant + " has no ECU image");
+  return image->file;
 }
 
 CalibrationHeader ecu_calibration_header(const std::string& set, const ParamOptions& params) {

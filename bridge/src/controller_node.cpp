@@ -19,10 +19,10 @@ ControllerNode::ControllerNode(LcmInterface& lcm, const sim::EhbScenarioOptions&
 }
 
 bool ControllerNode::sample_in_range(const EhbSensorsMessage& m) const {
-  return ehb_sample_in_range(m, options_.sensors);
+  return sample_in_sensor_range(m, options_.sensors);
 }
 
-bool ehb_sample_in_range(const EhbSensorsMessage& m, const plant::EhbSensorParams<double>& sensors) {
+bool sample_in_sensor_range(const EhbSensorsMessage& m, const plant::EhbSensorParams<double>& sensors) {
   const double range = sensors.pressure_range;
   const double angle_span = sensors.pedal_angle_span;
   const auto finite_in = [](double x, double lo, double hi) {

@@ -37,6 +37,6 @@ class ControllerNode final : public ControllerLoop {
 };
 
 /// The bounds of ControllerNode::sample_in_range (the PIL adapter checks the same).
-bool ehb_sample_in_range(const EhbSensorsMessage& m, const plant::EhbSensorParams<double>& sensors);
+bool sample_in_sensor_range(const EhbSensorsMessage& m, const plant::EhbSensorParams<double>& sensors);
 
 }  // namespace ehctl::bridge

@@ -57,7 +57,7 @@ inline void dcm_fill_command(double voltage_v, double velocity_estimate_rad_s,
 
 /// A voltage the plant may apply: finite and within the bridge's supply (beyond it
 /// refused, not clipped).
-inline bool dcm_command_usable(const DcmCommandMessage& c, double supply_voltage) {
+inline bool command_usable(const DcmCommandMessage& c, double supply_voltage) {
   return std::isfinite(c.voltage_v) && std::fabs(c.voltage_v) <= supply_voltage;
 }
 

@@ -25,7 +25,7 @@ DcmPlantNode::DcmPlantNode(LcmInterface& lcm, const DcmPlantNodeOptions& options
   using Command = DcmCommandMessage;
   const double supply = options.scenario.plant.supply_voltage;
   subscribe_commands<Command>(
-      kDcmCommandChannel, [supply](const Command& c) { return dcm_command_usable(c, supply); },
+      kDcmCommandChannel, [supply](const Command& c) { return command_usable(c, supply); },
       [this](const Command& c) { command_ = c.voltage_v; });
 }
 

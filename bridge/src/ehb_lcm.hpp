@@ -60,7 +60,7 @@ inline void ehb_fill_command(double motor_torque_nm, double pressure_desired_pa,
 /// A command the plant may apply: finite, within the motor's torque limit [N·m] (a
 /// command beyond it is refused, not clipped; the relative 1e-6 covers the
 /// controller's float copy of the limit).
-inline bool ehb_command_usable(const EhbCommandMessage& c, double torque_limit_nm) {
+inline bool command_usable(const EhbCommandMessage& c, double torque_limit_nm) {
   return std::isfinite(c.motor_torque_nm) && std::isfinite(c.pressure_desired_pa) &&
          std::fabs(c.motor_torque_nm) <= torque_limit_nm * (1 + 1e-6);
 }

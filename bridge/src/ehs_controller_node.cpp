@@ -13,10 +13,10 @@ EhsControllerNode::EhsControllerNode(LcmInterface& lcm, const sim::EhsScenarioOp
 }
 
 bool EhsControllerNode::sample_in_range(const EhsSensorsMessage& m) const {
-  return ehs_sample_in_range(m, options_);
+  return sample_in_sensor_range(m, options_);
 }
 
-bool ehs_sample_in_range(const EhsSensorsMessage& m, const sim::EhsScenarioOptions& options) {
+bool sample_in_sensor_range(const EhsSensorsMessage& m, const sim::EhsScenarioOptions& options) {
   const double range = options.sensors.pressure_range;
   const auto finite_in = [](double x, double lo, double hi) {
     return std::isfinite(x) && x >= lo && x <= hi;

@@ -26,6 +26,6 @@ class EhsControllerNode final
 };
 
 /// The bounds of EhsControllerNode::sample_in_range (the PIL adapter checks the same).
-bool ehs_sample_in_range(const EhsSensorsMessage& m, const sim::EhsScenarioOptions& options);
+bool sample_in_sensor_range(const EhsSensorsMessage& m, const sim::EhsScenarioOptions& options);
 
 }  // namespace ehctl::bridge

@@ -65,7 +65,7 @@ inline void ehs_fill_command(double valve_command, double pressure_force_n,
 
 /// A valve command the plant may apply: finite and within the valve's travel, |u| <= 1
 /// (beyond it refused, not clipped).
-inline bool ehs_command_usable(const EhsCommandMessage& c) {
+inline bool command_usable(const EhsCommandMessage& c) {
   return std::isfinite(c.valve_command) && std::fabs(c.valve_command) <= 1.0;
 }
 

@@ -25,7 +25,7 @@ EhsPlantNode::EhsPlantNode(LcmInterface& lcm, const EhsPlantNodeOptions& options
     : HeldCommandPlantNode(lcm, options) {
   using Command = EhsCommandMessage;
   subscribe_commands<Command>(
-      kEhsCommandChannel, [](const Command& c) { return ehs_command_usable(c); },
+      kEhsCommandChannel, [](const Command& c) { return command_usable(c); },
       [this](const Command& c) { command_ = c.valve_command; });
 }
 

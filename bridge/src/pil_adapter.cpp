@@ -64,7 +64,7 @@ PilEhbNode::PilEhbNode(LcmInterface& lcm, const sim::EhbScenarioOptions& options
 
 void PilEhbNode::compute(const EhbSensorsMessage& m,
                          EhbCommandMessage& cmd) {
-  if (!ehb_sample_in_range(m, options_.sensors)) {
+  if (!sample_in_sensor_range(m, options_.sensors)) {
     // Safe command, the image's state untouched (as controller_node).
     cmd.motor_torque_nm = 0;
     cmd.fault = true;
@@ -94,7 +94,7 @@ PilEhsNode::PilEhsNode(LcmInterface& lcm, const sim::EhsScenarioOptions& options
 
 void PilEhsNode::compute(const EhsSensorsMessage& m,
                          EhsCommandMessage& cmd) {
-  if (!ehs_sample_in_range(m, options_)) {
+  if (!sample_in_sensor_range(m, options_)) {
     cmd.valve_command = 0;  // valve centre (as controller_node)
     cmd.fault = true;
     cmd.pressure_force_n = double(last_pressure_force_);

@@ -59,9 +59,11 @@ int main(int argc, char** argv) {
     if (!common.controller.empty() && common.controller != choice.controller)
       throw cli::InputError("--controller " + common.controller + ": the image runs " +
                             choice.controller);
-    const bool ehs = choice.plant == "ehs";
-    const auto ehb_options = ehs ? sim::EhbScenarioOptions{} : scenario_options(common);
-    const auto ehs_options = ehs ? ehs_scenario_options(common) : sim::EhsScenarioOptions{};
+    // The adapter speaks the image's sample and reply frames: one per ECU image.
+    const pil::Image want_image = choice.plant == "ehs" ? pil::Image::kEhsFuzzy : pil::Image::kEhbSmc;
+    const bool fuzzy_image = want_image == pil::Image::kEhsFuzzy;
+    const auto ehb_options = fuzzy_image ? sim::EhbScenarioOptions{} : scenario_options(common);
+    const auto ehs_options = fuzzy_image ? ehs_scenario_options(common) : sim::EhsScenarioOptions{};
     const auto expected = cli::ecu_calibration_header(choice.parameter_set(), common.params);
     if (link_options.firmware.empty())
       link_options.firmware = default_firmware_dir() + "/" + cli::pil_image_file(choice);
@@ -70,7 +72,6 @@ int main(int argc, char** argv) {
     install_stop_handlers();
     const nlohmann::json rt = apply_rt(common, "pil_adapter");
     PilLink link(link_options);
-    const auto want_image = ehs ? pil::Image::kEhsFuzzy : pil::Image::kEhbSmc;
     if (link.hello().image != want_image)
       throw cli::InputError("--firmware " + link_options.firmware + ": not the " +
                             cli::pil_image_file(choice) + " image");
@@ -83,7 +84,7 @@ int main(int argc, char** argv) {
     Lcm lcm(common.lcm_url);
     std::unique_ptr<ControllerLoop> node_ptr;
     PilStepStats* stats = nullptr;
-    if (ehs) {
+    if (fuzzy_image) {
       auto n = std::make_unique<PilEhsNode>(lcm, ehs_options, link, auth);
       stats = &n->stats();
       node_ptr = std::move(n);

@@ -35,7 +35,7 @@ PlantNode::PlantNode(LcmInterface& lcm, const PlantNodeOptions& options)
   using Command = EhbCommandMessage;
   subscribe_commands<Command>(
       kEhbCommandChannel,
-      [this](const Command& c) { return ehb_command_usable(c, plant_.params().torque_limit); },
+      [this](const Command& c) { return command_usable(c, plant_.params().torque_limit); },
       [this](const Command& c) {
         torque_ = c.motor_torque_nm;
         p_des_ = c.pressure_desired_pa;
