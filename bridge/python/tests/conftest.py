@@ -137,6 +137,12 @@ def kill_9_and_restart_controller(netns, tmp_path, scenario, plant, kill_after_s
     keeps publishing its sensor channel, and is back in its working mode (0 active; the
 EHB under the pedal runs brake-by-wire, 1) after the restart."""
     fail_safe_mode = PLANT[plant]["fail_safe_mode"]
+    # The controller identifies its compensator on the simulated rig before its first
+    # command (seconds, then cached): run that first, so kill_after_s counts from a
+    # controller that is already answering, whatever ran before this test.
+    warm = subprocess.run([str(EHCTL), "sim", scenario, "--json", os.devnull],
+                          capture_output=True, text=True, timeout=120)
+    assert warm.returncode == 0, warm.stderr
     watcher = netns.agent("watch", 3.5, "--plant", plant)
     wait_ready(watcher)
     controller = netns.node("controller_node", "--scenario", scenario)
