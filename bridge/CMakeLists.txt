@@ -88,6 +88,11 @@ foreach(node plant_node controller_node)
   install(TARGETS ${node} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()
 
+# Test tooling: the intervals in which the host took a CPU away (realtime test runs).
+add_executable(host_stall_monitor src/host_stall_monitor_main.cpp)
+target_link_libraries(host_stall_monitor PRIVATE ehctl_bridge_core)
+target_compile_options(host_stall_monitor PRIVATE ${EHCTL_WARNINGS})
+
 # The PIL adapter: the ECU image under QEMU as the controller (examples/ecu_m4f; the
 # images are cross-built separately, see the README).
 add_executable(pil_adapter src/pil_adapter_main.cpp src/pil_adapter.cpp src/pil_link_host.cpp)

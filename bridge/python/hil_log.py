@@ -12,9 +12,10 @@ servo (EHCTL_DCM_SENSORS / EHCTL_DCM_COMMAND); a log with none is an error.
                                              and friction estimate, p1/p2/supply, latency;
                                              DCM: angle reference vs encoder, voltage and
                                              friction estimate, current, latency
-  hil_log.py replay LOG --key-file KEY --lcm-url URL [--speed S]
+  hil_log.py replay LOG --key-file KEY --lcm-url URL [--speed S | --lockstep]
                                              publish the log's sensor samples again, each
-                                             with a new freshness value and MAC
+                                             with a new freshness value and MAC; paced
+                                             as recorded, or each waiting for its command
 
 Replay: the nodes drop a copy of an old message (its freshness value is spent), so the
 samples are re-stamped and signed again with the run's key. `ehctl hil --log OUT` keeps
@@ -163,7 +164,7 @@ class HilLog:
     `plant_error` says which); `sensors` and `commands` are that plant's messages."""
 
     def __init__(self, path, types_dir=None):
-        t = _import_types(types_dir)
+        t = self.types = _import_types(types_dir)
         decoders = {CONTROLLER_STATUS: t.lcmt_controller_status}
         for p in PLANTS:
             decoders[p.sensors] = getattr(t, p.sensors_type)
@@ -295,27 +296,55 @@ class HilLog:
         plt.close(fig)
 
 
-def replay(log, key_file, url, speed=1.0):
-    """Publish the log's sensor samples on `url` again, in order, each seq once, spaced
-    as they were recorded (divided by `speed`), each re-stamped and signed with the key
-    in `key_file`. Returns the number sent."""
+def replay(log, key_file, url, speed=1.0, lockstep=False, resend_s=0.05, give_up_s=2.0):
+    """Publish the log's sensor samples on `url` again, in order, each seq once, each
+    re-stamped and signed with the key in `key_file`. Timed (default): spaced as they
+    were recorded, divided by `speed`. `lockstep`: each sample waits for the command
+    echoing its seq, sent again (a new freshness value) every `resend_s` until it comes,
+    as the plant's lockstep mode does: a datagram lost on the way costs a resend, so the
+    controller sees every sample the log holds. Returns {"sent", "answered", "resent"}."""
     import time
     sys.path.insert(0, str(Path(__file__).resolve().parent))
     import hil_auth
     signer = hil_auth.Signer(hil_auth.read_key(key_file))
     lc = lcm.LCM(url)
-    start_wall, start_log, sent, seen = time.monotonic(), None, 0, set()
+    answered = set()
+    if lockstep:
+        command_type = getattr(log.types, log.plant.command_type)
+
+        def on_command(_channel, data):
+            try:
+                answered.add(command_type.decode(data).seq)
+            except Exception:  # not ours: ignored
+                pass
+        lc.subscribe(log.plant.command, on_command)
+    start_wall, start_log, sent, resent, seen = time.monotonic(), None, 0, 0, set()
     for ts, m in log.sensors:
         if m.seq in seen:  # a sample the plant sent twice (its command was late)
             continue
         seen.add(m.seq)
-        start_log = ts if start_log is None else start_log
-        wait = start_wall + (ts - start_log) * 1e-6 / speed - time.monotonic()
-        if wait > 0:
-            time.sleep(wait)
+        if not lockstep:
+            start_log = ts if start_log is None else start_log
+            wait = start_wall + (ts - start_log) * 1e-6 / speed - time.monotonic()
+            if wait > 0:
+                time.sleep(wait)
         lc.publish(log.plant.sensors, signer.encode(m))
         sent += 1
-    return sent
+        if not lockstep:
+            continue
+        give_up = time.monotonic() + give_up_s
+        resend_at = time.monotonic() + resend_s
+        while m.seq not in answered:
+            now = time.monotonic()
+            if now >= give_up:
+                raise RuntimeError(f"no command for sample seq {m.seq} within {give_up_s} s")
+            if now >= resend_at:
+                lc.publish(log.plant.sensors, signer.encode(m))
+                resent += 1
+                resend_at = now + resend_s
+            lc.handle_timeout(max(1, int((min(resend_at, give_up) - now) * 1000)))
+    return {"sent": sent, "answered": len(answered & seen) if lockstep else None,
+            "resent": resent}
 
 
 def _percentiles(values):
@@ -344,6 +373,8 @@ def main(argv=None):
     a_rep.add_argument("--key-file", required=True, help="the run's key (OUT.key of --log OUT)")
     a_rep.add_argument("--lcm-url", required=True)
     a_rep.add_argument("--speed", type=float, default=1.0, help="pace relative to the recording")
+    a_rep.add_argument("--lockstep", action="store_true",
+                       help="wait for each sample's command (resending it) instead of pacing")
     a = ap.parse_args(argv)
     try:
         log = HilLog(a.log, a.types)
@@ -355,10 +386,13 @@ def main(argv=None):
         return 2
     if a.what == "replay":
         try:
-            print(replay(log, a.key_file, a.lcm_url, a.speed))
+            print(json.dumps(replay(log, a.key_file, a.lcm_url, a.speed, a.lockstep)))
         except (OSError, ValueError) as e:
             print(f"error: {a.key_file}: {e}", file=sys.stderr)
             return 2
+        except RuntimeError as e:
+            print(f"error: replay: {e}", file=sys.stderr)
+            return 1
         return 0
     if a.what == "summary":
         text = json.dumps(log.summary(), indent=2)

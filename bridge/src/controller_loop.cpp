@@ -6,6 +6,7 @@ ControllerLoop::ControllerLoop(LcmInterface& lcm, const MessageAuth& auth)
     : lcm_(lcm), auth_(auth) {
   compute_ns_.reserve(1 << 20);
   interval_ns_.reserve(1 << 20);
+  delivery_ns_.reserve(1 << 20);
   buffer_.resize(256);
   command_buffer_.resize(256);
 }

@@ -57,6 +57,7 @@ class ControllerLoop {
   /// time between consecutive accepted samples [ns] (reserved up front).
   std::int64_t missed_samples() const { return missed_samples_; }
   std::vector<double>& sample_intervals_ns() { return interval_ns_; }
+  std::vector<double>& sample_deliveries_ns() { return delivery_ns_; }
 
  protected:
   /// `auth`: the run's key (disabled: --no-auth).
@@ -91,6 +92,7 @@ class ControllerLoop {
         return;
       }
       if (!admit_sample(m.seq, m.utime, received_ns)) return;
+      record_delivery(received_ns - m.freshness_ns);
       Command cmd{};
       cmd.utime = m.utime;
       cmd.seq = m.seq;
@@ -117,6 +119,11 @@ class ControllerLoop {
   /// The sequence check of a decoded sample: accepts it (true) or counts the reject.
   bool admit_sample(std::int64_t seq, std::int64_t utime, std::int64_t received_ns);
   void command_sent(bool fault, std::int32_t compute_ns);
+  /// Sample delivery: the plant's publish instant (its freshness value) to this
+  /// handler [ns]; a host stall of the controller's CPU shows here, not in the plant.
+  void record_delivery(std::int64_t ns) {
+    if (delivery_ns_.size() < delivery_ns_.capacity()) delivery_ns_.push_back(double(ns));
+  }
   void resend_command(const char* command_channel);
 
   MessageAuth auth_;
@@ -129,7 +136,7 @@ class ControllerLoop {
   bool last_fault_ = false;
   std::int32_t compute_last_ns_ = 0, compute_max_ns_ = 0;
   double compute_sum_ns_ = 0;
-  std::vector<double> compute_ns_, interval_ns_;
+  std::vector<double> compute_ns_, interval_ns_, delivery_ns_;
   std::vector<std::uint8_t> buffer_;
   std::vector<std::uint8_t> command_buffer_;  ///< the last command, for a resend
   int command_size_ = 0;

@@ -127,6 +127,8 @@ nlohmann::json serve_samples(LcmInterface& lcm, ControllerLoop& node, const Mess
   for (auto& x : compute_us) x *= 1e-3;
   auto interval_us = node.sample_intervals_ns();
   for (auto& x : interval_us) x *= 1e-3;
+  auto delivery_us = node.sample_deliveries_ns();
+  for (auto& x : delivery_us) x *= 1e-3;
   return {{"commands_sent", node.commands_sent()},
           {"commands_resent", node.commands_resent()},
           {"late_copies", node.late_copies()},
@@ -137,6 +139,7 @@ nlohmann::json serve_samples(LcmInterface& lcm, ControllerLoop& node, const Mess
           {"compute_us", percentiles_json(compute_us)},
           {"missed_samples", node.missed_samples()},
           {"sample_interval_us", percentiles_json(interval_us)},
+          {"sample_delivery_us", percentiles_json(delivery_us)},
           {"rt", rt}};
 }
 

@@ -14,6 +14,8 @@ PlantLoop::PlantLoop(LcmInterface& lcm, const PlantLoopOptions& options, std::in
   stats_.ticks = ticks;
   stats_.rtt_us.reserve(static_cast<std::size_t>(ticks));
   stats_.jitter_us.reserve(static_cast<std::size_t>(ticks));
+  if (options.mode == TimingMode::kRealtime)
+    stats_.missed_windows.reserve(static_cast<std::size_t>(std::min<std::int64_t>(ticks, 100000)));
   buffer_.resize(256);
   sample_buffer_.resize(256);
   lcm_.subscribe(kControllerStatusChannel,
@@ -21,11 +23,12 @@ PlantLoop::PlantLoop(LcmInterface& lcm, const PlantLoopOptions& options, std::in
 }
 
 bool PlantLoop::admit_command(std::int64_t seq, std::int64_t utime, bool usable,
-                              std::int64_t received_ns) {
+                              std::int64_t sent_ns, std::int64_t received_ns) {
   Verdict v = slot_.check(seq, utime);
-  // Handled after the tick's deadline (it came late, or the plant was held up before it
-  // got to it): too late for [t_k, t_k+1), a miss like one that never came.
-  if (v == Verdict::kAccept && received_ns > accept_until_ns_) v = Verdict::kStale;
+  // Sent after the tick's deadline: too late for [t_k, t_k+1), a miss like one that
+  // never came. (Sent in time but handled late, because the plant was not running, is
+  // the plant's lateness, not the controller's: it is applied.)
+  if (v == Verdict::kAccept && sent_ns > accept_until_ns_) v = Verdict::kStale;
   if (v == Verdict::kAccept && !usable) {
     v = Verdict::kInvalid;
     answered_unusable_ = true;  // lockstep: the answer came, the tick need not wait on
@@ -53,6 +56,8 @@ bool PlantLoop::admit_command(std::int64_t seq, std::int64_t utime, bool usable,
 void PlantLoop::finish_tick(std::int64_t k) {
   const bool fresh = slot_.received();
   if (!fresh) ++stats_.deadline_misses;
+  if (!fresh && stats_.missed_windows.size() < stats_.missed_windows.capacity())
+    stats_.missed_windows.push_back({k, publish_ns_, accept_until_ns_});
   if (fresh) ++stats_.commands_applied;
   if (supervise(k, fresh)) {
     watchdog_changed(watchdog().tripped());
@@ -106,8 +111,9 @@ bool PlantLoop::run(std::string& error) {
   bool missed_last = false;
   const std::int64_t progress_every = std::max<std::int64_t>(1, stats_.ticks / 10);
   const auto spin_ns = static_cast<std::int64_t>(o.spin_us * 1e3);
-  const std::int64_t start_ns = monotonic_ns() + 2 * period_ns;
+  std::int64_t start_ns = monotonic_ns() + 2 * period_ns;
   if (realtime) sleep_until_spinning(start_ns, spin_ns);
+  stats_.first_tick_ns = monotonic_ns();
 
   for (std::int64_t k = 0; k < stats_.ticks; ++k) {
     if (stop_requested()) {
@@ -115,9 +121,18 @@ bool PlantLoop::run(std::string& error) {
       stats_.ticks = k;
       break;
     }
+    if (realtime) {
+      // Begun more than half a period late, the plant was not running (a host stall, or
+      // its own overrun): slip the schedule so that the controller still gets a whole
+      // period for this tick, rather than counting the plant's lateness against it.
+      const std::int64_t late_ns = monotonic_ns() - (start_ns + k * period_ns);
+      if (late_ns > period_ns / 2) {
+        start_ns += late_ns;
+        ++stats_.schedule_slips;
+        stats_.slipped_us += double(late_ns) * 1e-3;
+      }
+    }
     const std::int64_t deadline = start_ns + (k + 1) * period_ns;
-    const bool late_start = realtime && monotonic_ns() - (deadline - period_ns) > period_ns / 2;
-    const std::int64_t misses_before = stats_.deadline_misses;
     if (realtime) set_deadline_ns(deadline);
     publish_sample(k);
     if (realtime) {
@@ -128,7 +143,6 @@ bool PlantLoop::run(std::string& error) {
       while (lcm_.handle_until(0) > 0) {
       }  // drain what else is queued (late duplicates, injected traffic)
       finish_tick(k);
-      if (late_start && stats_.deadline_misses > misses_before) ++stats_.misses_late_start;
       if (monotonic_ns() > deadline) ++stats_.overruns;
       sleep_until_spinning(deadline, spin_ns);
       stats_.jitter_us.push_back(double(monotonic_ns() - deadline) * 1e-3);
@@ -157,6 +171,7 @@ bool PlantLoop::run(std::string& error) {
                    static_cast<long long>(stats_.rejected.total()));
     }
   }
+  stats_.end_ns = monotonic_ns();
   publish_status(stats_.ticks);
   stats_.watchdog_trips = watchdog().trips();
   stats_.final_mode = mode_name();

@@ -50,12 +50,18 @@ struct PlantRunStats {
   std::int64_t samples_resent = 0;
   /// lockstep: second answers to a sample sent twice (not rejections)
   std::int64_t extra_copies = 0;
-  /// realtime: misses in ticks the plant itself began more than half a period late
-  /// (it was not running: a host stall), as opposed to a command that came late.
-  std::int64_t misses_late_start = 0;
+  /// realtime: ticks the plant itself began more than half a period late (it was not
+  /// running: a host stall or its own overrun). The schedule slips by the lateness, so
+  /// the controller still gets a whole period for the tick; `slipped_us` is the sum.
+  std::int64_t schedule_slips = 0;
+  double slipped_us = 0;
   RejectCounts rejected;
   std::int64_t watchdog_trips = 0;
   std::vector<double> rtt_us, jitter_us;
+  /// realtime: each missed tick's window {k, sample published, deadline} [ns, monotonic]
+  /// (what a host-stall record is matched against)
+  std::vector<std::array<std::int64_t, 3>> missed_windows;
+  std::int64_t first_tick_ns = 0, end_ns = 0;  ///< the run's span [monotonic ns]
   bool interrupted = false;
   std::string final_mode = "active";  ///< the plant's mode at the end
 };
@@ -104,7 +110,10 @@ class PlantLoop {
         stats_.rejected.count(v);
         return;
       }
-      if (admit_command(cmd.seq, cmd.utime, usable(cmd), received_ns)) take(cmd);
+      // On time means sent by the deadline: an authenticated command's send instant is
+      // its freshness value (MAC'd, same clock); without a key only its arrival counts.
+      const std::int64_t sent_ns = loop_options_.auth.enabled() ? cmd.freshness_ns : received_ns;
+      if (admit_command(cmd.seq, cmd.utime, usable(cmd), sent_ns, received_ns)) take(cmd);
     });
   }
   /// The watchdog tripped (true: go to the fail-safe) or a valid command ended it.
@@ -162,11 +171,12 @@ class PlantLoop {
  private:
   /// An authentic, fresh controller status (heartbeat) says a controller is up.
   void on_controller_status(const void* data, int size);
-  bool admit_command(std::int64_t seq, std::int64_t utime, bool usable, std::int64_t received_ns);
+  bool admit_command(std::int64_t seq, std::int64_t utime, bool usable, std::int64_t sent_ns,
+                     std::int64_t received_ns);
   bool wait_for_controller(std::string& error);
 
   std::int64_t publish_ns_ = 0;
-  /// realtime: a command handled after this instant (tick k's deadline) is stale.
+  /// realtime: a command sent after this instant (tick k's deadline) is stale.
   std::int64_t accept_until_ns_ = std::numeric_limits<std::int64_t>::max();
   bool controller_seen_ = false;
   bool answered_unusable_ = false;

@@ -220,6 +220,44 @@ TEST(PlantNode, CommandHandledAfterItsDeadlineIsAMissNotApplied) {
   EXPECT_EQ(plant.stats().rtt_us.size(), 1u);  // the late one has no round trip
 }
 
+// realtime with the run's key: on time means *sent* by the deadline (the command's
+// authenticated freshness value). Sent before it but handled after it (the plant was
+// held up) is applied; sent after it is stale and a miss.
+TEST(PlantNode, AuthenticatedCommandSentByItsDeadlineIsAppliedEvenIfHandledLater) {
+  Lcm lcm("memq://");
+  MessageAuth::Key key{};
+  for (std::size_t i = 0; i < key.size(); ++i) key[i] = static_cast<std::uint8_t>(3 * i + 5);
+  PlantNodeOptions po;
+  po.scenario = rect();
+  po.auth = MessageAuth(key);
+  po.mode = TimingMode::kRealtime;
+  PlantNode plant(lcm, po);
+  FreshnessSource controller_clock;
+  std::vector<std::uint8_t> buf;
+  lcmt_ehb_command c{};
+  c.motor_torque_nm = 0.1;
+  plant.set_deadline_ns(std::numeric_limits<std::int64_t>::max());
+  plant.publish_sample(0);
+  publish_signed(lcm, kEhbCommandChannel, c, po.auth, controller_clock, buf);
+  plant.set_deadline_ns(monotonic_ns());  // after the send, before the plant handles it
+  pump(lcm);
+  EXPECT_TRUE(plant.slot().received());
+  plant.finish_tick(0);
+  plant.publish_sample(1);
+  plant.set_deadline_ns(monotonic_ns() - 1);  // past before the controller sends
+  c.seq = 1;
+  c.utime = 1000;
+  publish_signed(lcm, kEhbCommandChannel, c, po.auth, controller_clock, buf);
+  pump(lcm);
+  EXPECT_FALSE(plant.slot().received());
+  plant.finish_tick(1);
+  EXPECT_EQ(plant.stats().commands_applied, 1);
+  EXPECT_EQ(plant.stats().deadline_misses, 1);
+  EXPECT_EQ(plant.stats().rejected.stale, 1);
+  ASSERT_EQ(plant.stats().missed_windows.size(), 1u);
+  EXPECT_EQ(plant.stats().missed_windows[0][0], 1);
+}
+
 TEST(PlantNode, WatchdogFallsBackToBackupAndRecovers) {
   Lcm lcm("memq://");
   PlantNodeOptions po;

@@ -365,8 +365,9 @@ void run_hil(const HilOptions& o) {
       {"mode", o.mode},
       {"ticks", plant["ticks"]},
       {"deadline_misses", plant["deadline_misses"]},
-      // of which the plant itself started the tick > half a period late (a host stall)
-      {"deadline_misses_late_start", plant["deadline_misses_late_start"]},
+      // ticks the plant itself began > half a period late (a host stall): the schedule slipped
+      {"schedule_slips", plant["schedule_slips"]},
+      {"slipped_ms", plant["slipped_ms"]},
       {"rtt_us", {{"p50", rtt["p50"]}, {"p99", rtt["p99"]}, {"p999", rtt["p999"]}, {"max", rtt["max"]}}},
       {"jitter_us", plant["jitter_us"]},
       {"watchdog_trips", plant["watchdog_trips"]},
@@ -378,6 +379,7 @@ void run_hil(const HilOptions& o) {
       // the controller's view: sensor samples it never got, and their arrival interval
       {"controller_missed_samples", controller["missed_samples"]},
       {"controller_sample_interval_us", controller["sample_interval_us"]},
+      {"controller_sample_delivery_us", controller["sample_delivery_us"]},
       {"rt", {{"plant", plant["rt"]}, {"controller", controller["rt"]}}},
       {"host", {{"cpu_s", cpu_total},
                 {"steal_s", steal},
@@ -399,8 +401,9 @@ void run_hil(const HilOptions& o) {
     return std::string(t);
   };
   std::cout << "mode " << o.mode << "\nticks " << summary["ticks"].dump() << "\ndeadline_misses "
-            << summary["deadline_misses"].dump() << " (plant late: "
-            << summary["deadline_misses_late_start"].dump() << ")\nrtt_us p50 " << num(rtt["p50"]) << " p99 "
+            << summary["deadline_misses"].dump() << "\nschedule_slips "
+            << summary["schedule_slips"].dump() << " (" << num(summary["slipped_ms"])
+            << " ms)\nrtt_us p50 " << num(rtt["p50"]) << " p99 "
             << num(rtt["p99"]) << " p999 " << num(rtt["p999"]) << " max " << num(rtt["max"])
             << "\njitter_us p50 " << num(plant["jitter_us"]["p50"]) << " p99 "
             << num(plant["jitter_us"]["p99"]) << " max " << num(plant["jitter_us"]["max"])

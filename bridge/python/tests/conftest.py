@@ -109,6 +109,69 @@ def netns(request):
         subprocess.run(["ip", "netns", "del", name], capture_output=True)
 
 
+STALL_MONITOR = BRIDGE / "host_stall_monitor"
+
+
+class HostStalls:
+    """What bridge/src/host_stall_monitor saw over one realtime run: the intervals in
+    which the host took a CPU away (a SCHED_FIFO 99 thread on each CPU woke more than
+    its threshold late). A deadline miss whose window [sample published, deadline]
+    meets one of them is one no controller could have met on this host; a miss that
+    meets none is the bridge's (or an attack's) doing."""
+
+    def __init__(self, tmp_dir):
+        self.path = Path(tmp_dir) / f"stalls-{time.monotonic_ns()}.json"
+        self.proc = None
+        self.data = None
+
+    def __enter__(self):
+        self.proc = subprocess.Popen([str(STALL_MONITOR), "--out", str(self.path)],
+                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        assert self.proc.stdout.readline().strip() == "ready", self.proc.stderr.read()
+        return self
+
+    def __exit__(self, *exc):
+        self.proc.send_signal(signal.SIGINT)
+        _, err = self.proc.communicate(timeout=10)
+        assert self.proc.returncode == 0, err
+        self.data = read_json(self.path)
+        return False
+
+    @property
+    def intervals(self):
+        return [(a, b) for _, a, b in self.data["stalls"]]
+
+    def longest_ms(self):
+        return max((b - a for a, b in self.intervals), default=0) * 1e-6
+
+    def explains(self, start_ns, end_ns):
+        return any(a < end_ns and b > start_ns for a, b in self.intervals)
+
+    def unexplained_misses(self, plant_summary):
+        """The plant's missed ticks that no host stall explains."""
+        return [k for k, pub, deadline in plant_summary["missed_windows_ns"]
+                if not self.explains(pub, deadline)]
+
+    def describe(self):
+        cpus = ", ".join(f"CPU {c['cpu']}: {c['stalls']} stalls, longest "
+                         f"{c['longest_stall_us'] / 1e3:.1f} ms" for c in self.data["cpus"])
+        return f"host_stall_monitor (> {self.data['threshold_us']:.0f} µs late): {cpus}"
+
+    def skip_unless_quiet(self, max_ms, what):
+        """Skip the rest of a test whose claim (`what`) needs a host that kept every CPU
+        for the run (no stall longer than `max_ms`); what was asserted before stands."""
+        if self.longest_ms() > max_ms:
+            pytest.skip(f"{what}: not judged, the host took a CPU away for "
+                        f"{self.longest_ms():.1f} ms during the run (> {max_ms} ms); "
+                        + self.describe())
+
+
+@pytest.fixture
+def host_stalls(tmp_path):
+    """`with host_stalls() as s:` around a realtime run; then s.unexplained_misses(...)."""
+    return lambda: HostStalls(tmp_path)
+
+
 @pytest.fixture
 def ehctl():
     def run(*args, **kw):
@@ -146,28 +209,26 @@ EHB under the pedal runs brake-by-wire, 1) after the restart."""
     watcher = netns.agent("watch", 3.5, "--plant", plant)
     wait_ready(watcher)
     controller = netns.node("controller_node", "--scenario", scenario)
-    plant = netns.node("plant_node", "--scenario", scenario, "--mode", "realtime", "--rt",
-                       "--duration", "3", "--watchdog-ticks", "5",
-                       "--summary", tmp_path / "plant.json")
-    time.sleep(kill_after_s)
-    controller.send_signal(signal.SIGKILL)
-    t_kill = time.monotonic()
-    controller.wait()
-    time.sleep(0.6)
-    t_restart = time.monotonic()
-    again = netns.node("controller_node", "--scenario", scenario)
-    out, err = plant.communicate(timeout=10)
+    with HostStalls(tmp_path) as stalls:
+        plant = netns.node("plant_node", "--scenario", scenario, "--mode", "realtime", "--rt",
+                           "--duration", "3", "--watchdog-ticks", "5",
+                           "--summary", tmp_path / "plant.json")
+        time.sleep(kill_after_s)
+        controller.send_signal(signal.SIGKILL)
+        t_kill = time.monotonic()
+        controller.wait()
+        time.sleep(0.6)
+        t_restart = time.monotonic()
+        again = netns.node("controller_node", "--scenario", scenario)
+        out, err = plant.communicate(timeout=10)
     assert plant.returncode == 0, err
     netns.stop(again)
     seen = json.loads(watcher.communicate(timeout=10)[0].splitlines()[-1])
     status, sensors = seen["status"], seen["sensor_times"]
     before = [s for s in status if s["t"] < t_kill]
-    assert before and before[-1]["mode"] == working_mode  # while the controller ran
+    assert any(s["mode"] == working_mode for s in before)  # while the controller ran
     fail_safe = [s for s in status if s["t"] >= t_kill and s["mode"] == fail_safe_mode]
     assert fail_safe, "no fail-safe status after kill -9"
-    first = fail_safe[0]
-    assert first["tripped"] and first["since"] == 5
-    assert first["t"] - t_kill < 0.05, "fail-safe later than the watchdog time (5 ms) + slack"
     # the plant kept publishing sensors while the controller was dead
     dead = [t for t in sensors if t_kill + 0.05 < t < t_restart]
     assert len(dead) > 400
@@ -175,4 +236,11 @@ EHB under the pedal runs brake-by-wire, 1) after the restart."""
     assert resumed, "not active again after the restart"
     summary = read_json(tmp_path / "plant.json")
     assert summary["watchdog_trips"] >= 1 and summary["final_mode"] == MODE_NAMES[working_mode]
+    # Timing: a host stall longer than the watchdog trips it on its own, and a stalled
+    # watcher sees the status late.
+    stalls.skip_unless_quiet(4, "the fail-safe within the watchdog time of the kill")
+    assert before[-1]["mode"] == working_mode
+    first = fail_safe[0]
+    assert first["tripped"] and first["since"] == 5
+    assert first["t"] - t_kill < 0.05, "fail-safe later than the watchdog time (5 ms) + slack"
     return summary

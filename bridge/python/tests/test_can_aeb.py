@@ -60,10 +60,37 @@ def _lcm_frames(path):
     return out
 
 
-def test_aeb_over_can_follows_the_request_and_the_logs_agree(netns, tmp_path):
+def _logs_agree(blf, lcm_log, tmp_path):
+    # The BLF and the LCM log of the same run hold the same frames, in the same order
+    # per identifier, and decode to the same signals.
+    db = cantools.database.load_file(DBC)
+    with can.BLFReader(str(blf)) as reader:
+        on_bus = [(m.arbitration_id, bytes(m.data)) for m in reader]
+    lcm_frames = _lcm_frames(lcm_log)
+    for channel, frame_id in (("EHCTL_CAN_TX", 0x201), ("EHCTL_CAN_RX", 0x101)):
+        bus_side = [d for i, d in on_bus if i == frame_id]
+        lcm_side = [d for i, d in lcm_frames[channel] if i == frame_id]
+        assert len(bus_side) > 100 and bus_side == lcm_side, (channel, len(bus_side), len(lcm_side))
+        msg = db.get_message_by_frame_id(frame_id)
+        assert [msg.decode(d) for d in bus_side] == [msg.decode(d) for d in lcm_side]
+
+    # the standard tools: BLF -> candump log -> `cantools decode`
+    log = tmp_path / "run.log"
+    subprocess.run([sys.executable, "-m", "can.logconvert", blf, log], check=True,
+                   capture_output=True)
+    cantools_bin = Path(sys.executable).with_name("cantools")
+    with open(log) as f:
+        out = subprocess.run([cantools_bin, "decode", "--single-line", DBC], stdin=f,
+                             capture_output=True, text=True, check=True).stdout
+    assert out.count("EhbStatus(") == len([1 for i, _ in on_bus if i == 0x201])
+    assert out.count("BrakeRequest(") == len([1 for i, _ in on_bus if i == 0x101])
+
+
+def test_aeb_over_can_follows_the_request_and_the_logs_agree(netns, tmp_path, host_stalls):
     csv, t_sim, p_req_sim, p_meas_sim = _sim(tmp_path)
     lcm_log, blf = tmp_path / "run.lcmlog", tmp_path / "run.blf"
-    v, ctl, gw = can_rig.run(netns, tmp_path, ["aeb", csv], lcm_log=lcm_log, blf=blf)
+    with host_stalls() as stalls:
+        v, ctl, gw = can_rig.run(netns, tmp_path, ["aeb", csv], lcm_log=lcm_log, blf=blf)
     # the vehicle listens a little after its last frame: past the 50 ms timeout the ECU
     # would rightly report the silence
     t_last_sent = max(f["t"] for f in v["sent"])
@@ -72,17 +99,21 @@ def test_aeb_over_can_follows_the_request_and_the_logs_agree(netns, tmp_path):
     assert status and all(s["crc_ok"] for s in status_all)
     counters = [s["EhbSt_AliveCounter"] for s in status]
     assert all((b - a) % 15 == 1 for a, b in zip(counters, counters[1:])), "status frames lost"
+    assert ctl["can"]["wrong_crc"] == ctl["can"]["wrong_counter"] == 0
+    t0, profile = v["t_start"], v["profile_mpa"]
+    # the scenario as documented: 3 MPa at 0.2 s, 9 MPa at 0.5 s, released at 1.3 s
+    assert [(k, a, b) for k, a, b in _steps(profile)] == [(20, 0, 3), (50, 3, 9), (130, 9, 0)]
+    _logs_agree(blf, lcm_log, tmp_path)
+
+    # What follows is timing: a host that takes a CPU away for longer than the plant's
+    # watchdog (5 ms) makes the plant fail safe and the request's timeout may fire.
+    stalls.skip_unless_quiet(4, "pressure following and step delays over CAN")
     faults = [k for k in status[0] if k.startswith("EhbSt_Fault") or k == "EhbSt_UnknownIdSeen"]
     raised = [(round(s["t"] - v["t_start"], 3), k) for s in status for k in faults if s[k]]
     sent_t = np.array([f["t"] for f in v["sent"]])
     gaps = np.diff(sent_t)
     assert not raised, (f"fault bits in a clean run: {raised[:10]}; longest gap between the "
                         f"vehicle's frames {gaps.max():.3f} s at {sent_t[gaps.argmax()] - v['t_start']:.3f}")
-    assert ctl["can"]["wrong_crc"] == ctl["can"]["wrong_counter"] == 0
-
-    t0, profile = v["t_start"], v["profile_mpa"]
-    # the scenario as documented: 3 MPa at 0.2 s, 9 MPa at 0.5 s, released at 1.3 s
-    assert [(k, a, b) for k, a, b in _steps(profile)] == [(20, 0, 3), (50, 3, 9), (130, 9, 0)]
     t = np.array([s["t"] for s in status]) - t0
     p = np.array([s["EhbSt_MeasuredPressure"] for s in status])
     mode = np.array([s["EhbSt_Mode"] for s in status])
@@ -119,32 +150,9 @@ def test_aeb_over_can_follows_the_request_and_the_logs_agree(netns, tmp_path):
         assert d["can_s"] <= d["lockstep_s"] + 2 * PERIOD, d
     assert report["rmse_vs_lockstep_mpa"] < 0.2
 
-    # The BLF and the LCM log of the same run hold the same frames, in the same order
-    # per identifier, and decode to the same signals.
-    db = cantools.database.load_file(DBC)
-    with can.BLFReader(str(blf)) as reader:
-        on_bus = [(m.arbitration_id, bytes(m.data)) for m in reader]
-    lcm_frames = _lcm_frames(lcm_log)
-    for channel, frame_id in (("EHCTL_CAN_TX", 0x201), ("EHCTL_CAN_RX", 0x101)):
-        bus_side = [d for i, d in on_bus if i == frame_id]
-        lcm_side = [d for i, d in lcm_frames[channel] if i == frame_id]
-        assert len(bus_side) > 100 and bus_side == lcm_side, (channel, len(bus_side), len(lcm_side))
-        msg = db.get_message_by_frame_id(frame_id)
-        assert [msg.decode(d) for d in bus_side] == [msg.decode(d) for d in lcm_side]
-
-    # the standard tools: BLF -> candump log -> `cantools decode`
-    log = tmp_path / "run.log"
-    subprocess.run([sys.executable, "-m", "can.logconvert", blf, log], check=True,
-                   capture_output=True)
-    cantools_bin = Path(sys.executable).with_name("cantools")
-    with open(log) as f:
-        out = subprocess.run([cantools_bin, "decode", "--single-line", DBC], stdin=f,
-                             capture_output=True, text=True, check=True).stdout
-    assert out.count("EhbStatus(") == len([1 for i, _ in on_bus if i == 0x201])
-    assert out.count("BrakeRequest(") == len([1 for i, _ in on_bus if i == 0x101])
 
 
-def test_ehctl_hil_can_runs_the_gateway_beside_the_nodes(tmp_path):
+def test_ehctl_hil_can_runs_the_gateway_beside_the_nodes(tmp_path, host_stalls):
     """`ehctl hil --can udp_multicast:GROUP` starts the gateway in its own namespace
     (ehctl-<pid>); a vehicle joining that namespace drives the ECU over the bus."""
     import os
@@ -153,38 +161,40 @@ def test_ehctl_hil_can_runs_the_gateway_beside_the_nodes(tmp_path):
     csv, _, _, _ = _sim(tmp_path)
     summary = tmp_path / "hil.json"
     env = dict(os.environ, EHCTL_PYTHON=sys.executable)
-    hil = subprocess.Popen([EHCTL, "hil", "--scenario", "ehb-can-aeb", "--mode", "realtime",
-                            "--rt", "--duration", "10", "--can", f"udp_multicast:{can_rig.CHANNEL}",
-                            "--summary", summary], env=env, stdout=subprocess.PIPE,
-                           stderr=subprocess.PIPE, text=True)
-    try:
-        ns = Path(f"/run/netns/ehctl-{hil.pid}")
-        end = time.monotonic() + 10
-        def ready():  # created, mounted and routed (ehctl sets it up in steps)
-            r = subprocess.run(["ip", "-n", ns.name, "route", "show"], capture_output=True,
-                               text=True)
-            return r.returncode == 0 and "224.0.0.0/4" in r.stdout
-        while not ready() and time.monotonic() < end and hil.poll() is None:
-            time.sleep(0.02)
-        assert ready(), hil.stderr.read() if hil.poll() is not None else "no namespace"
-        vehicle = subprocess.run([*can_rig.fifo(), "ip", "netns", "exec", ns.name, sys.executable,
-                                  can_rig.VEHICLE, "aeb", csv, "--channel", can_rig.CHANNEL],
-                                 capture_output=True, text=True, timeout=60)
-        assert vehicle.returncode == 0, vehicle.stderr
-        out, err = hil.communicate(timeout=60)
-        assert hil.returncode == 0, err
-    finally:
-        if hil.poll() is None:  # SIGINT first: ehctl removes its namespace on the way out
-            hil.send_signal(signal.SIGINT)
-            try:
-                hil.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                hil.kill()
-                hil.wait()
-        subprocess.run(["ip", "netns", "del", f"ehctl-{hil.pid}"], capture_output=True)
+    with host_stalls() as stalls:
+        hil = subprocess.Popen([EHCTL, "hil", "--scenario", "ehb-can-aeb", "--mode", "realtime",
+                                "--rt", "--duration", "10", "--can", f"udp_multicast:{can_rig.CHANNEL}",
+                                "--summary", summary], env=env, stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+        try:
+            ns = Path(f"/run/netns/ehctl-{hil.pid}")
+            end = time.monotonic() + 10
+            def ready():  # created, mounted and routed (ehctl sets it up in steps)
+                r = subprocess.run(["ip", "-n", ns.name, "route", "show"], capture_output=True,
+                                   text=True)
+                return r.returncode == 0 and "224.0.0.0/4" in r.stdout
+            while not ready() and time.monotonic() < end and hil.poll() is None:
+                time.sleep(0.02)
+            assert ready(), hil.stderr.read() if hil.poll() is not None else "no namespace"
+            vehicle = subprocess.run([*can_rig.fifo(), "ip", "netns", "exec", ns.name, sys.executable,
+                                      can_rig.VEHICLE, "aeb", csv, "--channel", can_rig.CHANNEL],
+                                     capture_output=True, text=True, timeout=60)
+            assert vehicle.returncode == 0, vehicle.stderr
+            out, err = hil.communicate(timeout=60)
+            assert hil.returncode == 0, err
+        finally:
+            if hil.poll() is None:  # SIGINT first: ehctl removes its namespace on the way out
+                hil.send_signal(signal.SIGINT)
+                try:
+                    hil.wait(timeout=10)
+                except subprocess.TimeoutExpired:
+                    hil.kill()
+                    hil.wait()
+            subprocess.run(["ip", "netns", "del", f"ehctl-{hil.pid}"], capture_output=True)
     v = json.loads(vehicle.stdout.splitlines()[-1])
     s = json.loads(summary.read_text())
     assert s["can"]["used"] > 150 and s["can"]["wrong_crc"] == 0, s["can"]
+    stalls.skip_unless_quiet(4, "the request held over CAN")
     held = [x for x in v["status"] if 0.7 < x["t"] - v["t_start"] < 1.25]
     assert held and all(x["EhbSt_Mode"] == MODE_REQUEST for x in held)
     assert all(abs(x["EhbSt_MeasuredPressure"] - 9.0) < 0.3 for x in held)

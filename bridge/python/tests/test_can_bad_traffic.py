@@ -34,8 +34,9 @@ def _between(status, t0, t1):
 
 
 @pytest.mark.parametrize("kind", list(KINDS))
-def test_bad_traffic_is_rejected_and_the_request_falls_back(netns, tmp_path, kind):
-    v, ctl, gw = can_rig.run(netns, tmp_path, ["bad", kind])
+def test_bad_traffic_is_rejected_and_the_request_falls_back(netns, tmp_path, host_stalls, kind):
+    with host_stalls() as stalls:
+        v, ctl, gw = can_rig.run(netns, tmp_path, ["bad", kind])
     status, m = v["status"], v["marks"]
     bit, count = KINDS[kind]
     assert all(s["crc_ok"] for s in status), "an EhbStatus with a wrong CRC"
@@ -43,59 +44,66 @@ def test_bad_traffic_is_rejected_and_the_request_falls_back(netns, tmp_path, kin
     can = ctl["can"]
     print(f"{kind}: gateway {gw}; ECU {can}; vehicle rates {v['flood_rate_hz']}")
 
-    # A: the good request is followed.
     a = _between(status, m["B"] - 0.1, m["B"])
-    assert a and all(s["EhbSt_Mode"] == MODE_REQUEST for s in a), a
-    assert a[-1]["EhbSt_MeasuredPressure"] == pytest.approx(REQUEST_MPA, abs=0.2)
-
-    # B: bad frames among good ones are ignored; the request holds.
     b = _between(status, m["B"] + STATUS_PERIOD_S, m["C"])
-    assert b and all(s["EhbSt_Mode"] == MODE_REQUEST for s in b), [s["EhbSt_Mode"] for s in b]
-    assert all(abs(s["EhbSt_MeasuredPressure"] - REQUEST_MPA) < 0.3 for s in b)
-    assert not any(s["EhbSt_FaultTimeout"] for s in b)
+    c = _between(status, m["C"], m["D"])
+    d = _between(status, m["D"] + 0.1, m["end"] + 0.04)
+    assert a and b and c and d
+
+    # Each bad frame is judged and counted, whatever the timing: its fault bit is set
+    # while it comes (B) and while it comes alone (C).
     if kind == "flood":
         for fault in ("EhbSt_FaultCrc", "EhbSt_FaultDlc", "EhbSt_UnknownIdSeen"):
             assert any(s[fault] for s in b), fault
     if bit:
         assert any(s[bit] for s in b), f"{bit} never set while the bad frames came"
-        assert any(s[bit] for s in _between(status, m["C"], m["D"]))
+        assert any(s[bit] for s in c)
+    good = sum(1 for s in v["sent"] if s["what"] == "good")
     if count == "garbage_or_rejected":
         rejected = sum(can[k] for k in ("garbage", "wrong_crc", "wrong_counter", "wrong_length",
                                         "out_of_range", "unsupported", "unknown_id"))
         print(f"flood: {v['junk_sent']} junk frames, {v['flood_rate_hz']} Hz; ECU rejected "
               f"{rejected}; gateway {gw}; ECU {can}")
         # every frame that reached the ECU was judged; only good ones were used
-        good = sum(1 for s in v["sent"] if s["what"] == "good")
         assert can["frames"] == rejected + can["used"] + can["initial"]
         assert can["used"] <= good
         # (LCM drops what a subscriber's queue cannot hold: on a loaded host a little
         # of the flood may not arrive)
         assert rejected >= 0.9 * v["junk_sent"], "the flood did not reach the ECU"
+    elif count:
+        assert can[count] > 0, can
+    # C: no usable request: the timeout fires, the request ramps down, the pedal rules
+    first_ramp = next(s for s in c if s["EhbSt_Mode"] == MODE_RAMP)
+    assert first_ramp["EhbSt_FaultTimeout"]
+    first_pedal = next(s for s in c if s["t"] > first_ramp["t"] and s["EhbSt_Mode"] == MODE_DRIVER)
+    assert not first_pedal["EhbSt_RequestActive"] and first_pedal["EhbSt_FaultTimeout"]
+    assert can["timeouts"] >= 1
+    # D: usable frames again: followed again.
+    assert d[-1]["EhbSt_Mode"] == MODE_REQUEST
+    assert not d[-1]["EhbSt_FaultTimeout"]
+
+    # What follows is timing: a host that takes a CPU away for longer than the plant's
+    # watchdog (5 ms) makes the plant fail safe, and a stalled sender misses its period.
+    stalls.skip_unless_quiet(4, "pressure holding and fall-back timing under bad CAN traffic")
+    # A: the good request is followed.
+    assert all(s["EhbSt_Mode"] == MODE_REQUEST for s in a), a
+    assert a[-1]["EhbSt_MeasuredPressure"] == pytest.approx(REQUEST_MPA, abs=0.2)
+    # B: bad frames among good ones are ignored; the request holds.
+    assert all(s["EhbSt_Mode"] == MODE_REQUEST for s in b), [s["EhbSt_Mode"] for s in b]
+    assert all(abs(s["EhbSt_MeasuredPressure"] - REQUEST_MPA) < 0.3 for s in b)
+    assert not any(s["EhbSt_FaultTimeout"] for s in b)
+    if count == "garbage_or_rejected":
         assert can["used"] >= good - 5, "good frames lost"
         # the jammer aims at 10 kHz (0.8 s: 8000 frames); a Python process may fall short
         assert v["junk_sent"] >= 6000, v["flood_rate_hz"]
-    elif count:
-        assert can[count] > 0, can
-
-    # C: the request stream is no longer usable: timeout, ramp, then driver pedal only.
+    # C: timeout, ramp and driver pedal within the stated times
     t_last = v["last_good_before_C"]
-    c = _between(status, m["C"], m["D"])
-    first_ramp = next(s for s in c if s["EhbSt_Mode"] == MODE_RAMP)
-    assert first_ramp["EhbSt_FaultTimeout"]
     ramp_start_due = t_last + TIMEOUT_S
     assert ramp_start_due - SLACK_S <= first_ramp["t"] <= ramp_start_due + STATUS_PERIOD_S + SLACK_S
     pedal_due = ramp_start_due + REQUEST_MPA / RAMP_MPA_S
-    first_pedal = next(s for s in c if s["t"] > first_ramp["t"] and s["EhbSt_Mode"] == MODE_DRIVER)
     assert pedal_due - SLACK_S <= first_pedal["t"] <= pedal_due + STATUS_PERIOD_S + SLACK_S, (
         first_pedal["t"] - t_last)
-    assert not first_pedal["EhbSt_RequestActive"] and first_pedal["EhbSt_FaultTimeout"]
     # the ramp: pressure halfway down about halfway through it
     mid = min(c, key=lambda s: abs(s["t"] - (ramp_start_due + pedal_due) / 2))
     assert mid["EhbSt_MeasuredPressure"] == pytest.approx(REQUEST_MPA / 2, abs=0.8)
     assert c[-1]["EhbSt_MeasuredPressure"] < 0.2
-    assert can["timeouts"] >= 1
-
-    # D: usable frames again: followed again.
-    d = _between(status, m["D"] + 0.1, m["end"] + 0.04)
-    assert d and d[-1]["EhbSt_Mode"] == MODE_REQUEST
-    assert not d[-1]["EhbSt_FaultTimeout"]

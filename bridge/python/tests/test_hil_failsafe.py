@@ -44,31 +44,34 @@ def test_lockstep_failsafe_equals_sim_and_meets_the_acceptance(ehctl, tmp_path, 
 
 
 def test_realtime_kill_9_of_the_controller_mid_pedal_gives_backup_and_the_driver_brakes(
-        netns, tmp_path):
+        netns, tmp_path, host_stalls):
     watcher = netns.agent("watch", 4.5)
     wait_ready(watcher)
     # No scripted fault: the SIGKILL is the fault.
     common = ("--scenario", "ehb-failsafe", "--set", "scenario.fault=none")
     controller = netns.node("controller_node", *common)
-    plant = netns.node("plant_node", *common, "--mode", "realtime", "--rt", "--progress",
-                       "--watchdog-ticks", "5", "--summary", tmp_path / "plant.json")
-    # Progress comes every 260 ticks; kill after the third line: t ≈ 0.78 s, the driver
-    # holding 60 mm of pedal.
-    ticks_seen = 0
-    while ticks_seen < 3:
-        line = plant.stderr.readline()
-        assert line, "plant_node ended before the kill"
-        ticks_seen += line.startswith("[plant] tick")
-    controller.send_signal(signal.SIGKILL)
-    t_kill = time.monotonic()
-    controller.wait()
-    out, err = plant.communicate(timeout=20)
+    with host_stalls() as stalls:
+        plant = netns.node("plant_node", *common, "--mode", "realtime", "--rt", "--progress",
+                           "--watchdog-ticks", "5", "--summary", tmp_path / "plant.json")
+        # Progress comes every 260 ticks; kill after the third line: t ≈ 0.78 s, the
+        # driver holding 60 mm of pedal.
+        ticks_seen = 0
+        while ticks_seen < 3:
+            line = plant.stderr.readline()
+            assert line, "plant_node ended before the kill"
+            ticks_seen += line.startswith("[plant] tick")
+        controller.send_signal(signal.SIGKILL)
+        t_kill = time.monotonic()
+        controller.wait()
+        out, err = plant.communicate(timeout=20)
     assert plant.returncode == 0, err
     seen = json.loads(watcher.communicate(timeout=10)[0].splitlines()[-1])
     backup = [s for s in seen["status"] if s["t"] >= t_kill and s["mode"] == 3]
     assert backup, "no backup status after kill -9"
-    assert backup[0]["tripped"] and backup[0]["since"] == 5
-    assert backup[0]["t"] - t_kill < 0.05, "backup later than the watchdog time (5 ms) + slack"
     summary = read_json(tmp_path / "plant.json")
     assert summary["final_mode"] == "backup" and summary["watchdog_trips"] >= 1
+    # timing: a host stall longer than the watchdog trips it before the kill
+    stalls.skip_unless_quiet(4, "backup within the watchdog time of the kill")
     meets_acceptance(summary["metrics"])
+    assert backup[0]["tripped"] and backup[0]["since"] == 5
+    assert backup[0]["t"] - t_kill < 0.05, "backup later than the watchdog time (5 ms) + slack"

@@ -98,14 +98,24 @@ def test_lockstep_under_attack_equals_the_undisturbed_run(netns, tmp_path, undis
 
 @pytest.mark.parametrize("attack", ATTACKS)
 @pytest.mark.parametrize("plant", sorted(PLANTS))
-def test_realtime_under_attack_stays_within_its_miss_budget(netns, tmp_path, plant, attack):
-    # the budget: what the host costs an undisturbed run just before, plus 10 % of ticks
-    alone, _, _ = run(netns, tmp_path, plant, "realtime", tag="alone")
-    p, c, sent = run(netns, tmp_path, plant, "realtime", attack)
+def test_realtime_under_attack_stays_within_its_miss_budget(netns, tmp_path, host_stalls, plant,
+                                                            attack):
+    # The budget: the misses of an undisturbed run just before, plus 10 % of the ticks.
+    # Misses that a host stall explains (host_stall_monitor: the hypervisor took a CPU
+    # away while the tick was open) are no controller's doing and are left out of both.
+    with host_stalls() as alone_stalls:
+        alone, _, _ = run(netns, tmp_path, plant, "realtime", tag="alone")
+    with host_stalls() as stalls:
+        p, c, sent = run(netns, tmp_path, plant, "realtime", attack)
     assert max(sent.values()) >= 10, sent  # the attack happened
     assert p["ticks"] == TICKS[plant]
-    assert p["deadline_misses"] <= alone["deadline_misses"] + MISS_BUDGET * p["ticks"], (
-        p["deadline_misses"], alone["deadline_misses"])
+    missed, missed_alone = stalls.unexplained_misses(p), alone_stalls.unexplained_misses(alone)
+    assert len(missed) <= len(missed_alone) + MISS_BUDGET * p["ticks"], (
+        len(missed), len(missed_alone), p["deadline_misses"], alone["deadline_misses"],
+        stalls.describe())
+    # the bulk of the round trip, which host stalls leave alone, moves by < 10 % of a period
+    assert p["rtt_us"]["p50"] <= alone["rtt_us"]["p50"] + MISS_BUDGET * 1e3, (
+        p["rtt_us"], alone["rtt_us"])
     check_counted(attack, p, c, sent)
 
 

@@ -40,6 +40,12 @@ MOST = most(EHB_RECT_TICKS)  # 1425
 EHS_TICKS = 3001
 
 
+def first_gap(by_seq, ticks):
+    """The first seq missing from a log's samples (a controller fed from the log is
+    deterministic only up to there)."""
+    return next((k for k in range(ticks) if k not in by_seq), ticks)
+
+
 def try_read(path):
     try:
         return hil_log.HilLog(path, BRIDGE / "python")
@@ -64,7 +70,8 @@ def record(directory, scenario, ticks, *args):
                             *args, "--log", str(path)], capture_output=True, text=True, timeout=120)
         assert r.returncode == 0, r.stderr
         log = hil_log.HilLog(path, BRIDGE / "python")
-        if len(log.sensors_by_seq()) >= most(ticks) and len(log.commands_by_seq()) >= most(ticks):
+        if (len(log.sensors_by_seq()) >= most(ticks) and len(log.commands_by_seq()) >= most(ticks)
+                and first_gap(log.sensors_by_seq(), ticks) >= 150):
             break
     return path, log
 
@@ -114,11 +121,14 @@ def test_replayed_sensors_give_the_recorded_commands(netns, tmp_path, recorded, 
     else:
         pytest.fail("no controller heartbeat in the replay log")
 
-    # at half the recorded pace; what the lockstep run took, twice
+    # in lockstep: each sample waits for its command (sent again if a datagram was lost),
+    # so the controller sees every sample the recording holds, in order
     player = netns.popen(sys.executable, TOOL, "--types", BRIDGE / "python", "replay", rec_path,
-                         "--key-file", key_file, "--lcm-url", URL, "--speed", "0.5")
+                         "--key-file", key_file, "--lcm-url", URL, "--lockstep")
     out, err = player.communicate(timeout=60)
     assert player.returncode == 0, err
+    played = json.loads(out.splitlines()[-1])
+    assert played["sent"] == len(rec_sensors) and played["answered"] == len(rec_sensors), played
     time.sleep(0.3)
     netns.stop(controller_proc)
     assert controller_proc.returncode == 0, controller_proc.stderr
@@ -126,18 +136,15 @@ def test_replayed_sensors_give_the_recorded_commands(netns, tmp_path, recorded, 
 
     replay = hil_log.HilLog(replay_path, BRIDGE / "python")
     sensors, commands = replay.sensors_by_seq(), replay.commands_by_seq()
+    # the replay logger may lose a datagram (see above); what it holds must match
     assert set(sensors) <= set(rec_sensors) and len(sensors) >= MOST
-    # the controller answered the replayed samples, echoing their seq (and utime); a
-    # datagram lost on the way is allowed for (see above), a wrong answer is not
-    # (the replay logger may miss a sample the controller did get, and the reverse)
     assert set(commands) <= set(rec_sensors) and len(commands) >= MOST, replay.summary()["unanswered"]
-    assert len(replay.commands) == len(commands)  # no sample answered twice
     for k in commands:
         assert commands[k][1].utime == rec_sensors[k][1].utime
-    # lockstep: the same samples give the same commands, to the last bit (a controller
-    # is deterministic only if it saw every sample before k; compare up to the first gap)
-    first_gap = next((k for k in range(1500) if k not in sensors or k not in rec_sensors), 1500)
-    compared = [k for k in range(first_gap) if k in commands and k in rec_commands]
+    # the same samples give the same commands, to the last bit, up to the recording's
+    # first gap (past it, the recorded controller saw a sample this one never got)
+    compared = [k for k in range(first_gap(rec_sensors, 1500))
+                if k in commands and k in rec_commands]
     assert len(compared) >= 100
     mismatched = [k for k in compared
                   if command_fields(commands[k][1]) != command_fields(rec_commands[k][1])]

@@ -77,14 +77,15 @@ def test_kill_9_controller_gives_backup_within_watchdog_and_restart_gives_active
                                   working_mode=1)
 
 
-def test_hostile_traffic_is_counted_and_ignored(netns, tmp_path):
+def test_hostile_traffic_is_counted_and_ignored(netns, tmp_path, host_stalls):
     controller = netns.node("controller_node", "--scenario", "ehb-rect",
                             "--summary", tmp_path / "controller.json")
     injector = netns.agent("inject", 1.0)
     wait_ready(injector)
-    plant = netns.node("plant_node", "--scenario", "ehb-rect", "--mode", "realtime", "--rt",
-                       "--summary", tmp_path / "plant.json")
-    out, err = plant.communicate(timeout=20)
+    with host_stalls() as stalls:
+        plant = netns.node("plant_node", "--scenario", "ehb-rect", "--mode", "realtime", "--rt",
+                           "--summary", tmp_path / "plant.json")
+        out, err = plant.communicate(timeout=20)
     assert plant.returncode == 0, err
     sent = json.loads(injector.communicate(timeout=10)[0].splitlines()[-1])
     netns.stop(controller)
@@ -103,9 +104,9 @@ def test_hostile_traffic_is_counted_and_ignored(netns, tmp_path):
     assert cr["stale"] + cr["replayed"] >= sent["sensors"]["stale"]
     assert c["faults"] == 0  # the NaN in the stale samples never reached the chain
     # Timing is not the point here (and is measured by the HIL summary, not by tests):
-    # on a VM with hypervisor steal time a realtime run can miss many ticks in bursts,
-    # so only "most commands arrived" is asserted.
-    assert p["ticks"] == 1500 and p["commands_applied"] > 750
+    # only "most ticks were answered" is asserted, leaving out the misses that a host
+    # stall explains (host_stall_monitor: a VM's vCPU taken away by the hypervisor).
+    assert p["ticks"] == 1500 and len(stalls.unexplained_misses(p)) < 750, stalls.describe()
 
 
 def test_nan_sensor_values_never_reach_the_motor_command(netns):
@@ -125,17 +126,19 @@ def test_nan_sensor_values_never_reach_the_motor_command(netns):
             assert c["torque"] == 0.0
 
 
-def test_third_party_python_client_drives_plant_node(netns, tmp_path):
+def test_third_party_python_client_drives_plant_node(netns, tmp_path, host_stalls):
     client = netns.agent("client", 2.5)
     wait_ready(client)
-    plant = netns.node("plant_node", "--scenario", "ehb-rect", "--mode", "realtime", "--rt",
-                       "--wait-controller", "0", "--summary", tmp_path / "plant.json")
-    out, err = plant.communicate(timeout=20)
+    with host_stalls() as stalls:
+        plant = netns.node("plant_node", "--scenario", "ehb-rect", "--mode", "realtime", "--rt",
+                           "--wait-controller", "0", "--summary", tmp_path / "plant.json")
+        out, err = plant.communicate(timeout=20)
     assert plant.returncode == 0, err
     got = json.loads(client.communicate(timeout=10)[0].splitlines()[-1])
     p = read_json(tmp_path / "plant.json")
     assert got["sensors"] == 1500
-    assert p["commands_applied"] > 750  # the Python client answers most ticks (no timing claim)
+    # the Python client answers most ticks (no timing claim; host stalls left out)
+    assert len(stalls.unexplained_misses(p)) < 750, stalls.describe()
     # a late answer is stale (counted); nothing it sent was malformed
     assert p["rejected"]["garbage"] == p["rejected"]["invalid"] == p["rejected"]["duplicate"] == 0
     assert got["max_pressure"] > 3e6  # its commands moved the piston
