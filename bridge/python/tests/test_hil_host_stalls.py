@@ -74,4 +74,6 @@ def test_stalls_of_the_plants_cpu_slip_its_schedule_and_cost_no_miss(netns, tmp_
     # the controller answered in time whenever the plant asked (the plant's lateness is
     # its own): the misses left are ones that a stall of some CPU explains
     assert stalls.unexplained_misses(p) == [], (p["deadline_misses"], stalls.describe())
-    assert p["watchdog_trips"] == 0, p
+    # no trip but those that a stall of the controller's own CPU (CPU 1) could cause
+    controller_stalls = [1 for c, a, b in stalls.data["stalls"] if c == 1 and b - a >= 4e6]
+    assert p["watchdog_trips"] <= len(controller_stalls), (p["watchdog_trips"], stalls.describe())
