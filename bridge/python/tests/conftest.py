@@ -86,6 +86,19 @@ class Namespace:
         return out, err
 
 
+@pytest.fixture(scope="session", autouse=True)
+def remove_stale_test_namespaces():
+    """A test session killed by SIGKILL/SIGTERM leaves its namespaces (ehctl-t<pid>-N)
+    behind: remove those whose session process has ended."""
+    r = subprocess.run(["ip", "netns", "list"], capture_output=True, text=True)
+    for line in r.stdout.splitlines():
+        name = line.split()[0] if line.split() else ""
+        if name.startswith("ehctl-t") and "-" in name[7:]:
+            pid = name[7:].split("-")[0]
+            if pid.isdigit() and not os.path.exists(f"/proc/{pid}"):
+                subprocess.run(["ip", "netns", "del", name], capture_output=True)
+
+
 @pytest.fixture
 def netns(request):
     name = f"ehctl-t{os.getpid()}-{abs(hash(request.node.name)) % 100000}"
