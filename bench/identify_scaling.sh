@@ -24,7 +24,9 @@ mag = np.where(s < 0.02, 60 - 1000 * s, 40 + 100 * (s - 0.02)) + rng.normal(0, 0
 np.savetxt(path, np.column_stack([v, np.sign(v) * mag]), delimiter=",", header="v,F",
            comments="", fmt="%.17g")
 PY
-  /usr/bin/time -f "%e %M" -o "$work/time" "$ehctl" identify four-line --data "$work/in.csv" >/dev/null
-  read -r wall kb <"$work/time"
-  printf 'identify four-line: %8d rows  %6.2f s  peak %5d MB\n' "$n" "$wall" "$((kb / 1024))"
+  /usr/bin/time -f "%e %U %S %M" -o "$work/time" "$ehctl" identify four-line --data "$work/in.csv" >/dev/null
+  read -r wall user sys kb <"$work/time"
+  # CPU time too: on a shared machine the wall time also counts the others' load
+  printf 'identify four-line: %8d rows  %6.2f s wall  %6.2f s CPU  peak %5d MB  (load %s)\n' \
+    "$n" "$wall" "$(awk -v u="$user" -v s="$sys" 'BEGIN { print u + s }')" "$((kb / 1024))" "$(cut -d' ' -f1 /proc/loadavg)"
 done
