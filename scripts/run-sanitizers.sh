@@ -75,7 +75,7 @@ log "library tests (ehctl_tests)"
 
 log "CLI bad-input cases against $build_dir/src/ehctl"
 EHCTL_BIN="$build_dir/src/ehctl" EHCTL_BUILD_DIR="$build_dir" EHCTL_REPO_ROOT="$repo_root" \
-  MPLBACKEND=Agg "$venv/bin/python" -m pytest test/cli -q -rfE -p no:cacheprovider \
+  EHCTL_TIMEOUT_SCALE=5 MPLBACKEND=Agg "$venv/bin/python" -m pytest test/cli -q -rfE -p no:cacheprovider \
   -k "(test_errors or test_bounded_input or test_outputs or test_metrics_finite or bad or invalid or reject or malformed or unknown)" ||
   { echo "[sanitize] CLI bad-input cases failed"; failed=1; }
 phase_done "gtests+CLI"

@@ -106,6 +106,12 @@ nlohmann::json seed_table(const std::vector<nlohmann::json>& runs) {
 void run_sim(const SimOptions& o) {
   const ScenarioChoice choice = resolve_scenario_choice(o.scenario, o.controller, o.friction_comp);
   check_outputs({{"--csv", o.csv}, {"--json", o.json}});
+  // Usage errors before any work (the compensator may be identified first: seconds).
+  std::optional<sim::SeedRange> seed_range;
+  if (!o.seeds.empty()) {
+    if (!o.csv.empty()) throw InputError("--csv: one trace per run; not with --seeds");
+    seed_range = sim::parse_seed_range(o.seeds);
+  }
   nlohmann::json summary = {{"scenario", o.scenario},
                             {"seed", o.seed},
                             {"scalar", o.scalar},
@@ -134,9 +140,8 @@ void run_sim(const SimOptions& o) {
                     {"sigma0", b->sigma0}, {"sigma1", b->sigma1}, {"sigma2", b->sigma2}};
     summary["compensator"] = comp;
   }
-  if (!o.seeds.empty()) {
-    if (!o.csv.empty()) throw InputError("--csv: one trace per run; not with --seeds");
-    const sim::SeedRange range = sim::parse_seed_range(o.seeds);
+  if (seed_range) {
+    const sim::SeedRange range = *seed_range;
     const auto runs = sim::run_seeds<nlohmann::json>(
         range, [&](std::uint64_t seed) {
           return seed_metrics(seed, ehb ? &*ehb : nullptr, ehs ? &*ehs : nullptr,

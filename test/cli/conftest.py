@@ -39,6 +39,8 @@ def ehctl(ehctl_bin, tmp_path):
     """run(*args) -> CompletedProcess with text stdout/stderr; cwd is tmp_path."""
 
     def run(*args, stdin=None, timeout=60):
+        # a sanitizer build runs several times slower (scripts/run-sanitizers.sh sets it)
+        timeout *= float(os.environ.get("EHCTL_TIMEOUT_SCALE", "1"))
         return subprocess.run(
             [str(ehctl_bin), *map(str, args)],
             cwd=tmp_path,

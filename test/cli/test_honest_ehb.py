@@ -105,6 +105,18 @@ def test_bad_input(ehctl, args, code, needle):
     assert needle in r.stderr
 
 
+@pytest.mark.parametrize("args", [("--seeds", "3-1"), ("--seeds", "1-2", "--csv", "t.csv")])
+def test_a_usage_error_is_reported_before_the_rig_is_identified(ehctl, tmp_path, monkeypatch, args):
+    # with an empty cache, `sim` identifies the compensator first (seconds; minutes in a
+    # sanitizer build): a bad --seeds must not wait for it, nor leave a cache entry
+    cache = tmp_path / "cache"
+    cache.mkdir()
+    monkeypatch.setenv("EHCTL_CACHE_DIR", str(cache))
+    r = ehctl("sim", "ehb-pedal", *args)
+    assert r.returncode == 2 and ("--seeds" in r.stderr or "--csv" in r.stderr), r.stderr
+    assert list(cache.iterdir()) == []
+
+
 def test_a_compensator_file_with_a_missing_key_is_refused(ehctl, tmp_path):
     identify(ehctl, tmp_path / "comp.yaml")
     text = (tmp_path / "comp.yaml").read_text(encoding="utf-8")
