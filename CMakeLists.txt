@@ -89,6 +89,18 @@ endif()
 # Warnings for everything ehctl itself compiles.
 set(EHCTL_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
+# Unity builds: the host libraries and the test binaries compile their sources in
+# batches (one generated file including several), so the Eigen, GoogleTest and JSON
+# headers are parsed, and each template instantiated, once per batch instead of once
+# per file. This is most of a cold build's CPU (CI has no compiler cache). Off rebuilds
+# one file at a time, quicker while editing a single test.
+option(EHCTL_UNITY_BUILD "Compile ehctl's host libraries and test binaries in unity batches" ON)
+function(ehctl_unity_build target batch_size)
+  if(EHCTL_UNITY_BUILD)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${batch_size})
+  endif()
+endfunction()
+
 if(EHCTL_BUILD_TOOLS)
   add_subdirectory(src)
 endif()

@@ -80,6 +80,7 @@ target_include_directories(ehctl_bridge_core PUBLIC ${SODIUM_INCLUDE_DIR})
 target_link_libraries(ehctl_bridge_core PUBLIC ehctl_lcm_types ehctl_cli_core ehctl_can_codec
                       ${SODIUM_LIBRARY})
 target_compile_options(ehctl_bridge_core PRIVATE ${EHCTL_WARNINGS})
+ehctl_unity_build(ehctl_bridge_core 7)
 
 foreach(node plant_node controller_node)
   add_executable(${node} src/${node}_main.cpp)
@@ -104,6 +105,9 @@ if(EHCTL_BUILD_TESTS)
                  ${PROJECT_SOURCE_DIR}/test/support/malloc_counter.cpp)
   target_link_libraries(bridge_test PRIVATE ehctl_bridge_core GTest::gtest_main)
   target_compile_options(bridge_test PRIVATE ${EHCTL_WARNINGS})
+  ehctl_unity_build(bridge_test 8)
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/test/support/malloc_counter.cpp
+                              PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
   include(GoogleTest)
   gtest_discover_tests(bridge_test)
 endif()

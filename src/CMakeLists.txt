@@ -61,6 +61,7 @@ target_include_directories(ehctl_cli_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ehctl_cli_core PUBLIC ehctl::ehctl CLI11::CLI11 ${EHCTL_YAML_TARGET}
                       nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_options(ehctl_cli_core PRIVATE ${EHCTL_WARNINGS})
+ehctl_unity_build(ehctl_cli_core 8)
 # reproduce finds scripts/plot_reproduce.py here unless $EHCTL_PLOT_SCRIPT says otherwise.
 target_compile_definitions(ehctl_cli_core PRIVATE EHCTL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

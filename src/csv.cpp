@@ -13,17 +13,6 @@
 namespace ehctl::cli {
 namespace {
 
-std::string display_name(const std::string& path) { return path == "-" ? "<stdin>" : path; }
-
-std::string join(const std::vector<std::string>& items, const char* separator) {
-  std::string out;
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    if (i > 0) out += separator;
-    out += items[i];
-  }
-  return out;
-}
-
 bool is_blank(const std::string& line) { return trim(line).empty(); }
 
 // Split one line at commas; cells keep their text (trimmed) and their 1-based column.

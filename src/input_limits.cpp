@@ -13,8 +13,6 @@ constexpr std::size_t kBlock = 64 * 1024;
 
 std::string mib(std::size_t bytes) { return std::to_string(bytes >> 20) + " MiB"; }
 
-std::string display_name(const std::string& path) { return path == "-" ? "<stdin>" : path; }
-
 // A directory opens for reading on Linux and then fails every read.
 void refuse_directory(const std::string& path) {
   std::error_code ec;
@@ -23,6 +21,8 @@ void refuse_directory(const std::string& path) {
 }
 
 }  // namespace
+
+std::string display_name(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 
 std::string input_limits_text() {
   return "Input limits: a CSV file holds at most " + std::to_string(InputLimits::kMaxCsvRows) +

@@ -27,6 +27,9 @@ struct InputLimits {
   static constexpr std::size_t kMaxSmallFileBytes = std::size_t(4) << 20;
 };
 
+/// The name of an input file in messages: "<stdin>" for "-".
+std::string display_name(const std::string& path);
+
 /// One line "the limits of input files" for --help footers and messages.
 std::string input_limits_text();
 

@@ -10,6 +10,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace ehctl::cli {
 
@@ -27,5 +28,8 @@ bool parse_double(std::string_view text, double& out);
 
 /// `text` without leading and trailing blanks (spaces, tabs, CR).
 std::string_view trim(std::string_view text);
+
+/// The items with `separator` between them ("a, b, c").
+std::string join(const std::vector<std::string>& items, const char* separator);
 
 }  // namespace ehctl::cli

@@ -30,6 +30,9 @@ add_library(ehctl_embedded_float STATIC embedded/embedded_float.cpp)
 target_link_libraries(ehctl_embedded_float PRIVATE ehctl::ehctl)
 target_compile_options(ehctl_embedded_float PRIVATE -fno-exceptions -fno-rtti ${EHCTL_WARNINGS}
                        -Werror)
+ehctl_unity_build(ehctl_tests 8)
+# It replaces the global allocation functions: alone, away from the headers that declare them.
+set_source_files_properties(support/malloc_counter.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 gtest_discover_tests(ehctl_tests DISCOVERY_TIMEOUT 60)
 
 if(TARGET ehctl_cli_core)

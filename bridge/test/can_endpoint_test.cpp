@@ -9,6 +9,7 @@
 #include "can_endpoint.hpp"
 #include "ehb.h"
 #include "ehctl/can/e2e_receiver.hpp"
+#include "pump.hpp"
 #include "rt_util.hpp"
 
 namespace ehctl::bridge {
@@ -17,10 +18,7 @@ namespace {
 using ehctl_lcm::lcmt_ehb_can_frame;
 using ehctl_lcm::lcmt_ehb_sensors;
 
-void pump(LcmInterface& lcm) {
-  while (lcm.handle_until(monotonic_ns()) > 0) {
-  }
-}
+using test::pump;
 
 lcmt_ehb_can_frame request(std::uint8_t counter, double pressure_mpa, std::uint8_t type = 1) {
   ehb_brake_request_t r;

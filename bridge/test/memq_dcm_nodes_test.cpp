@@ -10,6 +10,7 @@
 
 #include "dcm_controller_node.hpp"
 #include "dcm_plant_node.hpp"
+#include "pump.hpp"
 #include "rt_util.hpp"
 
 namespace ehctl::bridge {
@@ -26,10 +27,7 @@ sim::DcmScenarioOptions step(bool compensation) {
   return o;
 }
 
-void pump(LcmInterface& lcm) {
-  while (lcm.handle_until(monotonic_ns()) > 0) {
-  }
-}
+using test::pump;
 
 TEST(DcmLockstep, BothNodesOverMemqEqualTheOfflineSimulation) {
   for (const bool compensation : {true, false}) {

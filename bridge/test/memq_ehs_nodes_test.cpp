@@ -10,6 +10,7 @@
 
 #include "ehs_controller_node.hpp"
 #include "ehs_plant_node.hpp"
+#include "pump.hpp"
 #include "rt_util.hpp"
 
 namespace ehctl::bridge {
@@ -30,10 +31,7 @@ sim::EhsScenarioOptions sine(control::EhsControllerType type,
   return o;
 }
 
-void pump(LcmInterface& lcm) {
-  while (lcm.handle_until(monotonic_ns()) > 0) {
-  }
-}
+using test::pump;
 
 TEST(EhsLockstep, BothNodesOverMemqEqualTheOfflineSimulation) {
   for (const auto type : {control::EhsControllerType::kPid, control::EhsControllerType::kFuzzy,

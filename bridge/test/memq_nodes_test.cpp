@@ -8,6 +8,7 @@
 
 #include "controller_node.hpp"
 #include "plant_node.hpp"
+#include "pump.hpp"
 #include "rt_util.hpp"
 
 namespace ehctl::bridge {
@@ -31,10 +32,7 @@ void publish(LcmInterface& lcm, const char* channel, const M& m) {
   publish_message(lcm, channel, m, buf);
 }
 
-void pump(LcmInterface& lcm) {
-  while (lcm.handle_until(monotonic_ns()) > 0) {
-  }
-}
+using test::pump;
 
 lcmt_ehb_sensors sample(std::int64_t seq, double pressure = 1e6) {
   lcmt_ehb_sensors m{};

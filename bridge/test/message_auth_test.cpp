@@ -15,6 +15,7 @@
 #include "errors.hpp"
 #include "message_auth.hpp"
 #include "plant_node.hpp"
+#include "pump.hpp"
 
 namespace ehctl::bridge {
 namespace {
@@ -25,10 +26,7 @@ MessageAuth::Key counting_key(std::uint8_t offset = 0) {
   return key;
 }
 
-void pump(LcmInterface& lcm) {
-  while (lcm.handle_until(monotonic_ns()) > 0) {
-  }
-}
+using test::pump;
 
 // HMAC-SHA-256(key = 00 01 … 1f, "ehctl message body") truncated to 16 bytes, from
 // Python: hmac.new(bytes(range(32)), b"ehctl message body", hashlib.sha256).
@@ -50,14 +48,14 @@ TEST(MessageAuth, MacIsTruncatedHmacSha256OfEverythingBeforeIt) {
   EXPECT_FALSE(MessageAuth(counting_key(1)).verify(msg.data(), int(msg.size())));
 }
 
-sim::EhbScenarioOptions rect() {
+sim::EhbScenarioOptions float_rect() {
   sim::EhbScenarioOptions o;
   o.scenario = "ehb-rect";
   o.scalar = sim::Scalar::kFloat;
   return o;
 }
 
-EhbSensorsMessage sample(std::int64_t seq) {
+EhbSensorsMessage signed_sample(std::int64_t seq) {
   EhbSensorsMessage m{};
   m.utime = seq * 1000;
   m.seq = seq;
@@ -73,20 +71,20 @@ EhbSensorsMessage sample(std::int64_t seq) {
 TEST(MessageAuth, ControllerDropsForgedAndReplayedSamplesWithoutMovingTheGate) {
   Lcm lcm("memq://");
   const MessageAuth auth(counting_key()), forger(counting_key(9));
-  ControllerNode node(lcm, rect(), auth);
+  ControllerNode node(lcm, float_rect(), auth);
   int answered = 0;
   lcm.subscribe(kEhbCommandChannel, [&](const void*, int) { ++answered; });
   FreshnessSource fresh, forged_fresh;
   std::vector<std::uint8_t> buf;
-  auto m = sample(0);
+  auto m = signed_sample(0);
   publish_signed(lcm, kEhbSensorsChannel, m, auth, fresh, buf);
   pump(lcm);
   const std::vector<std::uint8_t> copy(buf.begin(), buf.begin() + m.getEncodedSize());
-  auto jump = sample(500);
+  auto jump = signed_sample(500);
   publish_signed(lcm, kEhbSensorsChannel, jump, forger, forged_fresh, buf);
   lcm.publish(kEhbSensorsChannel, copy.data(), int(copy.size()));
   pump(lcm);
-  auto next = sample(1);
+  auto next = signed_sample(1);
   publish_signed(lcm, kEhbSensorsChannel, next, auth, fresh, buf);
   pump(lcm);
   EXPECT_EQ(answered, 2);
@@ -100,7 +98,7 @@ TEST(MessageAuth, ControllerDropsForgedAndReplayedSamplesWithoutMovingTheGate) {
 TEST(MessageAuth, ARepeatedSampleGetsTheSameCommandAgainWithoutAStep) {
   Lcm lcm("memq://");
   const MessageAuth auth(counting_key());
-  ControllerNode node(lcm, rect(), auth);
+  ControllerNode node(lcm, float_rect(), auth);
   std::vector<EhbCommandMessage> commands;
   lcm.subscribe(kEhbCommandChannel, [&](const void* d, int n) {
     EhbCommandMessage c;
@@ -110,7 +108,7 @@ TEST(MessageAuth, ARepeatedSampleGetsTheSameCommandAgainWithoutAStep) {
   });
   FreshnessSource fresh;
   std::vector<std::uint8_t> buf;
-  auto m = sample(7);
+  auto m = signed_sample(7);
   m.master_pressure_pa = 3e5;
   publish_signed(lcm, kEhbSensorsChannel, m, auth, fresh, buf);
   pump(lcm);
@@ -153,7 +151,7 @@ TEST(MessageAuth, PlantRefusesForgedAndOutOfRangeCommands) {
   Lcm lcm("memq://");
   const MessageAuth auth(counting_key()), forger(counting_key(3));
   PlantNodeOptions o;
-  o.scenario = rect();
+  o.scenario = float_rect();
   o.auth = auth;
   PlantNode plant(lcm, o);
   FreshnessSource fresh, forged_fresh;

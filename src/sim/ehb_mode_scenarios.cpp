@@ -12,12 +12,13 @@
 #include "ehctl/reference/pedal_profile.hpp"
 #include "errors.hpp"
 #include "sim/ehb_scenario.hpp"
+#include "sim/ehs_scenario.hpp"  // bad_input
 
 namespace ehctl::sim {
 namespace {
 
-constexpr double kTick = kEhbTick;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// A figure the run does not define (written as null).
+constexpr double kUndefined = std::numeric_limits<double>::quiet_NaN();
 
 // ehb-failsafe: the driver applies to 60 mm of pedal (≈ 3.2 MPa on the default map) by
 // 0.7 s and holds; the controller fails at fault_time (1.0 s); the driver brakes on,
@@ -69,10 +70,6 @@ constexpr reference::PedalProfile<double, 6> kRegenPedal{{{{0.0, 0.0},
 // the apply ramp on (the brakes' own lag on the ramp is not blending error).
 constexpr double kRegenScoredFrom = 0.8;
 
-[[noreturn]] void bad(const std::string& what, const Status& s) {
-  throw cli::InputError(what + "." + s.field() + ": " + s.rule());
-}
-
 bool in_windows(double t) {
   for (const Window& w : kBoostHolds)
     if (t >= w.from && t < w.to) return true;
@@ -80,9 +77,9 @@ bool in_windows(double t) {
 }
 
 template <typename T>
-EhbModeRunResult run(const EhbScenarioOptions& o) {
+EhbModeRunResult run_modes(const EhbScenarioOptions& o) {
   const EhbModeScenarioParams& mp = o.modes;
-  if (const Status s = mp.validate(); !s) bad("scenario", s);
+  if (const Status s = mp.validate(); !s) bad_input("scenario", s);
   const EhbSimPlant ehb = make_ehb_plant(o);
   plant::EhbSensors<double> sensors(o.sensors, o.seed);
   const auto chain = make_ehb_controller<T>(o);
@@ -104,7 +101,7 @@ EhbModeRunResult run(const EhbScenarioOptions& o) {
   const bool boost_run = o.scenario == "ehb-boost";
   const bool failsafe_run = o.scenario == "ehb-failsafe";
   const double duration = ehb_mode_scenario_duration(o.scenario);
-  const auto ticks = static_cast<std::size_t>(std::llround(duration / kTick));
+  const auto ticks = static_cast<std::size_t>(std::llround(duration / kEhbTick));
   EhbMetricsAccumulator scoring(o.scenario);
   EhbFailSafeScoring failsafe(o.plant, mp);
   metrics::ErrorStatistics<double> decel, ratio, feel;
@@ -113,7 +110,7 @@ EhbModeRunResult run(const EhbScenarioOptions& o) {
   auto& tr = run.result.trace;
   auto& mt = run.mode;
   for (std::size_t k = 0; k < ticks; ++k) {
-    const double t = double(k) * kTick;
+    const double t = double(k) * kEhbTick;
     EhbReference ref;
     double rod_force = 0, demand_decel = 0, regen_torque = 0;
     if (boost_run) {
@@ -171,19 +168,19 @@ EhbModeRunResult run(const EhbScenarioOptions& o) {
     mt.mode.push_back(static_cast<int>(plant_state.mode));
     mt.push_rod_force_n.push_back(plant_state.driver_force);
     mt.backup_pressure_pa.push_back(failsafe_run ? failsafe.backup_pressure(plant_state.driver_force)
-                                                 : kNaN);
+                                                 : kUndefined);
 
     // The driver: a stroke profile (the foot follows it), or in ehb-boost a force.
     plant::EhbInput<double> u;
     u.motor_torque = out.motor_torque;
     u.push_rod_stroke = o.plant.push_rod_stroke(ref.pedal_stroke_m);
     u.driver_force = rod_force;
-    ehb.step(plant_state, u, kTick);
+    ehb.step(plant_state, u, kEhbTick);
     tr.motor_torque_nm.push_back(plant_state.motor_torque);
 
     if (regen_run) {
       const bool moving = car_state.speed > 0;
-      car.step(car_state, plant_state.wheel_pressure[0], regen_torque, kTick);
+      car.step(car_state, plant_state.wheel_pressure[0], regen_torque, kEhbTick);
       if (moving && t >= kRegenScoredFrom && demand_decel > 0)
         decel.add(t, demand_decel, car_state.deceleration);
     }
@@ -198,13 +195,13 @@ EhbModeRunResult run(const EhbScenarioOptions& o) {
     mx.mode = failsafe.metrics();
   } else if (boost_run) {
     mx.mode.push_back({"boost_ratio_error_pct",
-                       ratio.count() > 0 ? 100.0 * ratio.mean_abs_error() / mp.boost_ratio : kNaN});
+                       ratio.count() > 0 ? 100.0 * ratio.mean_abs_error() / mp.boost_ratio : kUndefined});
   } else if (regen_run) {
     // The pedal simulator is not in the plant yet: no pedal-feel figure (null).
-    mx.mode.push_back({"decel_rmse_mps2", decel.count() > 0 ? decel.rmse() : kNaN});
+    mx.mode.push_back({"decel_rmse_mps2", decel.count() > 0 ? decel.rmse() : kUndefined});
     mx.mode.push_back({"regen_energy_j", car_state.regen_energy});
     mx.mode.push_back({"friction_energy_j", car_state.friction_energy});
-    mx.mode.push_back({"pedal_feel_error_n", feel.count() > 0 ? feel.rmse() : kNaN});
+    mx.mode.push_back({"pedal_feel_error_n", feel.count() > 0 ? feel.rmse() : kUndefined});
   }
   run.result.metrics = mx;
   run.result.duration_s = duration;
@@ -244,7 +241,7 @@ bool ehb_inject_controller_fault(const EhbModeScenarioParams& p, const std::stri
       fault = true;
       return true;
     case EhbControllerFault::kNonFinite:
-      torque = kNaN;
+      torque = kUndefined;
       return true;
   }
   return true;
@@ -314,12 +311,12 @@ std::vector<EhbNamedMetric> EhbFailSafeScoring::metrics() const {
   return m;
 }
 
-double EhbFailSafeScoring::ticks_to_backup() const { return trip_tick_ >= 0 ? ticks_to_backup_ : kNaN; }
+double EhbFailSafeScoring::ticks_to_backup() const { return trip_tick_ >= 0 ? ticks_to_backup_ : kUndefined; }
 double EhbFailSafeScoring::backup_pressure_error_pct() const {
-  return max_rel_error_ >= 0 ? 100.0 * max_rel_error_ : kNaN;
+  return max_rel_error_ >= 0 ? 100.0 * max_rel_error_ : kUndefined;
 }
 double EhbFailSafeScoring::residual_pressure_mpa() const {
-  return residual_ >= 0 ? residual_ * 1e-6 : kNaN;
+  return residual_ >= 0 ? residual_ * 1e-6 : kUndefined;
 }
 
 EhbRunResult run_ehb_mode_scenario(const EhbScenarioOptions& options) {
@@ -329,7 +326,7 @@ EhbRunResult run_ehb_mode_scenario(const EhbScenarioOptions& options) {
 EhbModeRunResult run_ehb_mode_scenario_traced(const EhbScenarioOptions& options) {
   if (!is_ehb_mode_scenario(options.scenario))
     throw cli::InputError("unknown EHB mode scenario '" + options.scenario + "'");
-  return options.scalar == Scalar::kFloat ? run<float>(options) : run<double>(options);
+  return options.scalar == Scalar::kFloat ? run_modes<float>(options) : run_modes<double>(options);
 }
 
 }  // namespace ehctl::sim

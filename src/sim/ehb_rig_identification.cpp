@@ -34,7 +34,7 @@ constexpr double kStartMargin = 0.5e-3;  // [m]: negative runs start this far fr
 constexpr double kSpeedWindow = 0.01;    // [s]: ±10 ms differences for the end speeds
 
 // Bump when the experiment changes, so that cached results of the old one are not used.
-constexpr const char* kExperimentVersion = "ehb-rig-v4";  // v4: the plant's sub-steps
+constexpr const char* kEhbExperimentVersion = "ehb-rig-v4";  // v4: the plant's sub-steps
 
 struct RunFigures {
   double v = 0, f = 0;   // mean piston speed [m/s], friction torque [N·m]
@@ -212,7 +212,7 @@ EhbRigIdentificationResult run_ehb_rig_identification(const EhbScenarioOptions& 
 }
 
 std::string ehb_identification_key(const EhbScenarioOptions& o) {
-  std::string text = kExperimentVersion;
+  std::string text = kEhbExperimentVersion;
   text += ";seed=" + std::to_string(o.identification.seed) + ";";
   append_fields(text, "plant", o.plant);
   text += "model=" + std::to_string(static_cast<int>(o.friction_model)) + ";";

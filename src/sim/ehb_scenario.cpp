@@ -16,6 +16,7 @@
 #include "ehctl/reference/rectangular_pulse.hpp"
 #include "ehctl/reference/staircase.hpp"
 #include "sim/ehb_ps_curve.hpp"
+#include "sim/ehs_scenario.hpp"  // bad_input
 
 namespace ehctl::sim {
 namespace {
@@ -44,10 +45,6 @@ double aeb_request(double t) {
   double p = 0.0;
   for (const AebStep& s : kAeb) p = t >= s.t ? s.pressure_pa : p;
   return p;
-}
-
-[[noreturn]] void bad(const std::string& what, const Status& s) {
-  throw cli::InputError(what + "." + s.field() + ": " + s.rule());
 }
 
 double duration_of(const std::string& scenario) { return ehb_scenario_duration(scenario); }
@@ -206,8 +203,8 @@ EhbMetrics EhbMetricsAccumulator::metrics() const {
 }
 
 EhbSimPlant make_ehb_plant(const EhbScenarioOptions& o) {
-  if (const Status s = o.plant.validate(); !s) bad("plant", s);
-  if (const Status s = o.sensors.validate(); !s) bad("sensors", s);
+  if (const Status s = o.plant.validate(); !s) bad_input("plant", s);
+  if (const Status s = o.sensors.validate(); !s) bad_input("sensors", s);
   if (!(std::isfinite(o.friction_scale) && o.friction_scale >= 0))
     throw cli::InputError("plant.friction.scale: must be a finite number >= 0");
   const double k = o.friction_scale;
@@ -233,9 +230,9 @@ EhbSimPlant make_ehb_plant(const EhbScenarioOptions& o) {
   truth.first.load_coefficient_negative *= k;
   truth.first.ripple_amplitude *= k;
   if (truth.use_second) {
-    if (const Status s = truth.second.validate(); !s) bad("plant.friction", s);
+    if (const Status s = truth.second.validate(); !s) bad_input("plant.friction", s);
   } else if (const Status s = truth.first.validate(); !s) {
-    bad("plant.friction.loaded_lugre", s);
+    bad_input("plant.friction.loaded_lugre", s);
   }
   return EhbSimPlant(o.plant, plant::EhbTrueFriction<double>(truth));
 }
@@ -257,7 +254,7 @@ control::EhbPressureController<T> make_ehb_controller(const EhbScenarioOptions& 
   p.sample_time = T(kTick);
   const friction::FourLine<T> compensator(cast<T>(ehb_compensator(o)));
   Chain chain(p, compensator);
-  if (const Status s = chain.status(); !s) bad("controller", s);
+  if (const Status s = chain.status(); !s) bad_input("controller", s);
   return chain;
 }
 

@@ -19,7 +19,7 @@ namespace {
 
 // Bump when the experiments or their fits change what they return for the same
 // parameters: old cache entries are then never read.
-constexpr const char* kExperimentVersion = "ehs-rig-2";
+constexpr const char* kEhsExperimentVersion = "ehs-rig-2";
 
 // FNV-1a over the field names and values of a field list.
 struct HashVisitor {
@@ -71,7 +71,7 @@ friction::LugreParams<double> from_array(const double* in) {
 
 std::string ehs_rig_key(const EhsIdentificationOptions& o) {
   HashVisitor v;
-  v.text(kExperimentVersion);
+  v.text(kEhsExperimentVersion);
   visit_fields(o.plant, v);
   v.section("seal", "", o.plant.seal_friction);
   v.section("truth", "", o.plant_friction);

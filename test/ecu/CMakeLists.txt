@@ -16,6 +16,7 @@ add_executable(ecu_host_tests calibration_test.cpp pil_link_test.cpp
 target_include_directories(ecu_host_tests PRIVATE ${gen} ${PROJECT_SOURCE_DIR}/examples/ecu_m4f)
 target_link_libraries(ecu_host_tests PRIVATE ehctl_cli_core GTest::gtest GTest::gtest_main)
 target_compile_options(ecu_host_tests PRIVATE ${EHCTL_WARNINGS})
+ehctl_unity_build(ecu_host_tests 2)
 gtest_discover_tests(ecu_host_tests DISCOVERY_TIMEOUT 60)
 
 # The images' budgets, no heap/stdio, no double on the per-step path (ELF inspection).

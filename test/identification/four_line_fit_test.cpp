@@ -17,17 +17,15 @@ namespace {
 using ehctl::StatusCode;
 using ehctl::friction::FourLine;
 using ehctl::identification::fit_four_line;
+using ehctl_test::cast;
 using ehctl_test::relative_error;
+using ehctl_test::Samples;
 using ehctl_test::SeededNoise;
 
 // Truth: the default four lines (paper B Table 2 levels through from_tustin); knots
 // at 0.0408 and 0.0467 m/s fall between grid speeds, so the fit must place the knot,
 // not snap it to a sample.
 const FourLine<double>::Params kTruth{};
-
-struct Samples {
-  std::vector<double> v, f;
-};
 
 // 41 velocities −0.1…0.1 m/s every 5 mm/s (paper A's grid; v = 0 is ignored by the
 // fit), `repetitions` passes, Gaussian noise of `sigma` [N] from a fixed seed.
@@ -43,11 +41,6 @@ Samples paper_grid(int repetitions, double sigma, std::uint32_t seed = 20170401)
     }
   }
   return s;
-}
-
-template <typename T>
-std::vector<T> cast(const std::vector<double>& x) {
-  return std::vector<T>(x.begin(), x.end());
 }
 
 template <typename T>

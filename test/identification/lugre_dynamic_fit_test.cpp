@@ -16,14 +16,10 @@ namespace {
 using ehctl::StatusCode;
 using ehctl::friction::LugreParams;
 using ehctl::identification::fit_lugre_dynamic;
+using ehctl_test::cast;
 using ehctl_test::relative_error;
 using ehctl_test::startup_runs;
 using ehctl_test::StartupRuns;
-
-template <typename T>
-std::vector<T> cast(const std::vector<double>& x) {
-  return std::vector<T>(x.begin(), x.end());
-}
 
 template <typename T>
 LugreParams<T> cast(const LugreParams<double>& p) {

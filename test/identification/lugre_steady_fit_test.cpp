@@ -20,12 +20,10 @@ using ehctl::StatusCode;
 using ehctl::friction::LugreParams;
 using ehctl::friction::LugreSteady;
 using ehctl::identification::fit_lugre_steady;
+using ehctl_test::cast;
 using ehctl_test::relative_error;
+using ehctl_test::Samples;
 using ehctl_test::SeededNoise;
-
-struct Samples {
-  std::vector<double> v, f;
-};
 
 // Experiment design (the one design of issue 2's lugre-steady acceptance; the CLI test
 // test/cli/test_identify.py uses the same): per direction 20 speeds log-spaced
@@ -69,11 +67,6 @@ Samples constant_velocity_data(const LugreParams<double>& truth, double noise_fr
     }
   }
   return s;
-}
-
-template <typename T>
-std::vector<T> cast(const std::vector<double>& x) {
-  return std::vector<T>(x.begin(), x.end());
 }
 
 using Branch = LugreParams<double>::Branch;

@@ -1,11 +1,12 @@
 #pragma once
 // Shared helpers for the identification tests: seeded Gaussian noise that is the same
 // on every standard library (std::normal_distribution is not specified bit for bit,
-// std::mt19937 is), and per-scalar tolerances.
+// std::mt19937 is), per-scalar tolerances, and the (velocity, force) sample sets.
 #include <cmath>
 #include <cstdint>
 #include <random>
 #include <type_traits>
+#include <vector>
 
 namespace ehctl_test {
 
@@ -28,6 +29,17 @@ constexpr bool is_float_v = std::is_same<T, float>::value;
 
 inline double relative_error(double estimate, double truth) {
   return std::abs(estimate - truth) / std::abs(truth);
+}
+
+/// Measured (velocity [m/s], friction [N]) pairs, as a fit takes them.
+struct Samples {
+  std::vector<double> v, f;
+};
+
+/// A data set built in double, in the scalar of the fit under test.
+template <typename T>
+std::vector<T> cast(const std::vector<double>& x) {
+  return std::vector<T>(x.begin(), x.end());
 }
 
 }  // namespace ehctl_test

@@ -11,11 +11,12 @@
 #include <cmath>
 #include <limits>
 
-#include "eigen_heap_guard.hpp"
 #include "ehctl/friction/coulomb_viscous.hpp"
 #include "ehctl/friction/lugre.hpp"
 #include "ehctl/plant/dcm_sensors.hpp"
+#include "eigen_heap_guard.hpp"
 #include "malloc_counter.hpp"
+#include "pure_viscous.hpp"
 
 namespace {
 
@@ -24,13 +25,6 @@ using ehctl::plant::DcmPlant;
 using ehctl::plant::DcmSensorParams;
 using ehctl::plant::DcmSensors;
 using Viscous = ehctl::friction::CoulombViscous<double>;
-
-Viscous viscous(double b) {
-  Viscous::Params p;
-  p.positive.f_c = p.negative.f_c = 0;
-  p.positive.f_v = p.negative.f_v = b;
-  return Viscous(p);
-}
 
 TEST(DcmParamsTest, CatalogueFiguresAreConsistent) {
   const DcmParams<double> p;
@@ -102,7 +96,7 @@ TEST(DcmPlantTest, LinearMotorFollowsTheClosedFormStepResponse) {
   };
   auto run = [&](int substeps) {
     p.substeps = substeps;
-    const DcmPlant<double, Viscous> plant(p, viscous(b));
+    const DcmPlant<double, Viscous> plant(p, ehctl_test::pure_viscous(b));
     auto s = plant.initial_state();
     Worst e;
     for (int n = 1; n <= 200; ++n) {

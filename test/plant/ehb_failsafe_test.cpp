@@ -121,8 +121,7 @@ TYPED_TEST(EhbFailSafeTest, InvalidLimitBacksUpAtOnce) {
 // NC and vent shut) and the motor torque it hands over is 0; a healthy command
 // returns the plant to its working mode (brake-by-wire: NO shut, NC open).
 TEST(EhbFailSafePlant, BackupOpensTheNoValveAndClosesTheNcValve) {
-  using Plant = ehctl::plant::EhbPlant<double>;
-  const Plant plant;
+  const ehctl::plant::EhbPlant<double> plant;
   auto ps = plant.initial_state();
   plant.set_mode(ps, EhbMode::kBrakeByWire);
   plant.settle_valves(ps);

@@ -11,6 +11,7 @@
 #include "ehctl/friction/coulomb_viscous.hpp"
 #include "ehctl/plant/ehs_sensors.hpp"
 #include "malloc_counter.hpp"
+#include "pure_viscous.hpp"
 
 namespace {
 
@@ -18,13 +19,6 @@ using ehctl::plant::EhsParams;
 using ehctl::plant::EhsPlant;
 using ehctl::plant::EhsFrictionModel;
 using Viscous = ehctl::friction::CoulombViscous<double>;
-
-Viscous viscous(double f_v) {
-  Viscous::Params p;
-  p.positive.f_c = p.negative.f_c = 0;
-  p.positive.f_v = p.negative.f_v = f_v;
-  return Viscous(p);
-}
 
 TEST(EhsParamsTest, PaperBGeometry) {
   const EhsParams<double> p;
@@ -126,7 +120,7 @@ TEST(EhsPlantTest, SealedChambersConserveOilVolume) {
   p.spring_connected = false;
   p.leakage = 0;
   p.valve_radial_clearance = 0;
-  const EhsPlant<double, Viscous> plant(p, viscous(3000));
+  const EhsPlant<double, Viscous> plant(p, ehctl_test::pure_viscous(3000));
   auto s = plant.equilibrium_state(0.0);
   s.p1 = 8e6;
   s.p2 = 2e6;
@@ -146,7 +140,7 @@ TEST(EhsPlantTest, SealedChambersConserveOilVolume) {
 
 TEST(EhsPlantTest, StaticEquilibriumPressureForceEqualsSpringForce) {
   const EhsParams<double> p;
-  const EhsPlant<double, Viscous> plant(p, viscous(3000));
+  const EhsPlant<double, Viscous> plant(p, ehctl_test::pure_viscous(3000));
   auto s = plant.equilibrium_state(0.0);
   // Chambers pressurised for 2000 N of push with the spring not yet compressed.
   s.p1 = 5e6 + 1000 / p.area();
