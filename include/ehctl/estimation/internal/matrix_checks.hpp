@@ -35,11 +35,20 @@ bool is_symmetric(const Eigen::MatrixBase<Derived>& m) {
 }
 
 /// Smallest eigenvalue >= −tol·(largest |eigenvalue|). Requires a symmetric `m`.
+/// 2×2 and 3×3 take Eigen's closed-form eigenvalues (accurate to a few eps of the
+/// largest, far inside the tolerance): the iterative solver costs seconds of compile
+/// time in every translation unit that builds a filter.
 template <typename Derived>
 bool is_positive_semidefinite(const Eigen::MatrixBase<Derived>& m) {
   using Matrix = typename Derived::PlainObject;
   using T = typename Derived::Scalar;
-  const Eigen::SelfAdjointEigenSolver<Matrix> solver(m.eval(), Eigen::EigenvaluesOnly);
+  constexpr int kSize = Matrix::RowsAtCompileTime;
+  Eigen::SelfAdjointEigenSolver<Matrix> solver;
+  if constexpr (kSize == 2 || kSize == 3) {
+    solver.computeDirect(m.eval(), Eigen::EigenvaluesOnly);
+  } else {
+    solver.compute(m.eval(), Eigen::EigenvaluesOnly);
+  }
   if (solver.info() != Eigen::Success) return false;
   const auto& eig = solver.eigenvalues();
   const T scale = eig.cwiseAbs().maxCoeff();
