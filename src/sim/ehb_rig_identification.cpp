@@ -15,6 +15,8 @@
 #include <type_traits>
 #include <vector>
 
+#include <unistd.h>
+
 #include "csv.hpp"
 #include "errors.hpp"
 #include "ehctl/core/math.hpp"
@@ -281,7 +283,9 @@ const std::pair<friction::FourLine<double>::Params, std::string>& cached_identif
   if (!file.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
-    const std::string tmp = file + ".tmp" + std::to_string(std::rand());
+    // Per process (std::rand() is unseeded: the same name in every process), so that
+    // concurrent runs (a campaign's pool, parallel tests) never write one temporary file.
+    const std::string tmp = file + ".tmp" + std::to_string(static_cast<long long>(::getpid()));
     {
       std::ofstream out(tmp);
       out << ehb_compensator_yaml(r.four_line, {"ehctl rig identification cache, key " + key});

@@ -17,7 +17,11 @@ import pytest
 
 from conftest import REPO
 
-# A small campaign with every distribution kind: 9 samples x 2 controllers.
+# A small campaign with every distribution kind: 9 samples x 2 controllers. Each drawn
+# plant is identified on the rig before its runs (the compensator); one repetition per
+# speed instead of paper A's five makes that 10x cheaper, and the campaign's handling of
+# it is the same (IDENTIFY is a constant: every run is given it).
+IDENTIFY = "  identification.repetitions: 1\n"
 SPEC = """\
 name: test-small
 seed: 11
@@ -30,7 +34,7 @@ parameters:
   plant.bulk_modulus: {uniform: [0.7, 1.3], relative: true}
   sensors.pressure_noise: {normal: [10000, 2000]}
   plant.friction.shape: {list: [exponential, gaussian]}
-"""
+""" + IDENTIFY
 N_RUNS = 18
 
 
@@ -195,7 +199,7 @@ timeout_s: 2
 parameters:
   plant.friction.positive.f_c: {uniform: [0.05, 0.19]}
   plant.friction.positive.f_s: {uniform: [0.12, 0.3]}
-""")
+""" + IDENTIFY)
     # pid runs crash (SIGSEGV), fuzzy runs hang past timeout_s; smc runs are real.
     fake = tmp_path / "fake-ehctl.sh"
     fake.write_text('#!/bin/sh\ncase " $* " in\n  *" --controller pid "*) kill -SEGV $$ ;;\n'
@@ -276,7 +280,7 @@ parameters:
   plant.friction.scale: {linspace: [0.5, 1.5, 3]}
   plant.bulk_modulus: {list: [0.9, 1.1], relative: true}
   controller.lambda: 90
-""")
+""" + IDENTIFY)
     proc = campaign(ehctl_bin, spec, tmp_path / "out")
     assert proc.returncode == 0, proc.stderr
     t = table(tmp_path / "out").to_pylist()
@@ -289,6 +293,7 @@ parameters:
                            for c in ("on", "off")}
     assert all(len(seeds) == 2 for seeds in combos.values())  # two noise seeds per point
     assert {r["controller.lambda"] for r in t} == {90.0}
+    assert {r["identification.repetitions"] for r in t} == {1}
     assert {r["status"] for r in t} == {"ok"}
 
 
