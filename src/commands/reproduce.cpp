@@ -96,6 +96,10 @@ void register_reproduce_command(CLI::App& app) {
                       "(default 1-20; parallel over $EHCTL_JOBS threads); traces are the first "
                       "seed's")
       ->type_name("A-B");
+  command->add_option("--sweep-seeds", options->sweep_seeds,
+                      "EHB: the float table's seed sweep over seeds 1..N (default 20)")
+      ->check(CLI::Range(2, 1000))
+      ->type_name("N");
   command->add_flag("!--no-plots", options->plots, "skip the PNGs (no matplotlib needed)");
   add_param_options(*command, options->params);
   command->footer(

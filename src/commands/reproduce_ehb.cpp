@@ -437,7 +437,7 @@ void reproduce_ehb(const ReproduceOptions& opt, const std::filesystem::path& dir
   }
   md << "\n";
 
-  reproduce_ehb_float(base, md);
+  reproduce_ehb_float(base, opt.sweep_seeds, md);
 
   reproduce_ehb_modes(base, dir, md);
 

@@ -56,7 +56,6 @@ double metric(const nlohmann::json& j, const std::string& key) {
 
 // Seeds of the sweep below: enough that the mean of a metric whose per-seed value
 // moves by a few % at random settles to a fraction of a % (σ/√20).
-constexpr std::uint64_t kSweepSeeds = 20;
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -80,13 +79,13 @@ struct SweepRow {
   std::vector<double> doubles, floats;                       // every seed
 };
 
-// The float table again on seeds 1..kSweepSeeds, to tell float's effect from the
+// The float table again on seeds 1..seeds, to tell float's effect from the
 // metric's conditioning: if float only adds a 1e-7 perturbation, its per-seed
 // differences are distributed like those of the double run with the plant perturbed
 // by 2^-23, and the seed means agree.
-void seed_sweep(const sim::EhbScenarioOptions& base, std::ostream& md) {
+void seed_sweep(const sim::EhbScenarioOptions& base, std::uint64_t seeds, std::ostream& md) {
   using sim::Scalar;
-  md << "#### The same over seeds 1–" << kSweepSeeds << "\n\n"
+  md << "#### The same over seeds 1–" << seeds << "\n\n"
      << "Per seed: float vs double, and double vs double with the rotor inertia × (1 + 2⁻²³) "
         "— the median and the largest difference over the seeds. Then the mean of each metric "
         "over the seeds, double and float, and the mean of the paired difference float − double "
@@ -106,7 +105,7 @@ void seed_sweep(const sim::EhbScenarioOptions& base, std::ostream& md) {
         nlohmann::json d, f, p;
       };
       const auto triples = sim::run_seeds<Triple>(
-          sim::SeedRange{1, kSweepSeeds}, [&, type = type, scenario = scenario](std::uint64_t seed) {
+          sim::SeedRange{1, seeds}, [&, type = type, scenario = scenario](std::uint64_t seed) {
             sim::EhbScenarioOptions seeded = base;
             seeded.seed = seed;
             auto d = ehb_run_options(seeded, scenario, true, type, Scalar::kDouble);
@@ -171,7 +170,7 @@ void seed_sweep(const sim::EhbScenarioOptions& base, std::ostream& md) {
                     " " + difference;
       }
     }
-  md << "\nOn every one of the " << kSweepSeeds << " seeds, " << per_seed_within << " of " << count
+  md << "\nOn every one of the " << seeds << " seeds, " << per_seed_within << " of " << count
      << " metrics stay within 1 % of double under float, and " << perturbed_within << " of "
      << count
      << " under the 2⁻²³ plant perturbation of the double run: a per-run 1 % agreement of "
@@ -183,7 +182,8 @@ void seed_sweep(const sim::EhbScenarioOptions& base, std::ostream& md) {
 
 }  // namespace
 
-void reproduce_ehb_float(const sim::EhbScenarioOptions& base, std::ostream& md) {
+void reproduce_ehb_float(const sim::EhbScenarioOptions& base, std::uint64_t sweep_seeds,
+                         std::ostream& md) {
   using sim::Scalar;
   md << "### Controller on float (as on paper A's DSP) against double\n\n"
      << "Same plant (double), same seed and DAQ noise; only the controller's arithmetic "
@@ -257,7 +257,7 @@ void reproduce_ehb_float(const sim::EhbScenarioOptions& base, std::ostream& md) 
         "measurement's, not float's. With the 24-bit DAQ "
      << within_fine << " of " << count << " agree within 1 % (worst " << fmt(worst_fine, "%.2f")
      << " %).\n\n";
-  seed_sweep(base, md);
+  seed_sweep(base, sweep_seeds, md);
 }
 
 }  // namespace ehctl::cli

@@ -18,6 +18,7 @@ struct ReproduceOptions {
   ParamOptions params;
   std::uint64_t seed = 1;
   std::string seeds = "1-20";  ///< EHB: the figures are mean ± SE over these seeds
+  std::uint64_t sweep_seeds = 20;  ///< EHB: the float table's seed sweep, seeds 1..sweep_seeds
   bool plots = true;
 };
 
@@ -39,7 +40,8 @@ void reproduce_ehb(const ReproduceOptions& opt, const std::filesystem::path& dir
 /// Paper A's DSP runs the controller on float: float against double, beside the
 /// metrics' own sensitivity (double with the plant perturbed at float's resolution)
 /// and the same comparison with a DAQ that does not quantise.
-void reproduce_ehb_float(const sim::EhbScenarioOptions& base, std::ostream& md);
+void reproduce_ehb_float(const sim::EhbScenarioOptions& base, std::uint64_t sweep_seeds,
+                         std::ostream& md);
 /// Paper A §2: the operating modes (regenerative blending, booster, fail-safe).
 void reproduce_ehb_modes(const sim::EhbScenarioOptions& base, const std::filesystem::path& dir,
                          std::ostream& md);

@@ -7,15 +7,21 @@ import sys
 import pytest
 
 
+SWEEP_SEEDS = 6
+
+
 @pytest.fixture(scope="module")
 def ehb_report(ehctl_bin, tmp_path_factory):
-    """One `reproduce ehb --seeds 1-4` run (with plots) for every test of this file: the
-    run takes minutes, so the tests read the same output folder."""
+    """One `reproduce ehb --seeds 1-2 --sweep-seeds 6` run (with plots) for every test of
+    this file: the run takes minutes, so the tests read the same output folder. Two seeds
+    give every mean its standard error; the seed sweep is checked on 6 seeds (the default
+    20 is the same code over more seeds)."""
     import subprocess
     out = tmp_path_factory.mktemp("reproduce-ehb") / "rep"
     env = dict(os.environ)
     env.setdefault("EHCTL_PYTHON", sys.executable)
-    r = subprocess.run([str(ehctl_bin), "reproduce", "ehb", "--out", str(out), "--seeds", "1-4"],
+    r = subprocess.run([str(ehctl_bin), "reproduce", "ehb", "--out", str(out), "--seeds", "1-2",
+                        "--sweep-seeds", str(SWEEP_SEEDS)],
                        capture_output=True, text=True, encoding="utf-8", timeout=900, env=env)
     assert r.returncode == 0, r.stderr
     return out
@@ -50,16 +56,21 @@ def test_reproduce_bad_input(ehctl, tmp_path):
     assert r.returncode == 2 and "nope" in r.stderr
     r = ehctl("reproduce", "ehb", "--out", "rep", "--set", "plant.inertia=0")
     assert r.returncode == 2 and "plant.inertia" in r.stderr
+    r = ehctl("reproduce", "ehb", "--out", "rep", "--sweep-seeds", "1")  # no standard error
+    assert r.returncode == 2 and "--sweep-seeds" in r.stderr
 
 
 def test_reproduce_ehb_seed_sweep_row_matches_separate_sim_runs(ehctl, ehb_report):
-    """The float table's seed sweep, recomputed from 40 `ehctl sim` runs: the seed means of
-    ehb-step's settled RMSE and the paired difference's mean ± standard error."""
+    """The float table's seed sweep, recomputed from separate `ehctl sim` runs (double and
+    float on each seed): the seed means of ehb-step's settled RMSE and the paired
+    difference's mean ± standard error."""
     import json
     import math
     report = (ehb_report / "report.md").read_text(encoding="utf-8")
-    assert "#### The same over seeds 1–20" in report
-    sweep = report.split("#### The same over seeds 1–20", 1)[1]
+    n = SWEEP_SEEDS
+    heading = f"#### The same over seeds 1–{n}"
+    assert heading in report
+    sweep = report.split(heading, 1)[1]
     row = re.search(r"^\| ehb-step \| rmse_mpa \| ([^|]*)\| ([^|]*)\| ([^|]*)\| ([^|]*)\| ([^|]*)\|",
                     sweep, re.M)
     assert row, "no ehb-step rmse_mpa row in the seed sweep"
@@ -71,12 +82,12 @@ def test_reproduce_ehb_seed_sweep_row_matches_separate_sim_runs(ehctl, ehb_repor
         assert out.returncode == 0, out.stderr
         return json.JSONDecoder().raw_decode(out.stdout)[0]["metrics"]["rmse_mpa"]
 
-    d = [rmse("double", s) for s in range(1, 21)]
-    f = [rmse("float", s) for s in range(1, 21)]
-    md, mf = sum(d) / 20, sum(f) / 20
+    d = [rmse("double", s) for s in range(1, n + 1)]
+    f = [rmse("float", s) for s in range(1, n + 1)]
+    md, mf = sum(d) / n, sum(f) / n
     diffs = [b - a for a, b in zip(d, f)]
-    mdiff = sum(diffs) / 20
-    sdiff = math.sqrt(sum((x - mdiff) ** 2 for x in diffs) / 19 / 20)
+    mdiff = sum(diffs) / n
+    sdiff = math.sqrt(sum((x - mdiff) ** 2 for x in diffs) / (n - 1) / n)
     assert mean_double == pytest.approx(md, rel=1e-5)
     assert mean_float == pytest.approx(mf, rel=1e-5)
     assert float(diff) == pytest.approx(100 * mdiff / md, abs=0.006)
