@@ -32,6 +32,7 @@ python_packages=(
   "numpy:numpy"
   "matplotlib:matplotlib"
   "pytest:pytest"
+  "pytest-xdist:xdist"       # scripts/run-tests.sh runs test/cli on two workers
   "pyyaml:yaml"
   "lcm:lcm"
   "python-can==4.6.1:can"

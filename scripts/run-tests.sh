@@ -85,7 +85,13 @@ for suite in "${suites[@]}"; do
   xml="$build_dir/pytest-$name.xml"
   log "pytest $suite (EHCTL_BIN=$EHCTL_BIN)"
   rm -f "$xml"
-  "$venv/bin/python" -m pytest "$suite" -q -rfE --junitxml="$xml" -p no:cacheprovider
+  # test/cli is mostly single-threaded ehctl runs: one worker per job, whole files per
+  # worker (their module fixtures run once), longest files first (test/cli/conftest.py).
+  parallel=()
+  [ "$suite" = test/cli ] && [ "$jobs" -gt 1 ] &&
+    parallel=(-n "$jobs" --dist loadfile --no-loadscope-reorder)
+  "$venv/bin/python" -m pytest "$suite" -q -rfE --junitxml="$xml" -p no:cacheprovider \
+    "${parallel[@]+"${parallel[@]}"}"
   rc=$?
   counts="$("$venv/bin/python" - "$xml" <<'PY' 2>/dev/null
 import sys, xml.etree.ElementTree as ET

@@ -20,6 +20,21 @@ if not os.environ.get("EHCTL_CACHE_DIR"):
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 
+# The files that take minutes, longest first: run first, so that on two xdist workers
+# (scripts/run-tests.sh: --dist loadfile --no-loadscope-reorder) the short files fill
+# in around them instead of one long file running alone at the end.
+LONG_FILES = ("test_reproduce.py", "test_ehs_identification.py", "test_campaign.py",
+              "test_ehs_rig_identification.py", "test_ehs.py", "test_honest_ehb.py",
+              "test_integration_accuracy.py")
+
+
+def pytest_collection_modifyitems(items):
+    def rank(item):
+        name = item.path.name
+        return LONG_FILES.index(name) if name in LONG_FILES else len(LONG_FILES)
+
+    items.sort(key=rank)  # stable: each file keeps its own order
+
 
 def ehctl_path():
     # Absolute: the tests run the binary from their own temporary directories.
