@@ -8,8 +8,8 @@
 #
 # Environment: EHCTL_BUILD_DIR (default <repo>/build), EHCTL_JOBS (default 2),
 # EHCTL_SKIP_DEPS=1 to skip scripts/install-deps.sh, EHCTL_CMAKE_ARGS (extra
-# configure arguments, word-split), EHCTL_SANITIZERS=1 to add the sanitizer build
-# and fuzzing (scripts/run-sanitizers.sh; opt-in until it has passed on this tree),
+# configure arguments, word-split), EHCTL_SANITIZERS=0 to skip the sanitizer build
+# and fuzzing (scripts/run-sanitizers.sh, on by default: CI runs it),
 # EHCTL_SANITIZE_FUZZ_S (seconds per fuzz harness, default 60).
 set -uo pipefail
 
@@ -115,10 +115,10 @@ done
 # ---- sanitizers and fuzzing ------------------------------------------------------
 # ASan + UBSan build in its own folder (scripts/run-sanitizers.sh): library tests and
 # the CLI's bad-input cases on one core while each fuzz harness runs for
-# EHCTL_SANITIZE_FUZZ_S (default 60) s on the other. Opt-in: EHCTL_SANITIZERS=1.
-sanitize_status="skipped (EHCTL_SANITIZERS=1 runs it)"
+# EHCTL_SANITIZE_FUZZ_S (default 60) s on the other. EHCTL_SANITIZERS=0 skips it.
+sanitize_status="skipped (EHCTL_SANITIZERS=0)"
 sanitize_rc=0
-if [ "${EHCTL_SANITIZERS:-0}" = 1 ] && [ "${EHCTL_SKIP_SANITIZERS:-0}" != 1 ]; then
+if [ "${EHCTL_SANITIZERS:-1}" = 1 ] && [ "${EHCTL_SKIP_SANITIZERS:-0}" != 1 ]; then
   log "sanitizers (ASan + UBSan) and fuzzing"
   EHCTL_JOBS="$jobs" EHCTL_VENV="$venv" EHCTL_SANITIZE_BUILD_DIR="${EHCTL_SANITIZE_BUILD_DIR:-$repo_root/build-sanitize}" \
     bash scripts/run-sanitizers.sh
