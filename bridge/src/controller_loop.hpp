@@ -73,7 +73,7 @@ class ControllerLoop {
   void answer_samples(const char* sensors_channel, const char* command_channel, Fill fill) {
     lcm_.subscribe(sensors_channel, [this, command_channel, fill](const void* data, int size) {
       const std::int64_t received_ns = monotonic_ns();
-      Sample m;
+      Sample m{};
       const Verdict v = receive_signed(data, size, m, auth_, sample_freshness_, received_ns);
       if (v != Verdict::kAccept) {
         rejected_.count(v);

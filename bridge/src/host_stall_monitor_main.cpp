@@ -8,6 +8,8 @@
 /// or --duration). The tests run it beside realtime HIL runs to tell a deadline miss
 /// that no controller could have met from one that the bridge caused.
 #include <pthread.h>
+#include <sys/prctl.h>
+#include <csignal>
 #include <sched.h>
 #include <sys/mman.h>
 #include <unistd.h>
@@ -109,6 +111,10 @@ int main(int argc, char** argv) {
     }
   }
   ehctl::bridge::install_stop_handlers();
+  // It ends with whoever started it (a test session killed by SIGKILL included).
+  const pid_t parent = getppid();
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (getppid() != parent) return ehctl::cli::kExitRunFailure;
   const bool locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
   const auto period_ns = static_cast<std::int64_t>(period_us * 1e3);
   const auto threshold_ns = static_cast<std::int64_t>(threshold_us * 1e3);

@@ -103,7 +103,7 @@ class PlantLoop {
   void subscribe_commands(const char* channel, Usable usable, Take take) {
     lcm_.subscribe(channel, [this, usable, take](const void* data, int size) {
       const std::int64_t received_ns = monotonic_ns();
-      Command cmd;
+      Command cmd{};
       const Verdict v = receive_signed(data, size, cmd, loop_options_.auth, command_freshness_,
                                        received_ns);
       if (v != Verdict::kAccept) {
