@@ -224,7 +224,7 @@ TYPED_TEST(EhbFuzzyTest, OddSaturatedAndAgreesAcrossScalars) {
   EXPECT_FALSE(fuzzy.evaluate(T(0), std::numeric_limits<T>::infinity(), T(0)).ok);
   typename EhbFuzzyPressure<T>::Params bad;
   bad.error_rate_scale = T(0);
-  EXPECT_EQ(EhbFuzzyPressure<T>(bad).status().field(), "error_rate_scale");
+  EXPECT_EQ(std::string(EhbFuzzyPressure<T>(bad).status().field()), "error_rate_scale");
 }
 
 TYPED_TEST(EhbChainTest, FuzzyChainIsLoadFeedForwardPlusTheTables) {
