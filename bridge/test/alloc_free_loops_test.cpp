@@ -14,15 +14,12 @@
 #include "ehs_plant_node.hpp"
 #include "fake_bus.hpp"
 #include "plant_node.hpp"
+#include "test_auth.hpp"
 
 namespace ehctl::bridge {
 namespace {
 
-MessageAuth test_auth() {
-  MessageAuth::Key key{};
-  for (std::size_t i = 0; i < key.size(); ++i) key[i] = static_cast<std::uint8_t>(7 * i + 1);
-  return MessageAuth(key);
-}
+using test::test_auth;
 
 // Runs `plant` against `controller` for its ticks; returns the allocations counted.
 std::size_t allocations_of_run(PlantLoop& plant, ControllerLoop& controller) {

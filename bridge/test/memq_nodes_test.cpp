@@ -10,6 +10,7 @@
 #include "plant_node.hpp"
 #include "pump.hpp"
 #include "rt_util.hpp"
+#include "test_auth.hpp"
 
 namespace ehctl::bridge {
 namespace {
@@ -223,11 +224,9 @@ TEST(PlantNode, CommandHandledAfterItsDeadlineIsAMissNotApplied) {
 // held up) is applied; sent after it is stale and a miss.
 TEST(PlantNode, AuthenticatedCommandSentByItsDeadlineIsAppliedEvenIfHandledLater) {
   Lcm lcm("memq://");
-  MessageAuth::Key key{};
-  for (std::size_t i = 0; i < key.size(); ++i) key[i] = static_cast<std::uint8_t>(3 * i + 5);
   PlantNodeOptions po;
   po.scenario = rect();
-  po.auth = MessageAuth(key);
+  po.auth = test::test_auth();
   po.mode = TimingMode::kRealtime;
   PlantNode plant(lcm, po);
   FreshnessSource controller_clock;
