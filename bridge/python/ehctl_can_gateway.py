@@ -20,7 +20,9 @@ a can0 of this namespace serves nodes whose LCM stays on the loopback of NAME, a
 `ehctl hil --can socketcan:can0` runs them).
 
 Stops on SIGINT/SIGTERM or after --duration; prints one JSON line of counts at the
-end (and writes it to --summary).
+end (and writes it to --summary), with how far behind the bus it forwarded frames to
+LCM: max_forward_lag_ms, and late_forwards, [receive stamp s, lag ms] of each frame
+forwarded more than 10 ms after the kernel received it (a loaded host, a flood).
 """
 import argparse
 import collections
@@ -35,6 +37,9 @@ from pathlib import Path
 CAN_RX, CAN_TX = "EHCTL_CAN_RX", "EHCTL_CAN_TX"
 DEFAULT_BUS = "udp_multicast:239.74.163.2"
 DEFAULT_LCM_URL = "udpm://239.255.76.67:7667?ttl=0"
+# A frame forwarded more than this behind its receive stamp is listed in the summary
+# (a fifth of the ECU's 50 ms request timeout), at most MAX_LATE_RECORDS of them.
+LATE_S, MAX_LATE_RECORDS = 0.010, 4096
 
 
 def _import_lcm_types():
@@ -112,14 +117,20 @@ def enlarge_receive_buffer(bus, size=4 << 20):
 
 
 class Gateway:
-    def __init__(self, lc, bus, frame_type, drop_echoes):
+    def __init__(self, lc, bus, frame_type, drop_echoes, wall_clock_stamps):
         self.lc, self.bus, self.frame_type = lc, bus, frame_type
         self.drop_echoes = drop_echoes
+        self.wall_clock_stamps = wall_clock_stamps
         self.sent = collections.deque(maxlen=256)  # (id, data) awaiting their echo
         self.lock = threading.Lock()
         self.counts = collections.Counter()
         self.rx_seq = 0
         self.stop = threading.Event()
+        # How far behind the bus this process forwards: now minus the frame's receive
+        # stamp, where that is the kernel's on the wall clock (python-can's
+        # udp_multicast and socketcan); other interfaces may stamp on their own clocks.
+        self.max_lag_s = 0.0
+        self.late = []  # [receive stamp s, lag ms] of frames forwarded > LATE_S behind
 
     def to_bus(self, _channel, data):
         import can
@@ -170,8 +181,14 @@ class Gateway:
             if msg.is_error_frame or msg.is_remote_frame or msg.is_fd or msg.dlc > 8:
                 self.counts["dropped_not_classic_data"] += 1
                 continue
+            now = time.time()
+            if self.wall_clock_stamps:
+                lag = now - msg.timestamp
+                self.max_lag_s = max(self.max_lag_s, lag)
+                if lag > LATE_S and len(self.late) < MAX_LATE_RECORDS:
+                    self.late.append([round(msg.timestamp, 6), round(lag * 1e3, 3)])
             f = self.frame_type()
-            f.utime = int(time.time() * 1e6)
+            f.utime = int(now * 1e6)
             f.seq = self.rx_seq
             self.rx_seq += 1
             f.arbitration_id = msg.arbitration_id
@@ -218,7 +235,8 @@ def main(argv=None):
             print(f"ehctl-can-gateway: --netns {args.netns}: {e}", file=sys.stderr)
             return 2
     lc = lcm.LCM(args.lcm_url)
-    gw = Gateway(lc, bus, frame_type, drop_echoes=interface == "udp_multicast")
+    gw = Gateway(lc, bus, frame_type, drop_echoes=interface == "udp_multicast",
+                 wall_clock_stamps=interface in ("udp_multicast", "socketcan"))
     lc.subscribe(CAN_TX, gw.to_bus)
     for s in (signal.SIGINT, signal.SIGTERM):
         signal.signal(s, lambda *_: gw.stop.set())
@@ -238,6 +256,8 @@ def main(argv=None):
         rx.join(timeout=1)
         bus.shutdown()
     summary = dict(gw.counts)
+    summary["max_forward_lag_ms"] = round(gw.max_lag_s * 1e3, 3)
+    summary["late_forwards"] = gw.late
     line = json.dumps(summary, sort_keys=True)
     print(line, flush=True)
     if args.summary:

@@ -120,11 +120,12 @@ class Vehicle:
         self.bus.shutdown()
 
 
-def every_period(duration, step):
-    """Call step(k) at k * PERIOD for `duration` s (absolute schedule)."""
+def every_period(duration, step, also_while=None):
+    """Call step(k) at k * PERIOD for `duration` s (absolute schedule), and after that
+    for as long as also_while() is true."""
     t0 = time.time()
     k = 0
-    while k * PERIOD < duration - 1e-9:
+    while k * PERIOD < duration - 1e-9 or (also_while is not None and also_while()):
         target = t0 + k * PERIOD
         while time.time() < target:
             time.sleep(min(0.0005, max(0.0, target - time.time())))
@@ -180,9 +181,10 @@ def bad_frame(v, kind, k, alone):
         raise SystemExit(f"unknown kind {kind}")
 
 
-def jam(channel, duration, rate_hz, sent, ready, go):
+def jam(channel, duration, rate_hz, sent, ready, go, done):
     """Another node on the bus (its own process) sending junk at rate_hz once `go` is
-    set: random IDs, half of them BrakeRequest's, random DLC and bytes (made first)."""
+    set: random IDs, half of them BrakeRequest's, random DLC and bytes (made first).
+    Sets `done` when it has sent its last frame (its process takes a while to end)."""
     import os
     if os.sched_getscheduler(0) == os.SCHED_FIFO:
         # below the vehicle, gateway and nodes (which preempt it), above the host's load
@@ -211,6 +213,7 @@ def jam(channel, duration, rate_hz, sent, ready, go):
             n += 1
         time.sleep(0.0002)
     sent.value = n
+    done.set()
     bus.shutdown()
 
 
@@ -220,20 +223,27 @@ class Jammer:
         self.duration = duration
         self.sent = multiprocessing.Value("l", 0)
         ready, self.go = multiprocessing.Event(), multiprocessing.Event()
+        self.done = multiprocessing.Event()
         self.p = multiprocessing.Process(target=jam, args=(channel, duration, rate_hz,
-                                                            self.sent, ready, self.go))
+                                                            self.sent, ready, self.go, self.done))
         self.p.start()
         ready.wait(30)
 
     def run(self, v, good_every_period):
-        """Jam for the duration, with a good frame every 10 ms from `v` if asked.
-        Returns the achieved rate [Hz]."""
+        """Jam for the duration, with a good frame every 10 ms from `v` if asked, until
+        the jammer has sent its last frame. Returns the achieved rate [Hz]. Its process
+        is joined later (join()): good frames must not pause while it ends (a pause
+        of 50 ms is a request timeout)."""
         self.go.set()
         if good_every_period:
-            every_period(self.duration, lambda k: v.good(5.0))
-        self.p.join()
+            every_period(self.duration, lambda k: v.good(5.0),
+                         also_while=lambda: not self.done.is_set())
+        self.done.wait(60)
         v.junk += self.sent.value
         return self.sent.value / self.duration
+
+    def join(self):
+        self.p.join()
 
 
 def run_bad(v, kind):
@@ -263,6 +273,9 @@ def run_bad(v, kind):
     marks["D"] = time.time()
     every_period(PHASES["D"], lambda k: v.good(5.0))
     marks["end"] = time.time()
+    if kind == "flood":
+        for j in jammers.values():
+            j.join()
     last_good = max(s["t"] for s in v.sent if s["what"] == "good" and s["t"] < marks["C"])
     return {"marks": marks, "last_good_before_C": last_good, "flood_rate_hz": rates,
             "junk_sent": v.junk}

@@ -8,6 +8,7 @@ times; phase D good frames again: followed again. No process crashes."""
 import pytest
 
 import can_rig
+from ehctl_can_gateway import LATE_S as GATEWAY_LATE_S
 
 TIMEOUT_S, RAMP_MPA_S, REQUEST_MPA, STATUS_PERIOD_S = 0.050, 20.0, 5.0, 0.010
 MODE_DRIVER, MODE_REQUEST, MODE_RAMP = 1, 2, 3
@@ -31,6 +32,20 @@ KINDS = {
 
 def _between(status, t0, t1):
     return [s for s in status if t0 <= s["t"] < t1]
+
+
+def _delivery_gap_bound_s(v, gw, t0, t1):
+    """An upper bound on the longest time the ECU went without a good frame in [t0, t1]
+    for reasons outside it: the longest gap between the vehicle's good sends (from the
+    last one before t0 to t1) plus the gateway's worst forwarding lag there (arrival
+    gap <= send gap + lag). Both are ordinary Python processes; under the flood on two
+    cores they can fall behind."""
+    good = [s["t"] for s in v["sent"] if s["what"] == "good"]
+    sends = [t for t in good if t < t0][-1:] + [t for t in good if t0 <= t < t1] + [t1]
+    send_gap = max(b - a for a, b in zip(sends, sends[1:]))
+    lags = [lag_ms / 1e3 for stamp, lag_ms in gw["late_forwards"] if t0 <= stamp < t1]
+    # frames forwarded faster than LATE_S are not listed
+    return send_gap, max(lags, default=GATEWAY_LATE_S)
 
 
 @pytest.mark.parametrize("kind", list(KINDS))
@@ -82,13 +97,26 @@ def test_bad_traffic_is_rejected_and_the_request_falls_back(netns, tmp_path, hos
     assert d[-1]["EhbSt_Mode"] == MODE_REQUEST
     assert not d[-1]["EhbSt_FaultTimeout"]
 
+    send_gap, lag = _delivery_gap_bound_s(v, gw, m["B"], m["C"])
+    left = next((s["t"] - m["B"] for s in b if s["EhbSt_Mode"] != MODE_REQUEST), None)
+    print(f"B: longest gap between good sends {send_gap * 1e3:.1f} ms, gateway lag up to "
+          f"{lag * 1e3:.1f} ms (max over the run {gw['max_forward_lag_ms']} ms); request "
+          f"mode left at B + {left} s")
+
     # What follows is timing: a host that takes a CPU away for longer than the plant's
     # watchdog (5 ms) makes the plant fail safe, and a stalled sender misses its period.
     stalls.skip_unless_quiet(4, "pressure holding and fall-back timing under bad CAN traffic")
     # A: the good request is followed.
     assert all(s["EhbSt_Mode"] == MODE_REQUEST for s in a), a
     assert a[-1]["EhbSt_MeasuredPressure"] == pytest.approx(REQUEST_MPA, abs=0.2)
-    # B: bad frames among good ones are ignored; the request holds.
+    # B: bad frames among good ones are ignored; the request holds, if the chain to the
+    # ECU delivered good frames within the timeout (less 10 ms for LCM and the ECU's
+    # 1 ms tick): judged on the measured bound, else reported with it.
+    if send_gap + lag > TIMEOUT_S - 0.010:
+        pytest.skip(f"the Python vehicle and gateway fell behind on this host ({kind}): good "
+                    f"frames up to {send_gap * 1e3:.0f} ms apart, forwarded up to "
+                    f"{lag * 1e3:.0f} ms late; the ECU's {TIMEOUT_S * 1e3:.0f} ms timeout "
+                    f"may rightly fire; ECU {can}")
     assert all(s["EhbSt_Mode"] == MODE_REQUEST for s in b), [s["EhbSt_Mode"] for s in b]
     assert all(abs(s["EhbSt_MeasuredPressure"] - REQUEST_MPA) < 0.3 for s in b)
     assert not any(s["EhbSt_FaultTimeout"] for s in b)
