@@ -11,8 +11,7 @@ repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="${1:-$repo_root/build-sanitize}"
 jobs="${2:-1}"
 if [ ! -x "$build_dir/test/fuzz/fuzz_csv" ]; then
-  EHCTL_SANITIZE_BUILD_DIR="$build_dir" EHCTL_SANITIZE_FUZZ_S=0 EHCTL_SANITIZE_BUILD_ONLY=1 \
-    bash "$repo_root/scripts/run-sanitizers.sh" || exit 1
+  EHCTL_SANITIZE_BUILD_DIR="$build_dir" bash "$repo_root/scripts/run-sanitizers.sh" build || exit 1
 fi
 export EHCTL_FUZZ_RUNS="${EHCTL_FUZZ_RUNS:-10000000}"
 exec nice -n 19 bash "$repo_root/scripts/fuzz.sh" "$build_dir" 0 "$jobs"

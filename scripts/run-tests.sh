@@ -10,7 +10,8 @@
 # EHCTL_SKIP_DEPS=1 to skip scripts/install-deps.sh, EHCTL_CMAKE_ARGS (extra
 # configure arguments, word-split), EHCTL_SANITIZERS=0 to skip the sanitizer build
 # and fuzzing (scripts/run-sanitizers.sh, on by default: CI runs it),
-# EHCTL_SANITIZE_FUZZ_S (seconds per fuzz harness, default 60).
+# EHCTL_SANITIZE_FUZZ_S (seconds per fuzz harness, default 60). The fuzz lane runs
+# at the idle CPU class beside the bridge suite (see below).
 set -uo pipefail
 
 repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -80,8 +81,9 @@ done
 
 pytest_failed=0
 pytest_lines=()
-for suite in "${suites[@]}"; do
-  name="${suite//\//_}"
+run_suite() {
+  local suite="$1" name="${1//\//_}" xml rc counts status parallel
+  xml="$build_dir/pytest-$name.xml"
   xml="$build_dir/pytest-$name.xml"
   log "pytest $suite (EHCTL_BIN=$EHCTL_BIN)"
   rm -f "$xml"
@@ -110,20 +112,53 @@ PY
     pytest_failed=1
   fi
   pytest_lines+=("$(printf '  %-24s %-48s %s' "pytest $suite" "$counts" "$status")")
-done
+}
 
 # ---- sanitizers and fuzzing ------------------------------------------------------
-# ASan + UBSan build in its own folder (scripts/run-sanitizers.sh): library tests and
-# the CLI's bad-input cases on one core while each fuzz harness runs for
-# EHCTL_SANITIZE_FUZZ_S (default 60) s on the other. EHCTL_SANITIZERS=0 skips it.
+# ASan + UBSan build in its own folder (scripts/run-sanitizers.sh). Its fuzz lane (each
+# harness for EHCTL_SANITIZE_FUZZ_S, default 60, s on one core) runs at the idle CPU
+# class during the bridge suite, which is mostly waiting on its 1 kHz ticks (about 0.8
+# of a core): the realtime nodes (SCHED_FIFO) and the tests' own processes preempt it.
+# Then the library tests and the CLI's bad-input cases on that build.
+# EHCTL_SANITIZERS=0 skips all of it.
+sanitize=0
+[ "${EHCTL_SANITIZERS:-1}" = 1 ] && [ "${EHCTL_SKIP_SANITIZERS:-0}" != 1 ] && sanitize=1
+export EHCTL_JOBS="$jobs" EHCTL_VENV="$venv"
+export EHCTL_SANITIZE_BUILD_DIR="${EHCTL_SANITIZE_BUILD_DIR:-$repo_root/build-sanitize}"
 sanitize_status="skipped (EHCTL_SANITIZERS=0)"
 sanitize_rc=0
-if [ "${EHCTL_SANITIZERS:-1}" = 1 ] && [ "${EHCTL_SKIP_SANITIZERS:-0}" != 1 ]; then
-  log "sanitizers (ASan + UBSan) and fuzzing"
-  EHCTL_JOBS="$jobs" EHCTL_VENV="$venv" EHCTL_SANITIZE_BUILD_DIR="${EHCTL_SANITIZE_BUILD_DIR:-$repo_root/build-sanitize}" \
-    bash scripts/run-sanitizers.sh
-  sanitize_rc=$?
-  sanitize_status="$([ "$sanitize_rc" -eq 0 ] && echo ok || echo "FAILED (exit $sanitize_rc)")"
+fuzz_pid=""
+idle=()
+chrt -i 0 true 2>/dev/null && idle=(chrt -i 0)
+
+for suite in "${suites[@]}"; do
+  [ "$suite" = bridge/python ] && continue
+  run_suite "$suite"
+done
+if [ "$sanitize" = 1 ]; then
+  log "sanitizers (ASan + UBSan): build"
+  if bash scripts/run-sanitizers.sh build; then
+    sanitizer_built=1
+    log "sanitizers: fuzz lane at the idle CPU class beside the bridge suite"
+    "${idle[@]+"${idle[@]}"}" nice -n 19 bash scripts/run-sanitizers.sh fuzz &
+    fuzz_pid=$!
+  else
+    sanitizer_built=0
+    sanitize_rc=1
+  fi
+fi
+for suite in "${suites[@]}"; do
+  [ "$suite" = bridge/python ] && run_suite "$suite"
+done
+if [ "$sanitize" = 1 ]; then
+  if [ "$sanitizer_built" = 1 ]; then
+    log "sanitizers: library tests and CLI bad-input cases"
+    bash scripts/run-sanitizers.sh tests || sanitize_rc=1
+  fi
+  if [ -n "$fuzz_pid" ]; then
+    wait "$fuzz_pid" || sanitize_rc=1
+  fi
+  sanitize_status="$([ "$sanitize_rc" -eq 0 ] && echo ok || echo "FAILED")"
 fi
 
 # ---- totals -------------------------------------------------------------------
