@@ -32,6 +32,7 @@ endif()
 # Before the target: its INSTALL_INTERFACE uses CMAKE_INSTALL_INCLUDEDIR.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/ForbidLinks.cmake)
 
 # ---- the header-only library -------------------------------------------------
 add_library(ehctl INTERFACE)

@@ -10,6 +10,13 @@ scalar (JSON summary and CSV trace of each) and `ehctl reproduce ehb|ehs`
 `compare` prints every case whose bytes differ and exits 1 if any does (2 if the
 case lists differ). A refactoring that must not change behaviour leaves the two
 manifests equal.
+
+Two things in the outputs are not behaviour, and are held fixed: where a compensator
+came from names the identification cache and says whether the run found it there
+("identified" / "cache FILE" for the EHS rig), so every record uses one cache folder
+(EHCTL_CACHE_DIR if set, else <tmp>/ehctl-snapshot-cache) and warms it with one EHS
+run first; and report.md's "This section took N s" lines (wall time) are left out of
+its hash.
 """
 import argparse
 import concurrent.futures as cf
@@ -18,6 +25,7 @@ import json
 import os
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 EHB_SCENARIOS = ["ehb-rect", "ehb-step", "ehb-pedal"]
@@ -65,13 +73,19 @@ def run_reproduce(ehctl, out, which):
                        text=True)
     if r.returncode != 0:
         return f"reproduce_{which}", {"exit": r.returncode, "stderr": r.stderr.strip()}
-    return f"reproduce_{which}", {"exit": 0, "report.md": sha256(d / "report.md")}
+    text = (d / "report.md").read_text(encoding="utf-8")
+    kept = "".join(l for l in text.splitlines(keepends=True) if "This section took" not in l)
+    return f"reproduce_{which}", {"exit": 0,
+                                  "report.md": hashlib.sha256(kept.encode()).hexdigest()}
 
 
 def record(args):
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     ehctl = str(Path(args.ehctl).resolve())
+    os.environ.setdefault("EHCTL_CACHE_DIR",
+                          str(Path(tempfile.gettempdir()) / "ehctl-snapshot-cache"))
+    subprocess.run([ehctl, "sim", "ehs-sine", "--json", os.devnull], capture_output=True)
     manifest = {}
     with cf.ThreadPoolExecutor(max_workers=args.jobs) as pool:
         futures = [pool.submit(run_sim, ehctl, out, n, a) for n, a in sim_cases()]

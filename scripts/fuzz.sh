@@ -9,7 +9,10 @@
 # the first crash, leak, sanitizer report or timeout (artifacts in BUILD_DIR/fuzz-artifacts/).
 # Runs JOBS harnesses at a time (default 2). Exits non-zero if any harness found something.
 # Environment: EHCTL_FUZZ_RUNS=N stops each harness after N executions instead of the
-# time budget (scripts/fuzz-long.sh).
+# time budget (scripts/fuzz-long.sh); EHCTL_FUZZ_TIMEOUT_S (default 25) is how long one
+# input may run before it counts as a hang. The slowest harness takes milliseconds per
+# input; the margin is for a lane at the idle CPU class (run-tests.sh), which a busy
+# host may not schedule for seconds: libFuzzer's timeout is wall-clock time.
 set -uo pipefail
 
 repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -28,7 +31,7 @@ run_one() {
   mkdir -p "$scratch" "$artifacts"
   local budget=(-max_total_time="$seconds")
   [ -n "${EHCTL_FUZZ_RUNS:-}" ] && budget=(-runs="$EHCTL_FUZZ_RUNS")
-  "$bin" "${budget[@]}" -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
+  "$bin" "${budget[@]}" -timeout="${EHCTL_FUZZ_TIMEOUT_S:-25}" -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
     -artifact_prefix="$artifacts" "$scratch" "$seeds" >"$log" 2>&1
   local rc=$?
   local execs

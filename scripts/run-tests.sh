@@ -119,7 +119,8 @@ PY
 # harness for EHCTL_SANITIZE_FUZZ_S, default 60, s on one core) runs at the idle CPU
 # class during the bridge suite, which is mostly waiting on its 1 kHz ticks (about 0.8
 # of a core): the realtime nodes (SCHED_FIFO) and the tests' own processes preempt it.
-# Then the library tests and the CLI's bad-input cases on that build.
+# Then the library tests and the CLI's bad-input cases on that build, beside the rest
+# of the fuzz lane (back at the normal class).
 # EHCTL_SANITIZERS=0 skips all of it.
 sanitize=0
 [ "${EHCTL_SANITIZERS:-1}" = 1 ] && [ "${EHCTL_SKIP_SANITIZERS:-0}" != 1 ] && sanitize=1
@@ -140,7 +141,8 @@ if [ "$sanitize" = 1 ]; then
   if bash scripts/run-sanitizers.sh build; then
     sanitizer_built=1
     log "sanitizers: fuzz lane at the idle CPU class beside the bridge suite"
-    "${idle[@]+"${idle[@]}"}" nice -n 19 bash scripts/run-sanitizers.sh fuzz &
+    # its own session, so that its processes can be found and raised afterwards
+    setsid "${idle[@]+"${idle[@]}"}" bash scripts/run-sanitizers.sh fuzz &
     fuzz_pid=$!
   else
     sanitizer_built=0
@@ -151,6 +153,14 @@ for suite in "${suites[@]}"; do
   [ "$suite" = bridge/python ] && run_suite "$suite"
 done
 if [ "$sanitize" = 1 ]; then
+  if [ -n "$fuzz_pid" ] && [ "${#idle[@]}" -gt 0 ]; then
+    # What is left of the fuzz lane shares the CPUs with the tests from here on (at
+    # the idle class it would only start once they are done).
+    for stat in /proc/[0-9]*/stat; do
+      read -r pid _ _ _ _ session _ <"$stat" 2>/dev/null || continue
+      [ "$session" = "$fuzz_pid" ] && chrt -a -o -p 0 "$pid" >/dev/null 2>&1
+    done
+  fi
   if [ "$sanitizer_built" = 1 ]; then
     log "sanitizers: library tests and CLI bad-input cases"
     bash scripts/run-sanitizers.sh tests || sanitize_rc=1

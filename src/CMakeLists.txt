@@ -11,17 +11,39 @@ else()
   set(EHCTL_YAML_TARGET yaml-cpp)
 endif()
 
-# Everything but main() in a library, so that later commands (sim, hil, reproduce,
-# fuzzy) and any C++ tests of the tool link the same code.
-add_library(ehctl_cli_core STATIC
+# The simulated scenarios (references, plants, controllers, metrics, the rig
+# identifications) and the file helpers they use: what the CLI and the HIL bridge
+# share. No YAML, JSON or command-line parsing here (checked below).
+add_library(ehctl_sim STATIC
   csv.cpp
   input_limits.cpp
   output_file.cpp
   number_format.cpp
+  sim/ehb_scenario.cpp
+  sim/ehb_mode_scenarios.cpp
+  sim/ehb_ps_curve.cpp
+  sim/ehb_rig_identification.cpp
+  sim/ehs_scenario.cpp
+  sim/ehs_identification.cpp
+  sim/ehs_rig_identification.cpp
+  sim/ehs_relay_test.cpp
+  sim/dcm_scenario.cpp
+  sim/seed_statistics.cpp)
+target_include_directories(ehctl_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ehctl_sim PUBLIC ehctl::ehctl Threads::Threads)
+target_compile_options(ehctl_sim PRIVATE ${EHCTL_WARNINGS})
+ehctl_unity_build(ehctl_sim 8)
+ehctl_forbid_links(ehctl_sim "CLI11|yaml-cpp|nlohmann_json"
+                   "the scenarios are shared with the HIL bridge, which parses none of these")
+
+# Everything else but main() in a library, so that the commands and any C++ tests of
+# the tool link the same code.
+add_library(ehctl_cli_core STATIC
   param_schema.cpp
   parameters.cpp
   scenario_choice.cpp
   friction_params_yaml.cpp
+  ehb_compensator_file.cpp
   commands/params.cpp
   ecu_calibration.cpp
   pil_hil.cpp
@@ -44,21 +66,11 @@ add_library(ehctl_cli_core STATIC
   commands/campaign.cpp
   commands/sim_output.cpp
   ehb_params_yaml.cpp
-  sim/ehb_scenario.cpp
-  sim/ehb_mode_scenarios.cpp
-  sim/ehb_ps_curve.cpp
   commands/identify_ps_curve.cpp
-  sim/ehb_rig_identification.cpp
   ehs_params_yaml.cpp
-  sim/ehs_scenario.cpp
-  sim/ehs_identification.cpp
-  sim/ehs_rig_identification.cpp
-  sim/ehs_relay_test.cpp
-  dcm_params_yaml.cpp
-  sim/dcm_scenario.cpp
-  sim/seed_statistics.cpp)
+  dcm_params_yaml.cpp)
 target_include_directories(ehctl_cli_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ehctl_cli_core PUBLIC ehctl::ehctl CLI11::CLI11 ${EHCTL_YAML_TARGET}
+target_link_libraries(ehctl_cli_core PUBLIC ehctl_sim CLI11::CLI11 ${EHCTL_YAML_TARGET}
                       nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_options(ehctl_cli_core PRIVATE ${EHCTL_WARNINGS})
 ehctl_unity_build(ehctl_cli_core 8)

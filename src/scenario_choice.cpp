@@ -3,6 +3,7 @@
 #include <cmath>
 #include <type_traits>
 
+#include "ehb_compensator_file.hpp"
 #include "errors.hpp"
 #include "number_format.hpp"
 #include "sim/ehb_rig_identification.hpp"
@@ -89,7 +90,7 @@ sim::EhbScenarioOptions ehb_scenario_options(const ScenarioChoice& c, const Para
                                              const std::string& compensator_file) {
   auto options = base_options<sim::EhbScenarioOptions>(c, params, seed, scalar);
   if (!compensator_file.empty()) {
-    options.compensator = sim::read_ehb_compensator_file(compensator_file);
+    options.compensator = cli::read_ehb_compensator_file(compensator_file);
     options.compensator_source = "file " + compensator_file;
   }
   options.controller.friction_compensation = c.friction_comp == "on";

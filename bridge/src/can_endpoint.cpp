@@ -157,11 +157,4 @@ void CanEndpoint::report(const EhbSensorsMessage& m, bool controller_fault) {
   ++counts_.status_sent;
 }
 
-nlohmann::json CanCounts::to_json() const {
-  return {{"frames", frames}, {"used", used}, {"garbage", garbage}, {"unknown_id", unknown_id},
-          {"initial", initial}, {"wrong_crc", wrong_crc}, {"wrong_counter", wrong_counter},
-          {"wrong_length", wrong_length}, {"out_of_range", out_of_range},
-          {"unsupported", unsupported}, {"timeouts", timeouts}, {"status_sent", status_sent}};
-}
-
 }  // namespace ehctl::bridge

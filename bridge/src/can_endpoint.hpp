@@ -16,8 +16,6 @@
 #include <cstdint>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "ehctl/can/brake_request_fallback.hpp"
 #include "ehctl/can/e2e_receiver.hpp"
 #include "ehctl_lcm/lcmt_ehb_can_frame.hpp"
@@ -37,7 +35,6 @@ struct CanCounts {
   std::int64_t frames = 0, used = 0, garbage = 0, unknown_id = 0, initial = 0;
   std::int64_t wrong_crc = 0, wrong_counter = 0, wrong_length = 0, out_of_range = 0;
   std::int64_t unsupported = 0, timeouts = 0, status_sent = 0;
-  nlohmann::json to_json() const;
 };
 
 class CanEndpoint {

@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
       static_cast<ControllerNode&>(*controller).attach_can(*can_endpoint);
     }
     nlohmann::json summary = serve_samples(lcm, *controller, auth, duration, rt);
-    if (can_endpoint) summary["can"] = can_endpoint->counts().to_json();
+    if (can_endpoint) summary["can"] = can_counts_json(can_endpoint->counts());
     if (!common.summary.empty()) cli::write_text_file(common.summary, summary.dump(2) + "\n");
     return cli::kExitOk;
   });

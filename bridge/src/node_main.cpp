@@ -61,6 +61,13 @@ MessageAuth node_auth(const CommonNodeOptions& o) {
   return MessageAuth(read_key_file(o.key_file));
 }
 
+nlohmann::json can_counts_json(const CanCounts& c) {
+  return {{"frames", c.frames}, {"used", c.used}, {"garbage", c.garbage}, {"unknown_id", c.unknown_id},
+          {"initial", c.initial}, {"wrong_crc", c.wrong_crc}, {"wrong_counter", c.wrong_counter},
+          {"wrong_length", c.wrong_length}, {"out_of_range", c.out_of_range},
+          {"unsupported", c.unsupported}, {"timeouts", c.timeouts}, {"status_sent", c.status_sent}};
+}
+
 nlohmann::json rejected_json(const RejectCounts& r) {
   return {{"garbage", r.garbage},   {"unauthenticated", r.unauthenticated},
           {"replayed", r.replayed}, {"stale", r.stale},

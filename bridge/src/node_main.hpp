@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "can_endpoint.hpp"
 #include "message_auth.hpp"
 #include "message_gate.hpp"
 #include "parameters.hpp"
@@ -48,6 +49,8 @@ sim::EhsScenarioOptions ehs_scenario_options(const CommonNodeOptions& options);
 sim::DcmScenarioOptions dcm_scenario_options(const CommonNodeOptions& options);
 /// The run's key from --key-file; disabled with --no-auth; InputError without either.
 MessageAuth node_auth(const CommonNodeOptions& options);
+/// The CAN endpoint's counts, for the controller node's summary.
+nlohmann::json can_counts_json(const CanCounts& counts);
 /// The reject counts by category, for a node's summary.
 nlohmann::json rejected_json(const RejectCounts& r);
 /// `--rt` if asked (says on stderr what was refused), as JSON for the summary. Call it

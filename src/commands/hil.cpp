@@ -27,6 +27,7 @@
 #include <thread>
 #include <vector>
 
+#include "ehb_compensator_file.hpp"
 #include "commands/commands.hpp"
 #include "commands/ehs_compensator.hpp"
 #include "commands/hil_netns.hpp"
@@ -248,7 +249,7 @@ void run_hil(const HilOptions& o) {
     compensator_source = sim::ehb_compensator_source(options);
     if (file.empty()) {
       file = (work / "compensator.yaml").string();
-      write_text_file(file, sim::ehb_compensator_yaml(sim::ehb_compensator(options),
+      write_text_file(file, cli::ehb_compensator_yaml(sim::ehb_compensator(options),
                                                       {"ehctl hil: " + compensator_source}));
     }
     common.insert(common.end(), {"--compensator", file});

@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "ehb_compensator_file.hpp"
 #include "commands/identify_rig.hpp"
 #include "csv.hpp"
 #include "number_format.hpp"
@@ -37,7 +38,7 @@ void identify_rig_ehb(const ParamOptions& params, const std::string& out) {
     }
   }
   header.push_back("Use it with ehctl sim|hil --compensator FILE.");
-  write_text_file(out, sim::ehb_compensator_yaml(r.four_line, header));
+  write_text_file(out, cli::ehb_compensator_yaml(r.four_line, header));
 }
 
 }  // namespace ehctl::cli

@@ -13,7 +13,6 @@
 namespace ehctl::sim {
 namespace {
 
-constexpr double kTick = kDcmTick;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 template <typename T>
@@ -34,11 +33,11 @@ DcmRunResult run_typed(const DcmScenarioOptions& o) {
     v->reserve(n + 1);
   DcmMetricsAccumulator scoring(o);
   for (std::size_t k = 0; k <= n; ++k) {
-    const double t = double(k) * kTick;
+    const double t = double(k) * kDcmTick;
     const double reference = dcm_position_reference(o, t);
     const auto m = sensors.sample(state);
     auto input = dcm_controller_input<T>(reference, m);
-    input.dt = T(kTick);
+    input.dt = T(kDcmTick);
     const auto out = controller.step(ctl, input);
     const double u = double(out.command);
 
@@ -56,7 +55,7 @@ DcmRunResult run_typed(const DcmScenarioOptions& o) {
     tr.friction_torque_nm.push_back(state.friction_torque);
     tr.friction_compensation_nm.push_back(double(out.estimate));
     tr.fault.push_back(out.fault ? 1 : 0);
-    if (k < n) plant.step(state, u, kTick);
+    if (k < n) plant.step(state, u, kDcmTick);
   }
   r.metrics = scoring.metrics();
   return r;
@@ -74,7 +73,7 @@ double dcm_position_reference(const DcmScenarioOptions&, double t) {
 }
 
 std::int64_t dcm_scenario_ticks(const DcmScenarioOptions& o) {
-  return static_cast<std::int64_t>(std::llround(o.duration_s / kTick));
+  return static_cast<std::int64_t>(std::llround(o.duration_s / kDcmTick));
 }
 
 // Each step judged until the next, the last until the scenario's end.

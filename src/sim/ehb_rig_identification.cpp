@@ -11,6 +11,7 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <sstream>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -22,7 +23,6 @@
 #include "ehctl/core/math.hpp"
 #include "ehctl/identification/four_line_fit.hpp"
 #include "input_limits.hpp"
-#include "param_schema.hpp"
 #include "sim/seed_statistics.hpp"
 
 namespace ehctl::sim {
@@ -237,32 +237,79 @@ std::string ehb_cache_dir() {
   return {};
 }
 
-std::string ehb_compensator_yaml(const friction::FourLine<double>::Params& four_line,
-                                 const std::vector<std::string>& header) {
-  cli::ParamSchema schema;
-  auto copy = four_line;
-  cli::register_fields(schema, "controller.compensator", copy);
-  return schema.to_yaml("controller.compensator", header, [](const cli::ParamSchema::Field& f) {
-    const auto bracket = f.comment.find(']');
-    return (bracket == std::string::npos ? f.comment : f.comment.substr(0, bracket + 1)) +
-           ", identified on the rig (ehctl identify rig ehb)";
-  });
-}
-
-friction::FourLine<double>::Params read_ehb_compensator_file(const std::string& path) {
-  constexpr double kMissing = std::numeric_limits<double>::quiet_NaN();
-  friction::FourLine<double>::Params p;
-  for (auto* b : {&p.positive, &p.negative})
-    *b = {kMissing, kMissing, kMissing, kMissing, kMissing};  // every key must be given
-  cli::ParamSchema schema;
-  cli::register_fields(schema, "controller.compensator", p);
-  schema.load_yaml_text(
-      cli::read_bounded_text(path, cli::InputLimits::kMaxSmallFileBytes, "compensator file"), path);
-  schema.validate();
-  return p;
-}
-
 namespace {
+
+// The cache file: one "section.name: value" line per four-line field (%.17g reads back
+// to the same double), after a comment line naming the key. Written and read only
+// here; anything else in the file (an older format, a cut write) is not a hit.
+struct CacheLines {
+  std::string* out;
+  std::string prefix;
+  template <class X>
+  void operator()(const FieldInfo& info, X& value) {
+    char text[40];
+    std::snprintf(text, sizeof text, "%.17g", double(value));
+    *out += prefix + info.name + ": " + text + "\n";
+  }
+  template <class Sub>
+  void section(const char* name, const char*, Sub& sub, const char* const* = nullptr) {
+    CacheLines inner{out, prefix + name + "."};
+    std::remove_const_t<Sub>::visit_fields(sub, inner);
+  }
+};
+
+// Assigns `values` to the fields in the order CacheLines wrote them.
+struct CacheValues {
+  const std::vector<double>* values;
+  std::size_t next = 0;
+  template <class X>
+  void operator()(const FieldInfo&, X& value) {
+    value = X((*values)[next++]);
+  }
+  template <class Sub>
+  void section(const char*, const char*, Sub& sub, const char* const* = nullptr) {
+    std::remove_const_t<Sub>::visit_fields(sub, *this);
+  }
+};
+
+std::string cache_text(const std::string& key, friction::FourLine<double>::Params p) {
+  std::string text = "# ehctl rig identification cache, key " + key + "\n";
+  CacheLines lines{&text, ""};
+  friction::FourLine<double>::Params::visit_fields(p, lines);
+  return text;
+}
+
+bool read_cache(const std::string& file, const std::string& key,
+                friction::FourLine<double>::Params& p) {
+  std::string content;
+  try {
+    content = cli::read_bounded_text(file, cli::InputLimits::kMaxSmallFileBytes, "cache file");
+  } catch (const cli::InputError&) {
+    return false;
+  }
+  const auto want = cache_text(key, p);  // the same lines, values aside
+  std::istringstream got(content), expected(want);
+  std::string g, e;
+  std::vector<double> values;
+  while (std::getline(expected, e)) {
+    if (!std::getline(got, g)) return false;
+    const auto colon = e.find(": ");
+    if (colon == std::string::npos) {
+      if (g != e) return false;  // the comment line: another key
+      continue;
+    }
+    if (g.compare(0, colon + 2, e, 0, colon + 2) != 0) return false;
+    char* end = nullptr;
+    const double v = std::strtod(g.c_str() + colon + 2, &end);
+    if (end == g.c_str() + colon + 2 || *end != '\0' || !std::isfinite(v)) return false;
+    values.push_back(v);
+  }
+  if (std::getline(got, g)) return false;
+  CacheValues read{&values};
+  friction::FourLine<double>::Params::visit_fields(p, read);
+  return static_cast<bool>(p.validate());
+}
+
 const std::pair<friction::FourLine<double>::Params, std::string>& cached_identification(
     const EhbScenarioOptions& o) {
   const std::string key = ehb_identification_key(o);
@@ -270,14 +317,10 @@ const std::pair<friction::FourLine<double>::Params, std::string>& cached_identif
   if (auto it = cache_memory.find(key); it != cache_memory.end()) return it->second;
   const std::string dir = ehb_cache_dir();
   const std::string file = dir.empty() ? "" : dir + "/ehb-compensator-" + key + ".yaml";
-  if (!file.empty() && std::filesystem::exists(file)) {
-    try {
-      return cache_memory[key] = {read_ehb_compensator_file(file),
-                                  "identified on the rig (cached: " + file + ")"};
-    } catch (const cli::InputError&) {
-      // A damaged cache file is identified again and overwritten.
-    }
-  }
+  // A damaged or older cache file is identified again and overwritten.
+  if (friction::FourLine<double>::Params p; !file.empty() && std::filesystem::exists(file) &&
+                                            read_cache(file, key, p))
+    return cache_memory[key] = {p, "identified on the rig (cached: " + file + ")"};
   const auto r = run_ehb_rig_identification(o);
   std::string source = "identified on the rig (not cached: no cache folder)";
   if (!file.empty()) {
@@ -288,7 +331,7 @@ const std::pair<friction::FourLine<double>::Params, std::string>& cached_identif
     const std::string tmp = file + ".tmp" + std::to_string(static_cast<long long>(::getpid()));
     {
       std::ofstream out(tmp);
-      out << ehb_compensator_yaml(r.four_line, {"ehctl rig identification cache, key " + key});
+      out << cache_text(key, r.four_line);
     }
     std::filesystem::rename(tmp, file, ec);
     source = ec ? "identified on the rig (cache not writable: " + file + ")"

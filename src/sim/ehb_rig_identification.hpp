@@ -36,7 +36,8 @@ EhbRigIdentificationResult run_ehb_rig_identification(const EhbScenarioOptions& 
 
 /// The compensator the controller uses: options.compensator if given (a file),
 /// otherwise the rig identification's four lines, cached in memory and on disk under
-/// ehb_cache_dir() by a hash of everything the rig runs depend on.
+/// ehb_cache_dir() by a hash of everything the rig runs depend on (a plain file of its
+/// own; the compensator files users read and write are ehb_compensator_file.hpp's).
 friction::FourLine<double>::Params ehb_compensator(const EhbScenarioOptions& options);
 /// Where that came from: "file PATH", "identified on the rig (cache FILE)", ...
 std::string ehb_compensator_source(const EhbScenarioOptions& options);
@@ -47,12 +48,5 @@ std::string ehb_identification_key(const EhbScenarioOptions& options);
 /// $EHCTL_CACHE_DIR, else $XDG_CACHE_HOME/ehctl, else $HOME/.cache/ehctl; empty when
 /// none is set (then the cache is in memory only).
 std::string ehb_cache_dir();
-
-/// The compensator parameter file (keys controller.compensator.*), with `header`
-/// lines as comments.
-std::string ehb_compensator_yaml(const friction::FourLine<double>::Params& four_line,
-                                 const std::vector<std::string>& header);
-/// Reads such a file; InputError naming file:line for anything else in it.
-friction::FourLine<double>::Params read_ehb_compensator_file(const std::string& path);
 
 }  // namespace ehctl::sim

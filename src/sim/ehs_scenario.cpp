@@ -14,7 +14,6 @@
 namespace ehctl::sim {
 namespace {
 
-constexpr double kTick = kEhsTick;
 
 template <typename T>
 EhsRunResult run_typed(const EhsScenarioOptions& o) {
@@ -34,13 +33,13 @@ EhsRunResult run_typed(const EhsScenarioOptions& o) {
     v->reserve(n + 1);
   EhsMetricsAccumulator scoring(o);
   for (std::size_t k = 0; k <= n; ++k) {
-    const double t = double(k) * kTick;
+    const double t = double(k) * kEhsTick;
     double rate = 0;
     const double command = ehs_force_command(o, t, &rate);
     const double spring = plant.spring_force(state);
     const auto m = sensors.sample(state, spring);
     auto input = ehs_controller_input<T>(command, rate, m);
-    input.dt = T(kTick);
+    input.dt = T(kEhsTick);
     const auto out = controller.step(ctl, input);
     const double u = double(out.command);
 
@@ -62,7 +61,7 @@ EhsRunResult run_typed(const EhsScenarioOptions& o) {
     tr.p2_pa.push_back(state.p2);
     tr.supply_pa.push_back(state.supply_pressure);
     tr.fault.push_back(out.fault ? 1 : 0);
-    if (k < n) plant.step(state, u, kTick);
+    if (k < n) plant.step(state, u, kEhsTick);
   }
   r.metrics = scoring.metrics();
   return r;
@@ -71,7 +70,7 @@ EhsRunResult run_typed(const EhsScenarioOptions& o) {
 }  // namespace
 
 std::int64_t ehs_scenario_ticks(const EhsScenarioOptions& o) {
-  return static_cast<std::int64_t>(std::llround(o.duration_s / kTick));
+  return static_cast<std::int64_t>(std::llround(o.duration_s / kEhsTick));
 }
 
 // Error at the maximum force command (paper B's "Fmax error"): for the sine the mean

@@ -128,3 +128,35 @@ def test_a_compensator_file_with_a_missing_key_is_refused(ehctl, tmp_path):
     r = ehctl("sim", "ehb-pedal", "--compensator", "cut.yaml")
     assert r.returncode == 2, r.stderr
     assert "controller.compensator.negative.f_max" in r.stderr
+
+
+
+def cache_values(entry):
+    """{branch: {name: value}} of an identification cache file (after its comment line)."""
+    values = {}
+    for line in entry.read_text(encoding="utf-8").splitlines()[1:]:
+        key, value = line.split(": ")
+        branch, name = key.split(".")
+        values.setdefault(branch, {})[name] = float(value)
+    return values
+
+
+def test_the_identification_cache_gives_the_identified_values_and_survives_damage(
+        ehctl, tmp_path, monkeypatch):
+    """The cache file is the rig result to the last bit (a plain list of the ten values),
+    and a file it cannot read (damaged, or another format) is identified again and
+    overwritten, with the same result."""
+    cache = tmp_path / "cache"
+    monkeypatch.setenv("EHCTL_CACHE_DIR", str(cache))
+    written = identify(ehctl, tmp_path / "comp.yaml")
+    first = sim_json(ehctl, "ehb-step")  # identifies, writes the cache
+    (entry,) = cache.glob("ehb-compensator-*.yaml")
+    assert first["compensator"]["source"] == f"identified on the rig (cached: {entry})"
+    assert cache_values(entry) == written == used(first)
+    cached = sim_json(ehctl, "ehb-step")  # reads it
+    assert used(cached) == written and cached["metrics"] == first["metrics"]
+    for damage in ("positive.f_zero: 0.5\n", (tmp_path / "comp.yaml").read_text(encoding="utf-8")):
+        entry.write_text(damage, encoding="utf-8")
+        again = sim_json(ehctl, "ehb-step")  # identified again: the same values, rewritten
+        assert used(again) == written and again["metrics"] == first["metrics"]
+        assert cache_values(entry) == written
