@@ -11,7 +11,7 @@
 #
 #   scripts/run-sanitizers.sh [all|build|tests|fuzz]
 #
-# all (default): build, then 3 on one core WHILE 1 and 2 run on the other (the wall
+# all (default): build, then 3 on one core WHILE 1 and 2 run beside it (the wall
 # time is the build plus the longer lane). build, tests (1 and 2, on EHCTL_JOBS
 # cores), fuzz (3): one part each, for a caller that schedules them (run-tests.sh runs
 # the fuzz lane beside the bridge suite).
@@ -102,18 +102,13 @@ if [ "$phase" = all ]; then
   fuzz_lane &
   fuzz_pid=$!
 elif [ "$jobs" -gt 1 ]; then
-  cli_jobs=(-n "$jobs")  # the tests alone: the CLI cases on every core, beside the gtests
+  cli_jobs=(-n "$jobs")  # no fuzz lane beside: the CLI cases on every core
 fi
 
-log "library tests (ehctl_tests)"
+log "library tests (ehctl_tests), beside the CLI cases; their output follows those"
 gtest_log="$build_dir/ehctl_tests-sanitize.log"
-if [ "${#cli_jobs[@]}" -gt 0 ]; then
-  "$build_dir/test/ehctl_tests" --gtest_brief=1 >"$gtest_log" 2>&1 &
-  gtest_pid=$!
-else
-  "$build_dir/test/ehctl_tests" --gtest_brief=1 2>&1 | tee "$gtest_log"
-  gtest_rc=${PIPESTATUS[0]}
-fi
+"$build_dir/test/ehctl_tests" --gtest_brief=1 >"$gtest_log" 2>&1 &
+gtest_pid=$!
 
 log "CLI bad-input cases against $build_dir/src/ehctl"
 EHCTL_BIN="$build_dir/src/ehctl" EHCTL_BUILD_DIR="$build_dir" EHCTL_REPO_ROOT="$repo_root" \
@@ -121,11 +116,9 @@ EHCTL_BIN="$build_dir/src/ehctl" EHCTL_BUILD_DIR="$build_dir" EHCTL_REPO_ROOT="$
   "${cli_jobs[@]+"${cli_jobs[@]}"}" \
   -k "(test_errors or test_bounded_input or test_outputs or test_metrics_finite or bad or invalid or reject or malformed or unknown)" ||
   { echo "[sanitize] CLI bad-input cases failed"; failed=1; }
-if [ "${#cli_jobs[@]}" -gt 0 ]; then
-  wait "$gtest_pid"
-  gtest_rc=$?
-  cat "$gtest_log"
-fi
+wait "$gtest_pid"
+gtest_rc=$?
+cat "$gtest_log"
 [ "$gtest_rc" -eq 0 ] || { echo "[sanitize] ehctl_tests failed"; failed=1; }
 phase_done "gtests+CLI"
 

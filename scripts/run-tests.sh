@@ -84,7 +84,6 @@ pytest_lines=()
 run_suite() {
   local suite="$1" name="${1//\//_}" xml rc counts status parallel
   xml="$build_dir/pytest-$name.xml"
-  xml="$build_dir/pytest-$name.xml"
   log "pytest $suite (EHCTL_BIN=$EHCTL_BIN)"
   rm -f "$xml"
   # test/cli is mostly single-threaded ehctl runs: one worker per job, whole files per
@@ -139,13 +138,11 @@ done
 if [ "$sanitize" = 1 ]; then
   log "sanitizers (ASan + UBSan): build"
   if bash scripts/run-sanitizers.sh build; then
-    sanitizer_built=1
     log "sanitizers: fuzz lane at the idle CPU class beside the bridge suite"
     # its own session, so that its processes can be found and raised afterwards
     setsid "${idle[@]+"${idle[@]}"}" bash scripts/run-sanitizers.sh fuzz &
     fuzz_pid=$!
   else
-    sanitizer_built=0
     sanitize_rc=1
   fi
 fi
@@ -153,19 +150,15 @@ for suite in "${suites[@]}"; do
   [ "$suite" = bridge/python ] && run_suite "$suite"
 done
 if [ "$sanitize" = 1 ]; then
-  if [ -n "$fuzz_pid" ] && [ "${#idle[@]}" -gt 0 ]; then
+  if [ -n "$fuzz_pid" ]; then  # the sanitizer build succeeded
     # What is left of the fuzz lane shares the CPUs with the tests from here on (at
     # the idle class it would only start once they are done).
     for stat in /proc/[0-9]*/stat; do
       read -r pid _ _ _ _ session _ <"$stat" 2>/dev/null || continue
       [ "$session" = "$fuzz_pid" ] && chrt -a -o -p 0 "$pid" >/dev/null 2>&1
     done
-  fi
-  if [ "$sanitizer_built" = 1 ]; then
     log "sanitizers: library tests and CLI bad-input cases"
     bash scripts/run-sanitizers.sh tests || sanitize_rc=1
-  fi
-  if [ -n "$fuzz_pid" ]; then
     wait "$fuzz_pid" || sanitize_rc=1
   fi
   sanitize_status="$([ "$sanitize_rc" -eq 0 ] && echo ok || echo "FAILED")"
