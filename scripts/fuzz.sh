@@ -13,6 +13,7 @@
 # input may run before it counts as a hang. The slowest harness takes milliseconds per
 # input; the margin is for a lane at the idle CPU class (run-tests.sh), which a busy
 # host may not schedule for seconds: libFuzzer's timeout is wall-clock time.
+# EHCTL_FUZZ_HARNESSES="fuzz_csv fuzz_fis" runs only those, in that order.
 set -uo pipefail
 
 repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -20,6 +21,9 @@ build_dir="${1:?usage: scripts/fuzz.sh BUILD_DIR [SECONDS_EACH] [JOBS]}"
 seconds="${2:-60}"
 jobs="${3:-2}"
 harnesses=(fuzz_csv fuzz_fis fuzz_params fuzz_lcm_plant fuzz_lcm_controller)
+if [ -n "${EHCTL_FUZZ_HARNESSES:-}" ]; then
+  read -r -a harnesses <<<"$EHCTL_FUZZ_HARNESSES"
+fi
 
 export ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:abort_on_error=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"
