@@ -31,6 +31,18 @@ void add_param_options(CLI::App& command, ParamOptions& options) {
       ->allow_extra_args(false);  // one value per --set; every occurrence is kept
 }
 
+CLI::Option* add_seed_option(CLI::App& command, std::uint64_t& seed) {
+  return command.add_option("--seed", seed, "seed of the sensor noise (default 1)")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            // CLI11 would read "-1" as 2^64 - 1.
+            return text.find_first_not_of("0123456789") == std::string::npos && !text.empty()
+                       ? std::string()
+                       : "must be a whole number >= 0, got '" + text + "'";
+          },
+          "UINT"));
+}
+
 std::unique_ptr<ParameterStore> load_parameters(const ParamOptions& options,
                                                 const std::string& set) {
   auto store = std::make_unique<ParameterStore>(set);

@@ -8,6 +8,7 @@
 /// `register_<name>_parameters(schema, values.<name>)` call in ParameterStore's
 /// constructor, and an entry in `parameter_sets()`.
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,6 +21,7 @@
 
 namespace CLI {
 class App;
+class Option;
 }
 
 namespace ehctl::cli {
@@ -58,6 +60,9 @@ struct ParamOptions {
 
 /// Add `--params FILE` and `--set KEY=VALUE` (repeatable) to `command`.
 void add_param_options(CLI::App& command, ParamOptions& options);
+
+/// Add `--seed N` (the sensor noise's seed, a whole number >= 0) to `command`.
+CLI::Option* add_seed_option(CLI::App& command, std::uint64_t& seed);
 
 /// Defaults, then the file, then the overrides, then every validate(); throws
 /// InputError naming the file:line or --set and the dotted key.

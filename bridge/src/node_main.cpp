@@ -25,7 +25,7 @@ void add_common_options(CLI::App& app, CommonNodeOptions& o) {
   }
   app.add_option("--scenario", o.scenario, help + "; default ehb-pedal")
       ->check(CLI::IsMember(all_scenarios()));
-  app.add_option("--seed", o.seed, "seed of the sensor noise (default 1)");
+  cli::add_seed_option(app, o.seed);
   cli::add_param_options(app, o.params);
   app.add_option("--lcm-url", o.lcm_url,
                  "LCM provider URL (default udpm://239.255.76.67:7667?ttl=0; memq:// in-process)");

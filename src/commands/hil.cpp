@@ -440,7 +440,7 @@ void register_hil_command(CLI::App& app) {
   command->add_flag("--rt", o->rt, "ask both nodes for SCHED_FIFO + mlockall (says when refused)");
   command->add_flag("--no-auth", o->no_auth,
                     "no MAC key: messages unsigned and unchecked (the benchmark's baseline)");
-  command->add_option("--seed", o->seed, "seed of the sensor noise (default 1)");
+  add_seed_option(*command, o->seed);
   command->add_option("--summary", o->summary, "write the summary JSON here")->type_name("OUT.json");
   command->add_option("--log", o->log, "record every LCM message with lcm-logger")
       ->type_name("OUT.lcmlog");

@@ -82,15 +82,7 @@ void register_reproduce_command(CLI::App& app) {
       app.add_subcommand("reproduce", "Run the papers' experiments; write report.md, CSVs, PNGs");
   command->add_option("which", options->which, "ehb (paper A) | ehs (paper B) | all")->required();
   command->add_option("--out", options->out, "output directory")->required()->type_name("DIR");
-  command->add_option("--seed", options->seed, "seed of the sensor noise (default 1)")
-      ->check(CLI::Validator(
-          [](std::string& text) {
-            // CLI11 would read "-1" as 2^64 - 1.
-            return text.find_first_not_of("0123456789") == std::string::npos && !text.empty()
-                       ? std::string()
-                       : "must be a whole number >= 0, got '" + text + "'";
-          },
-          "UINT"));
+  add_seed_option(*command, options->seed);
   command->add_option("--seeds", options->seeds,
                       "EHB: every closed-loop figure as mean ± standard error over these seeds "
                       "(default 1-20; parallel over $EHCTL_JOBS threads); traces are the first "

@@ -206,17 +206,7 @@ void register_sim_command(CLI::App& app) {
       ->required()
       ->type_name("SCENARIO");
   add_param_options(*command, options->params);
-  CLI::Option* seed_option =
-      command->add_option("--seed", options->seed, "seed of the sensor noise (default 1)");
-  seed_option
-      ->check(CLI::Validator(
-          [](std::string& text) {
-            // CLI11 would read "-1" as 2^64 - 1.
-            return text.find_first_not_of("0123456789") == std::string::npos && !text.empty()
-                       ? std::string()
-                       : "must be a whole number >= 0, got '" + text + "'";
-          },
-          "UINT"));
+  add_seed_option(*command, options->seed);
   command->add_option("--seeds", options->seeds,
                       "run every seed of A-B (in parallel, $EHCTL_JOBS threads) and report each "
                       "metric as mean, standard error and count over them")

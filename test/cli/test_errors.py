@@ -192,7 +192,10 @@ def test_ehs_lugre_without_coulomb_level_is_rejected(ehctl, key):
                      f"--set {key}=0", key, "must be > 0")
 
 
-def test_negative_seed_is_an_error(ehctl):
-    # CLI11 read -1 as 2^64 - 1
-    assert_bad_input(ehctl("sim", "ehb-rect", "--seed", "-1", "--json", "-"), "--seed")
+@pytest.mark.parametrize("command", [("sim", "ehb-rect", "--json", "-"),
+                                     ("reproduce", "ehb", "--out", "unused"),
+                                     ("hil", "--scenario", "ehb-pedal")])
+def test_negative_seed_is_an_error(ehctl, command):
+    # CLI11 read -1 as 2^64 - 1 (hil passed it on to its nodes so)
+    assert_bad_input(ehctl(*command, "--seed", "-1"), "--seed", "must be a whole number")
 
