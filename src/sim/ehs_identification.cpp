@@ -57,8 +57,8 @@ std::vector<Sample> velocity_run(const EhsIdentificationOptions& o,
   s.position = y0;
   const double area = plant.area();
   const double k_orifice = o.plant.orifice_coefficient();
-  double y_ref = y0, v_hat = 0, last_y = 0;
-  bool first = true;
+  double y_ref = y0;
+  FilteredDifference<double> velocity;
   std::vector<Sample> out;
   const auto n = static_cast<std::size_t>(std::llround(duration / kEhsTick));
   out.reserve(n + 1);
@@ -67,12 +67,7 @@ std::vector<Sample> velocity_run(const EhsIdentificationOptions& o,
   for (std::size_t k = 0; k <= n; ++k) {
     const double t = double(k) * kEhsTick;
     const auto m = sensors.sample(s, 0.0);
-    if (first) {
-      last_y = m.position;
-      first = false;
-    }
-    v_hat = filtered_rate_step(v_hat, m.position - last_y, tau, kEhsTick);
-    last_y = m.position;
+    const double v_hat = velocity.step(m.position, tau, kEhsTick);
     const double v_ref = v_ref_of(t, arg);
     const double p_load = m.p1 - m.p2;
     double ff = 0;

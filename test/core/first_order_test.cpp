@@ -48,4 +48,17 @@ TEST(FirstOrder, ZeroTimeConstantPassesTheInputThrough) {
   EXPECT_NEAR(ehctl::filtered_rate_step(7.0, 2e-3, 0.0, 1e-3), 2.0, 1e-12);
 }
 
+// A position that starts far from zero and then moves as a ramp: the first sample sets
+// the origin (rate 0, not x_0/dt), then the rate follows r_k = v·(1 − a^(k−1)).
+TEST(FirstOrder, FilteredDifferenceStartsAtRestOnItsFirstSample) {
+  const double tau = 5e-3, dt = 1e-3, v = 0.25, x0 = 3.0, a = 5e-3 / 6e-3;
+  ehctl::FilteredDifference<double> d;
+  EXPECT_EQ(d.step(x0, tau, dt), 0.0);
+  EXPECT_EQ(d.last, x0);
+  for (int k = 1; k <= 50; ++k) {
+    const double r = d.step(x0 + v * k * dt, tau, dt);
+    EXPECT_NEAR(r, v * (1.0 - std::pow(a, k)), 1e-9) << k;
+    EXPECT_EQ(r, d.rate);
+  }
+}
 }  // namespace

@@ -19,4 +19,12 @@ struct ControlOutput {
   bool fault = false;  ///< this output is the safe one (see the file comment)
 };
 
+/// `out` marked as the safe output of a faulted call, counted in `state.fault_count`.
+template <class Output, class State>
+Output faulted(Output out, State& state) {
+  ++state.fault_count;
+  out.fault = true;
+  return out;
+}
+
 }  // namespace ehctl::control

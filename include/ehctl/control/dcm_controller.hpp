@@ -157,11 +157,9 @@ class DcmPositionController {
     typename Pid<T>::State position{};
     typename Pid<T>::State velocity_loop{};
     typename Compensator::State compensator{};
-    T last_position = T(0);
-    T velocity = T(0);         ///< ω̂ [rad/s] (filter state)
-    T command = T(0);          ///< last valid u [V], held on a fault
-    bool initialized = false;
-    unsigned fault_count = 0;  ///< faulted calls (control_output.hpp)
+    FilteredDifference<T> velocity{};  ///< ω̂ [rad/s] from the encoder angle
+    T command = T(0);                  ///< last valid u [V], held on a fault
+    unsigned fault_count = 0;          ///< faulted calls (control_output.hpp)
   };
 
   explicit DcmPositionController(const Params& params)
@@ -185,29 +183,15 @@ class DcmPositionController {
   Output step(State& state, const Input& in) const {
     Output out;
     out.reference = in.position_reference;
-    if (!status_) {
-      ++state.fault_count;
-      out.fault = true;
-      return out;
-    }
+    if (!status_) return faulted(out, state);
     const T dt = in.dt;
     if (!(dt > T(0)) || !std::isfinite(dt) || !std::isfinite(in.position_reference) ||
         !std::isfinite(in.position) || !std::isfinite(in.current)) {
-      ++state.fault_count;
       out.command = state.command;
-      out.velocity = state.velocity;
-      out.fault = true;
-      return out;
+      out.velocity = state.velocity.rate;
+      return faulted(out, state);
     }
-    if (!state.initialized) {
-      state.last_position = in.position;
-      state.velocity = T(0);
-      state.initialized = true;
-    }
-    state.velocity = filtered_rate_step(state.velocity, in.position - state.last_position,
-                                        params_.velocity_filter, dt);
-    state.last_position = in.position;
-    const T w = state.velocity;
+    const T w = state.velocity.step(in.position, params_.velocity_filter, dt);
 
     const T w_ref = position_.step(state.position, {in.position_reference, in.position, dt}).command;
     T friction = T(0);

@@ -36,6 +36,7 @@
 #include <cmath>
 #include <limits>
 
+#include "ehctl/control/control_output.hpp"
 #include "ehctl/control/ehs_force_smc.hpp"
 #include "ehctl/control/fuzzy_friction_controller.hpp"
 #include "ehctl/control/pid.hpp"
@@ -172,11 +173,9 @@ struct EhsForceControllerTypes {
     typename FuzzyFrictionControllerTypes<T>::State fuzzy{};
     typename EhsForceSmc<T>::State smc{};
     typename friction::Lugre<T>::State lugre{};
-    T last_position = T(0);
-    T velocity = T(0);           ///< v̂ [m/s] (filter state)
-    T command = T(0);            ///< last valid u [-], held on a fault
-    bool initialized = false;
-    unsigned fault_count = 0;    ///< faulted calls (control_output.hpp)
+    FilteredDifference<T> velocity{};  ///< v̂ [m/s] from the encoder position
+    T command = T(0);                  ///< last valid u [-], held on a fault
+    unsigned fault_count = 0;          ///< faulted calls (control_output.hpp)
   };
 };
 
@@ -232,29 +231,15 @@ class EhsForceController {
     const T dt = in.dt;
     Output out;
     out.reference = in.force_command;
-    if (!status_) {
-      ++state.fault_count;
-      out.fault = true;
-      return out;
-    }
+    if (!status_) return faulted(out, state);
     if (!(dt > T(0)) || !std::isfinite(dt) || !std::isfinite(in.force_command) ||
         !std::isfinite(in.force_command_rate) || !std::isfinite(in.p1) || !std::isfinite(in.p2) ||
         !std::isfinite(in.supply_pressure) || !std::isfinite(in.position)) {
-      ++state.fault_count;
       out.command = state.command;
-      out.velocity = state.velocity;
-      out.fault = true;
-      return out;
+      out.velocity = state.velocity.rate;
+      return faulted(out, state);
     }
-    if (!state.initialized) {
-      state.last_position = in.position;
-      state.velocity = T(0);
-      state.initialized = true;
-    }
-    const T tau = params_.velocity_filter;
-    state.velocity = filtered_rate_step(state.velocity, in.position - state.last_position, tau, dt);
-    state.last_position = in.position;
-    const T v = state.velocity;
+    const T v = state.velocity.step(in.position, params_.velocity_filter, dt);
 
     T estimate = T(0);
     switch (params_.compensation) {

@@ -22,4 +22,25 @@ constexpr T filtered_rate_step(T previous, T increment, T tau, T dt) {
   return (tau * previous + increment) / (tau + dt);
 }
 
+/// The rate of a sampled signal (an encoder position, say) kept in a caller's State:
+/// filtered_rate_step on x_k − x_{k−1}, at rest on the first sample.
+template <typename T>
+struct FilteredDifference {
+  T last = T(0);         ///< x_{k−1} [x]
+  T rate = T(0);         ///< filtered rate [x]/s
+  bool started = false;  ///< a first sample has been taken
+
+  /// Take x_k [x]; returns the rate [x]/s. tau [s] >= 0, dt [s] > 0.
+  constexpr T step(T x, T tau, T dt) {
+    if (!started) {
+      last = x;
+      rate = T(0);
+      started = true;
+    }
+    rate = filtered_rate_step(rate, x - last, tau, dt);
+    last = x;
+    return rate;
+  }
+};
+
 }  // namespace ehctl

@@ -96,20 +96,17 @@ struct PedalStrokeFilterParams {
   }
 };
 
-/// Time-varying pedal-stroke filter (the gain follows P_k).
-template <typename T>
-class PedalStrokeFilter {
+/// What the two pedal-stroke filters share; `KalmanT` is the filter that runs.
+template <typename T, class KalmanT>
+class PedalStrokeFilterOf {
  public:
   using Scalar = T;
   using Params = PedalStrokeFilterParams<T>;
-  using Kalman = KalmanFilter<T, 2, 1, 1>;
+  using Kalman = KalmanT;
   using State = typename Kalman::State;
 
-  explicit PedalStrokeFilter(const Params& params = Params{})
-      : params_(params), kalman_(params.kalman_params()) {
-    status_ = params.validate();
-    if (status_) status_ = kalman_.status();
-  }
+  explicit PedalStrokeFilterOf(const Params& params = Params{})
+      : PedalStrokeFilterOf(params, Kalman(params.kalman_params())) {}
 
   const Params& params() const { return params_; }
   Status status() const { return status_; }
@@ -127,56 +124,44 @@ class PedalStrokeFilter {
   static T stroke(const State& state) { return state.x(0); }    ///< [m]
   static T velocity(const State& state) { return state.x(1); }  ///< [m/s]
 
- private:
+ protected:
+  PedalStrokeFilterOf(const Params& params, const Kalman& kalman)
+      : params_(params), kalman_(kalman) {
+    status_ = params.validate();
+    if (status_) status_ = kalman_.status();
+  }
+
   Params params_;
   Kalman kalman_;
   Status status_;
 };
 
+/// Time-varying pedal-stroke filter (the gain follows P_k).
+template <typename T>
+class PedalStrokeFilter : public PedalStrokeFilterOf<T, KalmanFilter<T, 2, 1, 1>> {
+ public:
+  using PedalStrokeFilterOf<T, KalmanFilter<T, 2, 1, 1>>::PedalStrokeFilterOf;
+};
+
 /// Constant-gain pedal-stroke filter, as paper A runs it on the DSP.
 template <typename T>
-class SteadyStatePedalStrokeFilter {
- public:
-  using Scalar = T;
-  using Params = PedalStrokeFilterParams<T>;
-  using Kalman = SteadyStateKalmanFilter<T, 2, 1, 1>;
-  using State = typename Kalman::State;
+class SteadyStatePedalStrokeFilter
+    : public PedalStrokeFilterOf<T, SteadyStateKalmanFilter<T, 2, 1, 1>> {
+  using Base = PedalStrokeFilterOf<T, SteadyStateKalmanFilter<T, 2, 1, 1>>;
 
-  explicit SteadyStatePedalStrokeFilter(const Params& params = Params{})
-      : params_(params), kalman_(params.kalman_params()) {
-    status_ = params.validate();
-    if (status_) status_ = kalman_.status();
-  }
+ public:
+  using typename Base::Kalman;
+  using typename Base::Params;
+  using Base::Base;
 
   /// With the steady gain computed elsewhere (e.g. on the host, for an ECU image):
   /// no Riccati iteration, no double arithmetic here. The scalar checks of Params
   /// cover the matrices (Q = σ_a²·B·Bᵀ, R = σ_y² with σ_a, σ_y > 0).
   SteadyStatePedalStrokeFilter(const Params& params, const typename Kalman::GainMatrix& gain)
-      : params_(params),
-        kalman_(params.kalman_params(), gain, typename Kalman::MatricesValid{}) {
-    status_ = params.validate();
-    if (status_) status_ = kalman_.status();
-  }
+      : Base(params, Kalman(params.kalman_params(), gain, typename Kalman::MatricesValid{})) {}
 
-  const Params& params() const { return params_; }
-  Status status() const { return status_; }
-  const Kalman& kalman() const { return kalman_; }
   /// Steady gain [K_s (–), K_v (1/s)]; α = K_s, β = K_v·Ts.
-  const typename Kalman::GainMatrix& gain() const { return kalman_.gain(); }
-  State initial_state() const { return kalman_.initial_state(); }
-
-  bool step(State& state, T measured_stroke, T pedal_acceleration = T(0)) const {
-    return kalman_.step(state, typename Kalman::InputVector(pedal_acceleration),
-                        typename Kalman::OutputVector(measured_stroke));
-  }
-
-  static T stroke(const State& state) { return state.x(0); }    ///< [m]
-  static T velocity(const State& state) { return state.x(1); }  ///< [m/s]
-
- private:
-  Params params_;
-  Kalman kalman_;
-  Status status_;
+  const typename Kalman::GainMatrix& gain() const { return this->kalman_.gain(); }
 };
 
 using PedalStrokeFilterd = PedalStrokeFilter<double>;

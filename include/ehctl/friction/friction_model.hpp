@@ -54,6 +54,13 @@ void visit_branches(Self& self, Visitor& v) {
   v.section("negative", "used for v < 0 (magnitudes: the force is negative)", self.negative);
 }
 
+/// Both branches' validate(); the negative one's field names say so.
+template <class P>
+Status validate_branches(const P& p) {
+  EHCTL_RETURN_IF_ERROR(p.positive.validate(true));
+  return p.negative.validate(false);
+}
+
 namespace internal {
 template <typename M, typename = void>
 struct IsFrictionModel : std::false_type {};

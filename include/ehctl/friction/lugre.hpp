@@ -92,10 +92,7 @@ struct LugreParams {
     visit_branches(self, v);
   }
 
-  Status validate() const {
-    EHCTL_RETURN_IF_ERROR(positive.validate(true));
-    return negative.validate(false);
-  }
+  Status validate() const { return validate_branches(*this); }
 };
 
 template <typename T>

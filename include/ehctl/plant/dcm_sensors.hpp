@@ -21,6 +21,7 @@
 #include "ehctl/core/random.hpp"
 #include "ehctl/core/status.hpp"
 #include "ehctl/plant/adc.hpp"
+#include "ehctl/plant/sensor_set.hpp"
 
 namespace ehctl::plant {
 
@@ -66,16 +67,13 @@ struct DcmMeasurement {
 };
 
 template <typename T>
-class DcmSensors {
+class DcmSensors : public SensorSet<DcmSensorParams<T>> {
+  using Base = SensorSet<DcmSensorParams<T>>;
+  using Base::params_;
+  using Base::random_;
+
  public:
-  using Params = DcmSensorParams<T>;
-
-  explicit DcmSensors(const Params& params = Params{}, std::uint64_t seed = 1)
-      : params_(params), status_(params.validate()), random_(seed) {}
-
-  const Params& params() const { return params_; }
-  Status status() const { return status_; }
-  void reseed(std::uint64_t seed) { random_.reseed(seed); }
+  using Base::Base;
 
   /// Sample a plant state (position [rad], current [A]).
   template <typename PlantState>
@@ -91,11 +89,6 @@ class DcmSensors {
                 range;
     return m;
   }
-
- private:
-  Params params_;
-  Status status_;
-  Random random_;
 };
 
 }  // namespace ehctl::plant

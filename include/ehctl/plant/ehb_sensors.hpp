@@ -31,6 +31,7 @@
 #include "ehctl/core/random.hpp"
 #include "ehctl/core/status.hpp"
 #include "ehctl/plant/adc.hpp"
+#include "ehctl/plant/sensor_set.hpp"
 #include "ehctl/core/fields.hpp"
 #include "ehctl/plant/ehb_params.hpp"
 
@@ -112,16 +113,13 @@ struct EhbMeasurement {
 };
 
 template <typename T>
-class EhbSensors {
+class EhbSensors : public SensorSet<EhbSensorParams<T>> {
+  using Base = SensorSet<EhbSensorParams<T>>;
+  using Base::params_;
+  using Base::random_;
+
  public:
-  using Params = EhbSensorParams<T>;
-
-  explicit EhbSensors(const Params& params = Params{}, std::uint64_t seed = 1)
-      : params_(params), status_(params.validate()), random_(seed) {}
-
-  const Params& params() const { return params_; }
-  Status status() const { return status_; }
-  void reseed(std::uint64_t seed) { random_.reseed(seed); }
+  using Base::Base;
 
   /// Sample the pedal angle at the true pedal stroke [m], the motor angle [rad] and
   /// the pressures [Pa].
@@ -144,11 +142,6 @@ class EhbSensors {
                       params_.pressure_quantum(),
                       params_.pressure_range, random_);
   }
-
- private:
-  Params params_;
-  Status status_;
-  Random random_;
 };
 
 }  // namespace ehctl::plant

@@ -25,6 +25,7 @@
 #include "ehctl/core/fields.hpp"
 #include "ehctl/core/status.hpp"
 #include "ehctl/plant/adc.hpp"
+#include "ehctl/plant/sensor_set.hpp"
 
 namespace ehctl::plant {
 
@@ -70,16 +71,13 @@ struct EhsMeasurement {
 };
 
 template <typename T>
-class EhsSensors {
+class EhsSensors : public SensorSet<EhsSensorParams<T>> {
+  using Base = SensorSet<EhsSensorParams<T>>;
+  using Base::params_;
+  using Base::random_;
+
  public:
-  using Params = EhsSensorParams<T>;
-
-  explicit EhsSensors(const Params& params = Params{}, std::uint64_t seed = 1)
-      : params_(params), status_(params.validate()), random_(seed) {}
-
-  const Params& params() const { return params_; }
-  Status status() const { return status_; }
-  void reseed(std::uint64_t seed) { random_.reseed(seed); }
+  using Base::Base;
 
   /// Sample a plant state; `spring_force` is the true spring force [N].
   template <typename PlantState>
@@ -99,11 +97,6 @@ class EhsSensors {
     return sample_adc(pressure, params_.pressure_noise, params_.pressure_quantum(),
                       params_.pressure_range, random_);
   }
-
- private:
-  Params params_;
-  Status status_;
-  Random random_;
 };
 
 }  // namespace ehctl::plant
