@@ -58,14 +58,8 @@ TEST(DcmPlantNode, SilentControllerGivesZeroVoltsAndTheNextCommandResumes) {
   po.scenario = step(true);
   po.watchdog_ticks = 5;
   DcmPlantNode plant(lcm, po);
-  std::vector<std::uint8_t> buf;
   const auto answer = [&](std::int64_t k, double u) {
-    lcmt_dcm_command c{};
-    c.seq = k;
-    c.utime = k * 1000;
-    c.voltage_v = u;
-    publish_message(lcm, kDcmCommandChannel, c, buf);
-    pump(lcm);
+    test::answer(lcm, kDcmCommandChannel, k, &lcmt_dcm_command::voltage_v, u);
   };
   std::int64_t k = 0;
   plant.publish_sample(k);
@@ -93,24 +87,13 @@ TEST(DcmPlantNode, SilentControllerGivesZeroVoltsAndTheNextCommandResumes) {
 TEST(DcmControllerNode, CorruptedSampleGivesZeroVoltsAndAFaultAndIsCounted) {
   Lcm lcm("memq://");
   DcmControllerNode node(lcm, step(true));
-  std::vector<lcmt_dcm_command> commands;
-  lcm.subscribe(kDcmCommandChannel, [&](const void* d, int n) {
-    lcmt_dcm_command c;
-    ASSERT_TRUE(decode_message(d, n, c));
-    commands.push_back(c);
-  });
+  test::Recorded<lcmt_dcm_command> recorded(lcm, kDcmCommandChannel);
+  const auto& commands = recorded.messages;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  std::vector<std::uint8_t> buf;
-  std::int64_t seq = 0;
-  std::vector<bool> bad;
-  const auto send = [&](lcmt_dcm_sensors m, bool is_bad) {
-    m.seq = seq;
-    m.utime = seq * 1000;
-    ++seq;
-    publish_message(lcm, kDcmSensorsChannel, m, buf);
-    bad.push_back(is_bad);
-  };
+  test::NumberedSender<lcmt_dcm_sensors> sender(lcm, kDcmSensorsChannel);
+  const auto& bad = sender.refused;
+  const auto send = [&](const lcmt_dcm_sensors& m, bool is_bad) { sender.send(m, is_bad); };
   lcmt_dcm_sensors good{};
   good.position_reference_rad = 1.0;
   good.encoder_counts = 100;

@@ -60,14 +60,8 @@ TEST(EhsPlantNode, SilentControllerCentresTheValveAndTheNextCommandResumes) {
   po.scenario = sine(control::EhsControllerType::kPid, control::EhsFrictionCompensation::kSteady);
   po.watchdog_ticks = 5;
   EhsPlantNode plant(lcm, po);
-  std::vector<std::uint8_t> buf;
   const auto answer = [&](std::int64_t k, double u) {
-    lcmt_ehs_command c{};
-    c.seq = k;
-    c.utime = k * 1000;
-    c.valve_command = u;
-    publish_message(lcm, kEhsCommandChannel, c, buf);
-    pump(lcm);
+    test::answer(lcm, kEhsCommandChannel, k, &lcmt_ehs_command::valve_command, u);
   };
   std::int64_t k = 0;
   plant.publish_sample(k);
@@ -99,24 +93,13 @@ TEST(EhsControllerNode, NonFiniteSampleGivesValveCentreAndAFaultAndIsCounted) {
   const auto options =
       sine(control::EhsControllerType::kFuzzy, control::EhsFrictionCompensation::kDynamic);
   EhsControllerNode node(lcm, options);
-  std::vector<lcmt_ehs_command> commands;
-  lcm.subscribe(kEhsCommandChannel, [&](const void* d, int n) {
-    lcmt_ehs_command c;
-    ASSERT_TRUE(decode_message(d, n, c));
-    commands.push_back(c);
-  });
+  test::Recorded<lcmt_ehs_command> recorded(lcm, kEhsCommandChannel);
+  const auto& commands = recorded.messages;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  std::vector<std::uint8_t> buf;
-  std::int64_t seq = 0;
-  std::vector<bool> bad;
-  const auto send = [&](lcmt_ehs_sensors m, bool is_bad) {
-    m.seq = seq;
-    m.utime = seq * 1000;
-    ++seq;
-    publish_message(lcm, kEhsSensorsChannel, m, buf);
-    bad.push_back(is_bad);
-  };
+  test::NumberedSender<lcmt_ehs_sensors> sender(lcm, kEhsSensorsChannel);
+  const auto& bad = sender.refused;
+  const auto send = [&](const lcmt_ehs_sensors& m, bool is_bad) { sender.send(m, is_bad); };
   lcmt_ehs_sensors good{};
   good.force_command_n = 2000;
   good.p1_pa = 6e6;
@@ -159,9 +142,9 @@ TEST(EhsControllerNode, NonFiniteSampleGivesValveCentreAndAFaultAndIsCounted) {
   // stale, duplicate and garbage samples: counted, not answered
   auto old = good;
   old.seq = 3;
-  publish_message(lcm, kEhsSensorsChannel, old, buf);
-  old.seq = seq - 1;
-  publish_message(lcm, kEhsSensorsChannel, old, buf);
+  test::publish(lcm, kEhsSensorsChannel, old);
+  old.seq = sender.next_seq - 1;
+  test::publish(lcm, kEhsSensorsChannel, old);
   const char junk[] = "garbage";
   lcm.publish(kEhsSensorsChannel, junk, sizeof junk);
   pump(lcm);

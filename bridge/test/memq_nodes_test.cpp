@@ -27,12 +27,7 @@ sim::EhbScenarioOptions rect() {
   return o;
 }
 
-template <typename M>
-void publish(LcmInterface& lcm, const char* channel, const M& m) {
-  std::vector<std::uint8_t> buf;
-  publish_message(lcm, channel, m, buf);
-}
-
+using test::publish;
 using test::pump;
 
 lcmt_ehb_sensors sample(std::int64_t seq, double pressure = 1e6) {
@@ -48,14 +43,9 @@ lcmt_ehb_sensors sample(std::int64_t seq, double pressure = 1e6) {
 }
 
 struct CommandSink {
-  std::vector<lcmt_ehb_command> commands;
-  explicit CommandSink(LcmInterface& lcm) {
-    lcm.subscribe(kEhbCommandChannel, [this](const void* d, int n) {
-      lcmt_ehb_command c;
-      ASSERT_TRUE(decode_message(d, n, c));
-      commands.push_back(c);
-    });
-  }
+  test::Recorded<lcmt_ehb_command> recorded;
+  std::vector<lcmt_ehb_command>& commands = recorded.messages;
+  explicit CommandSink(LcmInterface& lcm) : recorded(lcm, kEhbCommandChannel) {}
 };
 
 TEST(ControllerNode, AnswersEachSampleEchoingSeqAndCountsRejects) {

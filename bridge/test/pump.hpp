@@ -1,14 +1,76 @@
 #pragma once
-// Hands every message waiting on an in-process bus (memq://, FakeBus) to its handlers,
-// including the ones those handlers publish, until none is left.
+// In-process bus helpers for the node tests (memq://, FakeBus): hand every waiting
+// message to its handlers, record what a node publishes, and publish numbered samples
+// or commands the way the other node would.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <vector>
+
 #include "lcm_interface.hpp"
 #include "rt_util.hpp"
 
 namespace ehctl::bridge::test {
 
+/// Every waiting message to its handlers, including the ones those handlers publish,
+/// until none is left.
 inline void pump(LcmInterface& lcm) {
   while (lcm.handle_until(monotonic_ns()) > 0) {
   }
+}
+
+template <class Message>
+void publish(LcmInterface& lcm, const char* channel, const Message& m) {
+  std::vector<std::uint8_t> buf;
+  publish_message(lcm, channel, m, buf);
+}
+
+/// Every `Message` published on `channel`, decoded, in order of arrival.
+template <class Message>
+struct Recorded {
+  std::vector<Message> messages;
+  Recorded(LcmInterface& lcm, const char* channel) {
+    lcm.subscribe(channel, [this](const void* d, int n) {
+      Message m;
+      ASSERT_TRUE(decode_message(d, n, m));
+      messages.push_back(m);
+    });
+  }
+  Recorded(const Recorded&) = delete;  // the subscription holds `this`
+  Recorded& operator=(const Recorded&) = delete;
+};
+
+/// Publishes messages numbered seq = 0, 1, 2, … (utime = seq ms), remembering for each
+/// whether the receiver should refuse it.
+template <class Message>
+struct NumberedSender {
+  LcmInterface& lcm;
+  const char* channel;
+  std::int64_t next_seq = 0;
+  std::vector<bool> refused;
+  std::vector<std::uint8_t> buf;
+
+  NumberedSender(LcmInterface& bus, const char* on) : lcm(bus), channel(on) {}
+
+  void send(Message m, bool refuse) {
+    m.seq = next_seq;
+    m.utime = next_seq * 1000;
+    ++next_seq;
+    publish_message(lcm, channel, m, buf);
+    refused.push_back(refuse);
+  }
+};
+
+/// The controller's answer to sample `k`: a command whose `field` is `value`.
+template <class Command, class Field>
+void answer(LcmInterface& lcm, const char* channel, std::int64_t k, Field Command::*field,
+            Field value) {
+  Command c{};
+  c.seq = k;
+  c.utime = k * 1000;
+  c.*field = value;
+  publish(lcm, channel, c);
+  pump(lcm);
 }
 
 }  // namespace ehctl::bridge::test

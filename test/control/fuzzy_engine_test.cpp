@@ -156,10 +156,9 @@ struct Case {
 
 class FuzzyPdTableExactness : public ::testing::TestWithParam<Case> {};
 
-TEST_P(FuzzyPdTableExactness, MatchesAnExactCentroidTo1e9On49RulePdTable) {
-  const Case c = GetParam();
-  const auto engine = pd_engine<double>(c.conjunction, c.implication);
-  ASSERT_TRUE(engine.status());
+// The engine's output against the symbolic centroid on 5000 inputs; returns the worst
+// absolute difference (also recorded as a test property).
+double expect_symbolic_centroid(const PdEngine<double>& engine, const Case& c) {
   Reference ref;
   ref.product_and = c.conjunction == TNorm::kProduct;
   ref.product_implication = c.implication == Implication::kProduct;
@@ -167,13 +166,22 @@ TEST_P(FuzzyPdTableExactness, MatchesAnExactCentroidTo1e9On49RulePdTable) {
   for (const auto& x : test_inputs(5000)) {
     ref.fire(x[0], x[1]);
     const auto r = engine.evaluate({x[0], x[1]});
-    ASSERT_TRUE(r.ok());
+    EXPECT_TRUE(r.ok());
+    if (!r.ok()) return std::numeric_limits<double>::infinity();
     const double expected = ref.symbolic_centroid();
     worst = std::max(worst, std::abs(r.outputs[0] - expected));
-    ASSERT_NEAR(r.outputs[0], expected, 1e-9) << x[0] << ", " << x[1];
+    EXPECT_NEAR(r.outputs[0], expected, 1e-9) << x[0] << ", " << x[1];
+    if (std::abs(r.outputs[0] - expected) > 1e-9) return worst;
   }
-  RecordProperty("worst_abs_error_vs_symbolic", scientific(worst));
-  EXPECT_LT(worst, 1e-12);  // in fact both are exact up to rounding
+  ::testing::Test::RecordProperty("worst_abs_error_vs_symbolic", scientific(worst));
+  return worst;
+}
+
+TEST_P(FuzzyPdTableExactness, MatchesAnExactCentroidTo1e9On49RulePdTable) {
+  const Case c = GetParam();
+  const auto engine = pd_engine<double>(c.conjunction, c.implication);
+  ASSERT_TRUE(engine.status());
+  EXPECT_LT(expect_symbolic_centroid(engine, c), 1e-12);  // in fact both are exact up to rounding
 }
 
 // The same against the general path (fast_path off: sorted breakpoints, envelope
@@ -187,20 +195,7 @@ TEST_P(FuzzyPdTableExactness, GeneralPathMatchesAnExactCentroidTo1e9On49RulePdTa
   ASSERT_TRUE(engine.status());
   ASSERT_FALSE(engine.fast_rules());
   ASSERT_FALSE(engine.fast_centroid(0));
-  Reference ref;
-  ref.product_and = c.conjunction == TNorm::kProduct;
-  ref.product_implication = c.implication == Implication::kProduct;
-  double worst = 0;
-  for (const auto& x : test_inputs(5000)) {
-    ref.fire(x[0], x[1]);
-    const auto r = engine.evaluate({x[0], x[1]});
-    ASSERT_TRUE(r.ok());
-    const double expected = ref.symbolic_centroid();
-    worst = std::max(worst, std::abs(r.outputs[0] - expected));
-    ASSERT_NEAR(r.outputs[0], expected, 1e-9) << x[0] << ", " << x[1];
-  }
-  RecordProperty("worst_abs_error_vs_symbolic", scientific(worst));
-  EXPECT_LT(worst, 1e-12);
+  EXPECT_LT(expect_symbolic_centroid(engine, c), 1e-12);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllMethods, FuzzyPdTableExactness,

@@ -56,8 +56,11 @@ TEST(EhbCircuitBrakeByWire, PedalFollowsTheSimulatorWhateverTheMasterPressure) {
   for (const double torque : {0.0, 1.2}) {
     auto s = in_mode(plant, EhbMode::kBrakeByWire);
     run(plant, s, torque, 0.020, 3000);
-    if (torque > 0) EXPECT_GT(s.master_pressure, 7e6);
-    if (torque == 0) EXPECT_EQ(s.master_pressure, 0.0);
+    if (torque > 0) {
+      EXPECT_GT(s.master_pressure, 7e6);
+    } else {
+      EXPECT_EQ(s.master_pressure, 0.0);
+    }
     // Pedal feel: the rod force is the simulator's, at the rod's actual stroke.
     EXPECT_NEAR(s.driver_force, simulator_curve(p, s.push_rod_stroke), 0.01 * s.driver_force)
         << "torque " << torque;

@@ -33,7 +33,9 @@ TYPED_TEST(VehicleTest, UniformDecelerationToAStop) {
   while (s.speed > T(0) && ticks < 100000) {
     car.step(s, T(2e6), T(400), T(1e-3));
     ++ticks;
-    if (s.speed > T(0)) EXPECT_NEAR(double(s.deceleration), a, a * tol);
+    if (s.speed > T(0)) {
+      EXPECT_NEAR(double(s.deceleration), a, a * tol);
+    }
   }
   EXPECT_EQ(ticks, int(std::ceil(20.0 / a / 1e-3)));
   EXPECT_NEAR(double(s.distance), 20.0 * 20.0 / (2 * a), 20.0 * 20.0 / (2 * a) * tol);
