@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <stdexcept>
+#include <vector>
 
 #include "ehctl/control/fuzzy/partition_engine.hpp"
 #include "ehctl/core/crc.hpp"
@@ -42,6 +44,22 @@ class Assignments {
   }
   const std::string& text() const { return text_; }
 
+  /// Every leaf of `object`'s field list has one line below `target` (`target.x`,
+  /// `target[i]`): a struct that gains a field fails here, instead of the ECU image
+  /// silently keeping that field's default whatever --params says.
+  template <class P>
+  void expect_all_fields(const std::string& target, const P& object) const {
+    int lines = 0;
+    for (const auto& t : targets_)
+      if (t.size() > target.size() && t.compare(0, target.size(), target) == 0 &&
+          (t[target.size()] == '.' || t[target.size()] == '['))
+        ++lines;
+    if (lines != field_count(object))
+      throw std::logic_error("--emit-c: " + target + " has " + std::to_string(lines) +
+                             " values, its field list " + std::to_string(field_count(object)) +
+                             " (src/ecu_calibration.cpp misses a field)");
+  }
+
  private:
   static std::string literal(const std::string& target, float value) {
     char text[48];
@@ -56,8 +74,10 @@ class Assignments {
   }
   void line(const std::string& target, const std::string& value) {
     text_ += "  " + target + " = " + value + ";\n";
+    targets_.push_back(target);
   }
   std::string text_;
+  std::vector<std::string> targets_;
 };
 
 void pid(Assignments& a, const std::string& p, const control::Pid<float>::Params& q) {
@@ -252,6 +272,8 @@ CalibrationHeader ehb_calibration_header(const sim::EhbScenarioOptions& options)
   // The pedal filter's steady gain from the Riccati iteration (double, cast to float).
   a.f("c.pedal_gain[0]", chain.pedal_filter().gain()(0, 0));
   a.f("c.pedal_gain[1]", chain.pedal_filter().gain()(1, 0));
+  a.expect_all_fields("c.params", p);
+  a.expect_all_fields("c.compensator", chain.compensator().params());
   return header(
       "the EHB pressure controller chain's calibration (float)", "ehctl params ehb --emit-c",
       "ehb_calibration",
@@ -301,6 +323,7 @@ CalibrationHeader ehs_calibration_header(const sim::EhsScenarioOptions& options)
   a.f("c.params.smc.switching_gain", s.switching_gain);
   a.f("c.params.smc.boundary_layer", s.boundary_layer);
   a.f("c.sample_time", float(sim::kEhsTick));
+  a.expect_all_fields("c.params", p);
   // The two fuzzy modules as the engine's fast path precomputes them (the centroid
   // tables in double): the image builds its PartitionEngines from these.
   fuzzy_module(a, "c.friction_module", fuzzy_tables(controller.fuzzy().friction_module(), "friction"));

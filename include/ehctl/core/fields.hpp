@@ -102,12 +102,33 @@ struct CopyFrom {
   }
 };
 
+struct CountLeaves {
+  int count = 0;
+  template <class X>
+  void operator()(const FieldInfo&, const X&) {
+    ++count;
+  }
+  template <class Sub>
+  void section(const char*, const char*, const Sub& sub, const char* const* = nullptr) {
+    std::remove_const_t<Sub>::visit_fields(sub, *this);
+  }
+};
+
 }  // namespace fields_detail
 
 /// Visit the fields of `object` (a struct with a field list).
 template <class P, class V>
 void visit_fields(P& object, V& visitor) {
   std::remove_const_t<P>::visit_fields(object, visitor);
+}
+
+/// How many leaves the field list of `object` has, derived ones and nested sections'
+/// included.
+template <class P>
+int field_count(const P& object) {
+  fields_detail::CountLeaves counter;
+  std::remove_const_t<P>::visit_fields(object, counter);
+  return counter.count;
 }
 
 /// Copy every field of `src` into a `Dst` of the same shape (the same template on
