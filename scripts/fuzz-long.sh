@@ -14,4 +14,7 @@ if [ ! -x "$build_dir/test/fuzz/fuzz_csv" ]; then
   EHCTL_SANITIZE_BUILD_DIR="$build_dir" bash "$repo_root/scripts/run-sanitizers.sh" build || exit 1
 fi
 export EHCTL_FUZZ_RUNS="${EHCTL_FUZZ_RUNS:-10000000}"
-exec nice -n 19 bash "$repo_root/scripts/fuzz.sh" "$build_dir" 0 "$jobs"
+# Its own session, lowered as a whole: with the kernel's session autogroups a nice
+# value only ranks tasks within their session.
+exec setsid --wait bash -c 'echo 19 >/proc/self/autogroup 2>/dev/null; exec nice -n 19 bash "$@"' \
+  fuzz-long "$repo_root/scripts/fuzz.sh" "$build_dir" 0 "$jobs"

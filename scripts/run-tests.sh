@@ -142,6 +142,9 @@ if [ "$sanitize" = 1 ]; then
     # its own session, so that its processes can be found and raised afterwards
     setsid "${idle[@]+"${idle[@]}"}" bash scripts/run-sanitizers.sh fuzz &
     fuzz_pid=$!
+    # With the kernel's session autogroups, a class or nice value only ranks tasks
+    # within their session: the session itself is lowered too.
+    echo 19 >"/proc/$fuzz_pid/autogroup" 2>/dev/null || true
   else
     sanitize_rc=1
   fi
@@ -157,6 +160,7 @@ if [ "$sanitize" = 1 ]; then
       read -r pid _ _ _ _ session _ <"$stat" 2>/dev/null || continue
       [ "$session" = "$fuzz_pid" ] && chrt -a -o -p 0 "$pid" >/dev/null 2>&1
     done
+    echo 0 >"/proc/$fuzz_pid/autogroup" 2>/dev/null || true
     log "sanitizers: library tests and CLI bad-input cases"
     bash scripts/run-sanitizers.sh tests || sanitize_rc=1
     wait "$fuzz_pid" || sanitize_rc=1
