@@ -27,6 +27,7 @@
 /// @endcode
 
 #include <cmath>
+#include <utility>
 
 #include "ehctl/core/fields.hpp"
 #include "ehctl/core/status.hpp"
@@ -106,7 +107,7 @@ class PedalStrokeFilterOf {
   using State = typename Kalman::State;
 
   explicit PedalStrokeFilterOf(const Params& params = Params{})
-      : PedalStrokeFilterOf(params, Kalman(params.kalman_params())) {}
+      : PedalStrokeFilterOf(params, std::in_place, params.kalman_params()) {}
 
   const Params& params() const { return params_; }
   Status status() const { return status_; }
@@ -125,8 +126,10 @@ class PedalStrokeFilterOf {
   static T velocity(const State& state) { return state.x(1); }  ///< [m/s]
 
  protected:
-  PedalStrokeFilterOf(const Params& params, const Kalman& kalman)
-      : params_(params), kalman_(kalman) {
+  /// The Kalman filter built in place from `args` (no copy: a small ECU stack).
+  template <class... KalmanArgs>
+  PedalStrokeFilterOf(const Params& params, std::in_place_t, KalmanArgs&&... args)
+      : params_(params), kalman_(std::forward<KalmanArgs>(args)...) {
     status_ = params.validate();
     if (status_) status_ = kalman_.status();
   }
@@ -158,7 +161,8 @@ class SteadyStatePedalStrokeFilter
   /// no Riccati iteration, no double arithmetic here. The scalar checks of Params
   /// cover the matrices (Q = σ_a²·B·Bᵀ, R = σ_y² with σ_a, σ_y > 0).
   SteadyStatePedalStrokeFilter(const Params& params, const typename Kalman::GainMatrix& gain)
-      : Base(params, Kalman(params.kalman_params(), gain, typename Kalman::MatricesValid{})) {}
+      : Base(params, std::in_place, params.kalman_params(), gain,
+             typename Kalman::MatricesValid{}) {}
 
   /// Steady gain [K_s (–), K_v (1/s)]; α = K_s, β = K_v·Ts.
   const typename Kalman::GainMatrix& gain() const { return this->kalman_.gain(); }
