@@ -221,7 +221,10 @@ EHB under the pedal runs brake-by-wire, 1) after the restart."""
     assert warm.returncode == 0, warm.stderr
     watcher = netns.agent("watch", 3.5, "--plant", plant)
     wait_ready(watcher)
-    controller = netns.node("controller_node", "--scenario", scenario)
+    # Both nodes at SCHED_FIFO, as `ehctl hil --rt` runs them: the claims are the plant's,
+    # and a controller left at the normal class answered late on a loaded CI host (98
+    # watchdog trips before the kill in one run), which is not what this test is about.
+    controller = netns.node("controller_node", "--scenario", scenario, "--rt")
     with HostStalls(tmp_path) as stalls:
         plant = netns.node("plant_node", "--scenario", scenario, "--mode", "realtime", "--rt",
                            "--duration", "3", "--watchdog-ticks", "5",
@@ -232,7 +235,7 @@ EHB under the pedal runs brake-by-wire, 1) after the restart."""
         controller.wait()
         time.sleep(0.6)
         t_restart = time.monotonic()
-        again = netns.node("controller_node", "--scenario", scenario)
+        again = netns.node("controller_node", "--scenario", scenario, "--rt")
         out, err = plant.communicate(timeout=10)
     assert plant.returncode == 0, err
     netns.stop(again)
