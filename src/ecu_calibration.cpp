@@ -54,9 +54,10 @@ class Assignments {
       if (t.size() > target.size() && t.compare(0, target.size(), target) == 0 &&
           (t[target.size()] == '.' || t[target.size()] == '['))
         ++lines;
-    if (lines != field_count(object))
+    const int fields = field_count(object);
+    if (lines != fields)
       throw std::logic_error("--emit-c: " + target + " has " + std::to_string(lines) +
-                             " values, its field list " + std::to_string(field_count(object)) +
+                             " values, its field list " + std::to_string(fields) +
                              " (src/ecu_calibration.cpp misses a field)");
   }
 
