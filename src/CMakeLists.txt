@@ -26,6 +26,7 @@ add_library(ehctl_sim STATIC
   sim/ehs_scenario.cpp
   sim/ehs_identification.cpp
   sim/ehs_rig_identification.cpp
+  sim/ehs_hold_ripple.cpp
   sim/ehs_relay_test.cpp
   sim/dcm_scenario.cpp
   sim/seed_statistics.cpp)

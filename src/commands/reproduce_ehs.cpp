@@ -16,6 +16,7 @@
 #include "csv.hpp"
 #include "errors.hpp"
 #include "parameters.hpp"
+#include "sim/ehs_hold_ripple.hpp"
 #include "sim/ehs_relay_test.hpp"
 #include "sim/ehs_rig_identification.hpp"
 #include "sim/ehs_scenario.hpp"
@@ -29,44 +30,12 @@ constexpr std::size_t kSeeds = 20;
 using control::EhsControllerType;
 using control::EhsFrictionCompensation;
 
-// Ripple of the pressure-calculated force in the holds of ehs-square: the true
-// (p1 − p2)·A minus its centred 21 ms moving average (a high-pass that keeps the
-// ≈ 100–150 Hz hydraulic mode and removes the slow wander), rms over the settled part
-// of each hold (from 1 s after each step to the next step).
-double hold_ripple_n(const sim::EhsTrace& tr, double area, double half_period) {
-  const std::size_t n = tr.t_s.size(), w = 10;
-  double sum = 0;
-  std::size_t count = 0;
-  for (std::size_t i = w; i + w < n; ++i) {
-    if (std::fmod(tr.t_s[i], half_period) < 1.0) continue;
-    double mean = 0;
-    for (std::size_t j = i - w; j <= i + w; ++j) mean += tr.p1_pa[j] - tr.p2_pa[j];
-    mean /= double(2 * w + 1);
-    const double d = (tr.p1_pa[i] - tr.p2_pa[i] - mean) * area;
-    sum += d * d;
-    ++count;
-  }
-  return count ? std::sqrt(sum / double(count)) : std::nan("");
-}
-
-// Velocity reversals with a swing of at least 1 mm/s (sensor-noise dither in
-// pre-sliding is not counted).
-double reversals(const sim::EhsTrace& tr) {
-  int count = 0, sign = 0;
-  for (double v : tr.velocity_m_s) {
-    const int s = v > 1e-3 ? 1 : (v < -1e-3 ? -1 : 0);
-    if (s != 0 && sign != 0 && s != sign) ++count;
-    if (s != 0) sign = s;
-  }
-  return count;
-}
-
 struct Figures {
-  double rmse, fmax, max_abs, ripple, reversals;
+  double rmse, fmax, max_abs, ripple, valve_at_limit, reversals;
 };
 
 struct Stat {
-  sim::SeedStatistic rmse, fmax, max_abs, ripple, reversals;
+  sim::SeedStatistic rmse, fmax, max_abs, ripple, valve_at_limit, reversals;
 };
 
 Stat seed_stats(const std::vector<Figures>& runs) {
@@ -76,7 +45,7 @@ Stat seed_stats(const std::vector<Figures>& runs) {
     return sim::seed_statistic(v);
   };
   return {col(&Figures::rmse), col(&Figures::fmax), col(&Figures::max_abs), col(&Figures::ripple),
-          col(&Figures::reversals)};
+          col(&Figures::valve_at_limit), col(&Figures::reversals)};
 }
 
 std::string ms(const sim::SeedStatistic& s, const char* f = "%.1f") {
@@ -99,9 +68,10 @@ Stat run_row(const Row& row, const std::filesystem::path& dir, std::uint64_t fir
     if (seed == first_seed && !row.tag.empty())
       write_ehs_trace_csv((dir / ("ehs-" + row.tag + ".csv")).string(), r.trace);
     return Figures{r.metrics.rmse_n, r.metrics.error_at_max_force_n, r.metrics.max_abs_error_n,
-                   o.scenario == "ehs-square" ? hold_ripple_n(r.trace, area, o.period_s / 2)
-                                              : std::nan(""),
-                   reversals(r.trace)};
+                   o.scenario == "ehs-square" ? sim::ehs_hold_ripple_n(r.trace, area, o.period_s / 2)
+                                              : sim::ehs_force_ripple_n(r.trace, area),
+                   100 * sim::ehs_valve_at_limit_share(r.trace),
+                   double(sim::ehs_velocity_reversals(r.trace))};
   });
   return seed_stats(runs);
 }
@@ -261,8 +231,8 @@ void reproduce_ehs(const ReproduceOptions& opt, const std::filesystem::path& dir
   auto table = [&](std::size_t from, std::size_t to, bool paper) {
     md << "| controller | command | friction model |" << (paper ? " RMS paper [N] |" : "")
        << " RMS ours [N] |" << (paper ? " Fmax paper [N] |" : "")
-       << " Fmax ours [N] | max \\|error\\| [N] | hold ripple [N rms] |\n|---|---|---|"
-       << (paper ? "---|---|" : "") << "---|---|---|---|\n";
+       << " Fmax ours [N] | max \\|error\\| [N] | ripple [N rms] | valve at limit [%] |\n"
+       << "|---|---|---|" << (paper ? "---|---|" : "") << "---|---|---|---|---|\n";
     for (std::size_t i = from; i < to; ++i) {
       const auto& r = rows[i];
       const auto& s = stats[i];
@@ -271,19 +241,35 @@ void reproduce_ehs(const ReproduceOptions& opt, const std::filesystem::path& dir
       md << ms(s.rmse) << " | ";
       if (paper) md << fmt(r.paper_fmax, "%.2f") << " | ";
       md << ms(s.fmax) << " | " << ms(s.max_abs, "%.0f") << " | "
-         << (r.command == "square" ? ms(s.ripple) : std::string("—")) << " |\n";
+         << ms(s.ripple) << " | " << ms(s.valve_at_limit) << " |\n";
     }
   };
   md << "### Table 3, paper B beside ours (mean ± SE over " << kSeeds << " seeds)\n\n"
      << "Fmax error: sine, mean |error| within ±50 ms of each command maximum; square, mean "
-     << "|error| over the last 10 % of each 3000 N plateau. 12 s runs (two periods). Hold "
-     << "ripple: rms of the true (p1 − p2)·A minus its centred 21 ms moving average, over the "
-     << "square's holds from 1 s after each step.\n\n";
+     << "|error| over the last 10 % of each 3000 N plateau. 12 s runs (two periods). Ripple: "
+     << "rms of the true (p1 − p2)·A minus its centred 21 ms moving average; square, over its "
+     << "holds from 1 s after each step up to the last sample whose window ends before the next "
+     << "step; sine, over the run from 1 s. Valve at limit: share of the ticks from 1 s on with "
+     << "the valve command at ±1 (src/sim/ehs_hold_ripple.hpp).\n\n";
   table(0, paper_rows, true);
   md << "\nOur extra rows (not in paper B): the feed-forward variants, the sliding mode, and "
         "the ablation in which the plant's friction is paper B's LuGre and the compensator is "
         "that same Table 2 (the old \"compensator = truth\" set-up).\n\n";
   table(paper_rows, ring_rows, false);
+
+  auto g = [&](const std::string& key) { return got.at(key); };
+  // The rows that are not the ZN PID's: their worst saturation and hold ripple.
+  struct {
+    double valve_at_limit = 0, ripple_not_steady = 0, ripple_steady = 0;
+  } quiet;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].controller.find("ZN PID") != std::string::npos) continue;
+    quiet.valve_at_limit = std::max(quiet.valve_at_limit, stats[i].valve_at_limit.mean);
+    if (rows[i].command != "square") continue;
+    double& worst = rows[i].model.rfind("steady", 0) == 0 ? quiet.ripple_steady
+                                                            : quiet.ripple_not_steady;
+    worst = std::max(worst, stats[i].ripple.mean);
+  }
 
   // The ring: before/after.
   md << "\n### The EHS ring (≈ 120 Hz) before and after\n\n"
@@ -303,10 +289,26 @@ void reproduce_ehs(const ReproduceOptions& opt, const std::filesystem::path& dir
         "(Canudas de Wit et al. 1995): the mode is stable or marginal (|ζ| ≤ 0.02) at every "
         "speed. Where a row still rings, it is forced: the steady compensator's estimate jumps "
         "by F_s⁺ + F_s⁻ ≈ 850 N whenever the encoder velocity changes sign (paper B §3.3 "
-        "describes this swaying), and each jump kicks the lightly damped mode.\n\n";
+        "describes this swaying), and each jump kicks the lightly damped mode.\n\n"
+     << "### The ZN PID's own ring\n\n"
+     << "The relay test ran with the piston stuck (a = " << fmt(relay.amplitude_n, "%.1f")
+     << " N, far below breakaway), so K_u is the stuck loop's. With the ZN kp = "
+     << fmt(base.controller.pid.kp, "%.3g") << " 1/N, `scripts/ehs_ring_analysis.py --kp "
+     << fmt(base.controller.pid.kp, "%.3g") << "` finds the hydraulic mode damped while the piston "
+        "is stuck but negatively damped at every sliding speed from 1 to 20 mm/s. Once a step "
+        "or a compensator kick slides the piston, the oscillation grows until the valve "
+        "saturates: the uncompensated square's holds carry "
+     << fmt(g("ZN PID/square/none").ripple.mean, "%.0f") << " N rms of (p1 − p2)·A with the "
+        "valve at ±1 on "
+     << fmt(g("ZN PID/square/none").valve_at_limit.mean, "%.0f")
+     << " % of the ticks (every other controller's row: at most "
+     << fmt(quiet.valve_at_limit, "%.1f") << " %). This is the ZN rule applied as paper B "
+        "describes, not a missing piece of physics. The square's hold ripple of every other "
+        "controller is at most "
+     << fmt(quiet.ripple_not_steady, "%.1f") << " N rms without the steady estimate and at most "
+     << fmt(quiet.ripple_steady, "%.1f") << " N rms with it (its ±F_s kicks, above).\n\n";
 
   // Claims.
-  auto g = [&](const std::string& key) { return got.at(key); };
   const double base_fmax = g("ZN PID/sine/none").fmax.mean;
   const double pid_best = std::min(g("ZN PID/sine/steady st.").fmax.mean,
                                    g("ZN PID/sine/dynamic").fmax.mean);
@@ -339,11 +341,17 @@ void reproduce_ehs(const ReproduceOptions& opt, const std::filesystem::path& dir
      << fmt(base_fmax, "%.0f") << " N, best compensated PID " << fmt(pid_best, "%.0f")
      << " N (reduction " << percent_lower(pid_best, base_fmax) << "; paper 73.6 %), best fuzzy "
      << fmt(fuzzy_best, "%.0f") << " N (reduction " << percent_lower(fuzzy_best, base_fmax)
-     << "; paper 94.6 %). With the ZN gains (ki two orders above the hand-tuned set) the "
-        "uncompensated loop is stiff enough to hold the load-cell error low by itself, while "
-        "the compensated loop's integral chases the steady estimate's ±F_s jumps and the "
-        "dynamic estimate's start-up lag: compensation makes the ZN PID worse. The "
-        "hand-tuned rows show the other side of the same trade. The fuzzy's peak error is "
+     << "; paper 94.6 %). The ZN PID limit-cycles in every row (\"The ZN PID's own ring\" "
+        "above): uncompensated, its ring of "
+     << fmt(g("ZN PID/sine/none").ripple.mean, "%.0f")
+     << " N rms keeps the piston sliding through the whole sine and dithers the friction "
+        "away, so the load cell, behind the 8 kg piston and the spring, tracks the command "
+        "closely; with a compensator the estimate switches by about F_s⁺ + F_s⁻ at the ring's "
+        "velocity reversals, the ring shrinks ("
+     << fmt(g("ZN PID/sine/steady st.").ripple.mean, "%.0f") << " N rms with the steady "
+        "estimate) and the piston itself swings, whose spring force is the error: compensation "
+        "makes the ZN PID worse. The hand-tuned rows, which do not ring, show the other side. "
+        "The fuzzy's peak error is "
         "mostly a standing modified error: module 2 is PD-type, so it holds the valve open "
         "against the land leakage at that load only with an error the PID's integrator does "
         "not need (`--set plant.valve_radial_clearance=0` removes it; "

@@ -11,6 +11,7 @@
 #include "ehctl/identification/four_line_fit.hpp"
 #include "ehctl/identification/lugre_dynamic_fit.hpp"
 #include "ehctl/identification/lugre_steady_fit.hpp"
+#include "errors.hpp"
 
 namespace ehctl::sim {
 namespace {
@@ -174,6 +175,13 @@ EhsIdentificationResult run_ehs_identification(const EhsIdentificationOptions& o
     double v, f;
     window_average(rest, 0.5, 1.0, mass, v, f, &r.ripple_floor);
   }
+  // Without pressure noise the pressures at rest are constant, the floor is 0 and every
+  // run would count as a limit cycle.
+  if (!(r.ripple_floor > 0))
+    throw cli::InputError(
+        "identify rig ehs: sensors.pressure_noise = 0 leaves no noise floor to tell a steady "
+        "run from a limit cycle; identify with pressure noise and pass the file with "
+        "--compensator");
   const double ripple_limit = kRippleLimit * r.ripple_floor;
 
   // 1. Steady state: constant velocities −0.1…0.1 m/s (paper B §3.2): 12 log-spaced

@@ -199,3 +199,12 @@ def test_negative_seed_is_an_error(ehctl, command):
     # CLI11 read -1 as 2^64 - 1 (hil passed it on to its nodes so)
     assert_bad_input(ehctl(*command, "--seed", "-1"), "--seed", "must be a whole number")
 
+
+
+@pytest.mark.parametrize("command", [("identify", "rig", "ehs", "--out", "c.txt"),
+                                     ("sim", "ehs-square", "--json", "-")])
+def test_ehs_rig_identification_without_pressure_noise(ehctl, command):
+    # every constant-velocity run counted as a limit cycle against a zero noise floor:
+    # exit 1, "steady-state fit failed: n: must be > 0 (no samples)", after 170 runs
+    assert_bad_input(ehctl(*command, "--set", "sensors.pressure_noise=0"),
+                     "sensors.pressure_noise = 0", "--compensator")
