@@ -61,27 +61,10 @@ TEST(DcmPlantNode, SilentControllerGivesZeroVoltsAndTheNextCommandResumes) {
   const auto answer = [&](std::int64_t k, double u) {
     test::answer(lcm, kDcmCommandChannel, k, &lcmt_dcm_command::voltage_v, u);
   };
-  std::int64_t k = 0;
-  plant.publish_sample(k);
-  answer(k, 3.0);
-  plant.finish_tick(k++);
-  EXPECT_EQ(plant.applied_voltage(), 3.0);
-  for (int silent = 1; silent <= 5; ++silent, ++k) {
-    plant.publish_sample(k);
-    plant.finish_tick(k);
-    EXPECT_EQ(plant.fail_safe(), silent == 5) << silent;
-    EXPECT_EQ(plant.applied_voltage(), silent < 5 ? 3.0 : 0.0) << silent;  // held, then 0 V
-  }
-  plant.publish_sample(k);
-  answer(k, 30.0);  // beyond the 24 V supply: refused, still the fail-safe
-  plant.finish_tick(k++);
-  EXPECT_TRUE(plant.fail_safe());
-  EXPECT_EQ(plant.stats().rejected.invalid, 1);
-  plant.publish_sample(k);
-  answer(k, -2.0);
-  plant.finish_tick(k);
-  EXPECT_FALSE(plant.fail_safe());
-  EXPECT_EQ(plant.applied_voltage(), -2.0);
+  // held 3 V, then 0 V; 30 V is beyond the 24 V supply and refused; -2 V resumes
+  test::expect_watchdog_cycle(
+      plant, po.watchdog_ticks, answer, [&] { return plant.applied_voltage(); }, 3.0, 0.0, 30.0,
+      -2.0);
 }
 
 TEST(DcmControllerNode, CorruptedSampleGivesZeroVoltsAndAFaultAndIsCounted) {

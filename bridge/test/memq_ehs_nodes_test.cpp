@@ -63,29 +63,10 @@ TEST(EhsPlantNode, SilentControllerCentresTheValveAndTheNextCommandResumes) {
   const auto answer = [&](std::int64_t k, double u) {
     test::answer(lcm, kEhsCommandChannel, k, &lcmt_ehs_command::valve_command, u);
   };
-  std::int64_t k = 0;
-  plant.publish_sample(k);
-  answer(k, 0.3);
-  plant.finish_tick(k++);
-  EXPECT_EQ(plant.applied_valve_command(), 0.3);
-  for (int silent = 1; silent <= 5; ++silent, ++k) {
-    plant.publish_sample(k);
-    plant.finish_tick(k);
-    EXPECT_EQ(plant.fail_safe(), silent == 5) << silent;
-    EXPECT_EQ(plant.applied_valve_command(), silent < 5 ? 0.3 : 0.0)
-        << silent;  // held, then centred
-  }
-  plant.publish_sample(k);
-  auto nan = std::numeric_limits<double>::quiet_NaN();
-  answer(k, nan);  // not a valid command: still the fail-safe
-  plant.finish_tick(k++);
-  EXPECT_TRUE(plant.fail_safe());
-  EXPECT_EQ(plant.stats().rejected.invalid, 1);
-  plant.publish_sample(k);
-  answer(k, -0.2);
-  plant.finish_tick(k);
-  EXPECT_FALSE(plant.fail_safe());
-  EXPECT_EQ(plant.applied_valve_command(), -0.2);
+  // held 0.3, then centred; NaN is not a valid command; -0.2 resumes
+  test::expect_watchdog_cycle(
+      plant, po.watchdog_ticks, answer, [&] { return plant.applied_valve_command(); }, 0.3, 0.0,
+      std::numeric_limits<double>::quiet_NaN(), -0.2);
 }
 
 TEST(EhsControllerNode, NonFiniteSampleGivesValveCentreAndAFaultAndIsCounted) {

@@ -73,4 +73,35 @@ void answer(LcmInterface& lcm, const char* channel, std::int64_t k, Field Comman
   pump(lcm);
 }
 
+/// A held-command plant node's watchdog, tick by tick: `first` is applied; the next
+/// `watchdog_ticks` silent ticks hold it and the last of them trips the fail-safe, which
+/// applies `safe`; an `invalid` command is refused (counted) and the fail-safe stays;
+/// the next valid command, `resumed`, ends it. `answer(k, u)` sends the command of tick
+/// k; `applied()` reads what the plant applies.
+template <class Plant, class Answer, class Applied>
+void expect_watchdog_cycle(Plant& plant, int watchdog_ticks, Answer answer, Applied applied,
+                           double first, double safe, double invalid, double resumed) {
+  std::int64_t k = 0;
+  plant.publish_sample(k);
+  answer(k, first);
+  plant.finish_tick(k++);
+  EXPECT_EQ(applied(), first);
+  for (int silent = 1; silent <= watchdog_ticks; ++silent, ++k) {
+    plant.publish_sample(k);
+    plant.finish_tick(k);
+    EXPECT_EQ(plant.fail_safe(), silent == watchdog_ticks) << silent;
+    EXPECT_EQ(applied(), silent < watchdog_ticks ? first : safe) << silent;  // held, then safe
+  }
+  plant.publish_sample(k);
+  answer(k, invalid);
+  plant.finish_tick(k++);
+  EXPECT_TRUE(plant.fail_safe());
+  EXPECT_EQ(plant.stats().rejected.invalid, 1);
+  plant.publish_sample(k);
+  answer(k, resumed);
+  plant.finish_tick(k);
+  EXPECT_FALSE(plant.fail_safe());
+  EXPECT_EQ(applied(), resumed);
+}
+
 }  // namespace ehctl::bridge::test
