@@ -72,8 +72,6 @@ TEST(DcmControllerNode, CorruptedSampleGivesZeroVoltsAndAFaultAndIsCounted) {
   DcmControllerNode node(lcm, step(true));
   test::Recorded<lcmt_dcm_command> recorded(lcm, kDcmCommandChannel);
   const auto& commands = recorded.messages;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  const double inf = std::numeric_limits<double>::infinity();
   test::NumberedSender<lcmt_dcm_sensors> sender(lcm, kDcmSensorsChannel);
   const auto& bad = sender.refused;
   const auto send = [&](const lcmt_dcm_sensors& m, bool is_bad) { sender.send(m, is_bad); };
@@ -81,16 +79,8 @@ TEST(DcmControllerNode, CorruptedSampleGivesZeroVoltsAndAFaultAndIsCounted) {
   good.position_reference_rad = 1.0;
   good.encoder_counts = 100;
   good.current_a = 0.2;
-  send(good, false);
-  for (double lcmt_dcm_sensors::* field :
-       {&lcmt_dcm_sensors::position_reference_rad, &lcmt_dcm_sensors::current_a}) {
-    for (const double value : {nan, inf, -inf}) {
-      auto m = good;
-      m.*field = value;
-      send(m, true);
-      send(good, false);
-    }
-  }
+  sender.send_non_finite_fields(
+      good, {&lcmt_dcm_sensors::position_reference_rad, &lcmt_dcm_sensors::current_a});
   auto far = good;
   far.current_a = 500;  // beyond the sensor's ±12 A
   send(far, true);

@@ -76,8 +76,6 @@ TEST(EhsControllerNode, NonFiniteSampleGivesValveCentreAndAFaultAndIsCounted) {
   EhsControllerNode node(lcm, options);
   test::Recorded<lcmt_ehs_command> recorded(lcm, kEhsCommandChannel);
   const auto& commands = recorded.messages;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  const double inf = std::numeric_limits<double>::infinity();
   test::NumberedSender<lcmt_ehs_sensors> sender(lcm, kEhsSensorsChannel);
   const auto& bad = sender.refused;
   const auto send = [&](const lcmt_ehs_sensors& m, bool is_bad) { sender.send(m, is_bad); };
@@ -88,18 +86,10 @@ TEST(EhsControllerNode, NonFiniteSampleGivesValveCentreAndAFaultAndIsCounted) {
   good.supply_pressure_pa = 10e6;
   good.encoder_counts = 120;
   good.load_cell_n = 1900;
-  send(good, false);
-  for (double lcmt_ehs_sensors::* field :
-       {&lcmt_ehs_sensors::force_command_n, &lcmt_ehs_sensors::force_command_rate_n_s,
-        &lcmt_ehs_sensors::p1_pa, &lcmt_ehs_sensors::p2_pa,
-        &lcmt_ehs_sensors::supply_pressure_pa, &lcmt_ehs_sensors::load_cell_n}) {
-    for (const double value : {nan, inf, -inf}) {
-      auto m = good;
-      m.*field = value;
-      send(m, true);
-      send(good, false);
-    }
-  }
+  sender.send_non_finite_fields(
+      good, {&lcmt_ehs_sensors::force_command_n, &lcmt_ehs_sensors::force_command_rate_n_s,
+             &lcmt_ehs_sensors::p1_pa, &lcmt_ehs_sensors::p2_pa,
+             &lcmt_ehs_sensors::supply_pressure_pa, &lcmt_ehs_sensors::load_cell_n});
   auto far = good;
   far.p1_pa = 1e12;  // beyond the transducer's range
   send(far, true);

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <initializer_list>
+#include <limits>
 #include <vector>
 
 #include "lcm_interface.hpp"
@@ -58,6 +60,22 @@ struct NumberedSender {
     ++next_seq;
     publish_message(lcm, channel, m, buf);
     refused.push_back(refuse);
+  }
+
+  /// `good`, then for each of `fields` and each of NaN, +inf, −inf: `good` with that
+  /// field so (to be refused) followed by `good` again.
+  void send_non_finite_fields(const Message& good, std::initializer_list<double Message::*> fields) {
+    send(good, false);
+    for (double Message::*field : fields) {
+      for (const double value : {std::numeric_limits<double>::quiet_NaN(),
+                                 std::numeric_limits<double>::infinity(),
+                                 -std::numeric_limits<double>::infinity()}) {
+        Message m = good;
+        m.*field = value;
+        send(m, true);
+        send(good, false);
+      }
+    }
   }
 };
 
