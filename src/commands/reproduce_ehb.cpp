@@ -2,6 +2,7 @@
 // Every closed-loop figure is the mean ± standard error over the seeds of --seeds
 // (sensor noise); the traces and plots are the first seed's.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -9,6 +10,7 @@
 #include <map>
 #include <ostream>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -220,27 +222,43 @@ void write_identification(const sim::EhbScenarioOptions& base, std::ostream& md)
 
 void reproduce_ehb(const ReproduceOptions& opt, const std::filesystem::path& dir,
                    std::ostream& md) {
+  const auto started = std::chrono::steady_clock::now();
   const auto store = load_parameters(opt.params, "ehb");
   sim::EhbScenarioOptions base = store->values().ehb.scenario_options();
   const sim::SeedRange seeds = sim::parse_seed_range(opt.seeds, "--seeds");
   base.seed = seeds.first;
   sim::ehb_compensator(base);  // identify (or load) once, before the parallel runs
 
-  auto runs = [&](const std::string& scenario, bool comp,
-                  EhbControllerType type = EhbControllerType::kSlidingMode,
-                  bool keep_trace = false, const sim::EhbScenarioOptions* from = nullptr) {
-    return run_over(ehb_run_options(from ? *from : base, scenario, comp, type, sim::Scalar::kDouble),
-                    seeds, keep_trace);
+  // Runs of `from` (a variant of the base set) over the seeds.
+  auto runs_from = [&](const sim::EhbScenarioOptions& from, const std::string& scenario, bool comp,
+                       EhbControllerType type = EhbControllerType::kSlidingMode) {
+    return run_over(ehb_run_options(from, scenario, comp, type, sim::Scalar::kDouble), seeds,
+                    false);
   };
-  const Runs rect = runs("ehb-rect", true, EhbControllerType::kSlidingMode, true);
-  const Runs step = runs("ehb-step", true, EhbControllerType::kSlidingMode, true);
-  const Runs step_off = runs("ehb-step", false);
-  const Runs pedal = runs("ehb-pedal", true, EhbControllerType::kSlidingMode, true);
-  const Runs pedal_off = runs("ehb-pedal", false, EhbControllerType::kSlidingMode, true);
-  const Runs rect_pid = runs("ehb-rect", true, EhbControllerType::kPid);
-  const Runs step_pid = runs("ehb-step", true, EhbControllerType::kPid);
-  const Runs pedal_pid = runs("ehb-pedal", true, EhbControllerType::kPid);
-  const Runs pedal_pid_off = runs("ehb-pedal", false, EhbControllerType::kPid);
+  // Runs of the base set, each set-up once (several tables show the same runs), with the
+  // first seed's trace.
+  std::map<std::tuple<std::string, bool, EhbControllerType>, Runs> base_runs;
+  auto runs = [&](const std::string& scenario, bool comp,
+                  EhbControllerType type = EhbControllerType::kSlidingMode) -> const Runs& {
+    const auto key = std::make_tuple(scenario, comp, type);
+    auto it = base_runs.find(key);
+    if (it == base_runs.end())
+      it = base_runs
+               .emplace(key, run_over(ehb_run_options(base, scenario, comp, type,
+                                                      sim::Scalar::kDouble),
+                                      seeds, true))
+               .first;
+    return it->second;
+  };
+  const Runs& rect = runs("ehb-rect", true);
+  const Runs& step = runs("ehb-step", true);
+  const Runs& step_off = runs("ehb-step", false);
+  const Runs& pedal = runs("ehb-pedal", true);
+  const Runs& pedal_off = runs("ehb-pedal", false);
+  const Runs& rect_pid = runs("ehb-rect", true, EhbControllerType::kPid);
+  const Runs& step_pid = runs("ehb-step", true, EhbControllerType::kPid);
+  const Runs& pedal_pid = runs("ehb-pedal", true, EhbControllerType::kPid);
+  const Runs& pedal_pid_off = runs("ehb-pedal", false, EhbControllerType::kPid);
   write_ehb_trace_csv((dir / "ehb-rect.csv").string(), rect.trace());
   write_ehb_trace_csv((dir / "ehb-step.csv").string(), step.trace());
   write_ehb_trace_csv((dir / "ehb-pedal.csv").string(), pedal.trace());
@@ -371,8 +389,8 @@ void reproduce_ehb(const ReproduceOptions& opt, const std::filesystem::path& dir
      << "| scenario | metric | active-braking gains | pedal gains |\n|---|---|---|---|\n";
   for (const char* scenario : {"ehb-rect", "ehb-step", "ehb-pedal"}) {
     const auto a = with_gains(base, false), p = with_gains(base, true);
-    const Runs ra = runs(scenario, true, EhbControllerType::kSlidingMode, false, &a);
-    const Runs rp = runs(scenario, true, EhbControllerType::kSlidingMode, false, &p);
+    const Runs ra = runs_from(a, scenario, true);
+    const Runs rp = runs_from(p, scenario, true);
     const bool pedal_scenario = std::string(scenario) == "ehb-pedal";
     if (!pedal_scenario)
       md << "| " << scenario << " | time to target [s] | " << stat(ra, &M::time_to_target_s, "%.3f")
@@ -394,8 +412,8 @@ void reproduce_ehb(const ReproduceOptions& opt, const std::filesystem::path& dir
      << sim::ehb_compensator_source(tustin) << ").\n\n"
      << "| scenario | metric | SMC, compensated | SMC, uncompensated |\n|---|---|---|---|\n";
   for (const char* scenario : {"ehb-rect", "ehb-step", "ehb-pedal"}) {
-    const Runs on = runs(scenario, true, EhbControllerType::kSlidingMode, false, &tustin);
-    const Runs off = runs(scenario, false, EhbControllerType::kSlidingMode, false, &tustin);
+    const Runs on = runs_from(tustin, scenario, true);
+    const Runs off = runs_from(tustin, scenario, false);
     if (std::string(scenario) != "ehb-pedal")
       md << "| " << scenario << " | time to target [s] | " << stat(on, &M::time_to_target_s, "%.3f")
          << " | " << stat(off, &M::time_to_target_s, "%.3f") << " |\n";
@@ -424,7 +442,7 @@ void reproduce_ehb(const ReproduceOptions& opt, const std::filesystem::path& dir
       for (bool comp : {true, false}) {
         const bool keep = type == EhbControllerType::kFuzzy &&
                           std::string(scenario) == "ehb-pedal" && comp;
-        const Runs r = runs(scenario, comp, type, keep);
+        const Runs& r = runs(scenario, comp, type);
         md << "| " << controller_name(type) << " | " << scenario << " | " << (comp ? "on" : "off")
            << " | " << stat(r, &M::rmse_measured_mpa) << " | "
            << stat(r, &M::steady_state_error_mpa) << " | "
@@ -450,9 +468,13 @@ void reproduce_ehb(const ReproduceOptions& opt, const std::filesystem::path& dir
   for (double scale : {0.5, 1.0, 1.5, 2.0}) {
     auto scaled = base;
     scaled.friction_scale *= scale;
-    const Runs pc = runs("ehb-pedal", true, EhbControllerType::kSlidingMode, false, &scaled);
-    const Runs pn = runs("ehb-pedal", false, EhbControllerType::kSlidingMode, false, &scaled);
-    const Runs sc = runs("ehb-step", true, EhbControllerType::kSlidingMode, false, &scaled);
+    // at scale 1 the base set's runs
+    const auto at_scale = [&](const char* scenario, bool comp) {
+      return scale == 1.0 ? runs(scenario, comp) : runs_from(scaled, scenario, comp);
+    };
+    const Runs pc = at_scale("ehb-pedal", true);
+    const Runs pn = at_scale("ehb-pedal", false);
+    const Runs sc = at_scale("ehb-step", true);
     md << "| " << fmt(scale, "%.1f") << " | " << stat(pc, &M::rmse_measured_mpa) << " | "
        << stat(pn, &M::rmse_measured_mpa) << " | " << reduction(pc, pn, &M::rmse_measured_mpa)
        << " | " << stat(sc, &M::time_to_target_s, "%.3f") << " | "
@@ -461,7 +483,10 @@ void reproduce_ehb(const ReproduceOptions& opt, const std::filesystem::path& dir
   md << "\nPlots (seed " << seeds.first << "): `fig16_rect.png`, `fig17_step.png`, "
         "`fig18_pedal.png` (a: pressures, b: tracking error, c: motor and friction-compensation "
         "torque with the true friction, d: motor speed), `fig18_pedal_nocomp.png`. Traces: "
-        "`ehb-*.csv` (1 kHz).\n\n";
+        "`ehb-*.csv` (1 kHz). This section took "
+     << fmt(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(),
+            "%.0f")
+     << " s on " << sim::default_seed_workers() << " worker thread(s).\n\n";
 }
 
 }  // namespace ehctl::cli
