@@ -41,9 +41,12 @@ BENCHMARK(BM_ControllerStep<float>);
 // sub-step count) and with the RK4 reference (50 sub-steps), on the same input: a
 // torque swinging 0.6..1.4 N·m over 0.6 s, so the piston moves and the pressures
 // work (about 5-11 MPa).
-void plant_tick(benchmark::State& state, ehctl::IntegrationMethod method) {
+void plant_tick(benchmark::State& state, ehctl::IntegrationMethod method, int substeps = 0) {
   ehctl::plant::EhbParams<double> params;
   params.integration.method = method;
+  if (substeps > 0 && method == ehctl::IntegrationMethod::kRk4) params.substeps = substeps;
+  if (substeps > 0 && method != ehctl::IntegrationMethod::kRk4)
+    params.integration.rosenbrock_substeps = substeps;
   const ehctl::plant::EhbPlant<double> plant(params);
   auto s = plant.initial_state();
   int k = 0;
@@ -62,6 +65,19 @@ void BM_PlantTickReference(benchmark::State& state) {
 }
 BENCHMARK(BM_PlantTick);
 BENCHMARK(BM_PlantTickReference);
+
+// Each integrator's tick against its sub-step count: the slope is what one sub-step
+// costs (RK4: 4 derivative evaluations; Rosenbrock: 2 and two solves; both with the
+// sub-step's bookkeeping), the intercept what a tick costs besides (docs/integration.md,
+// "Cost"). RK4 below 25 sub-steps is past its stability limit on the nut contact.
+void BM_PlantTickRk4Substeps(benchmark::State& state) {
+  plant_tick(state, ehctl::IntegrationMethod::kRk4, static_cast<int>(state.range(0)));
+}
+BENCHMARK(BM_PlantTickRk4Substeps)->Arg(25)->Arg(50)->Arg(100);
+void BM_PlantTickRosenbrockSubsteps(benchmark::State& state) {
+  plant_tick(state, ehctl::IntegrationMethod::kRosenbrock, static_cast<int>(state.range(0)));
+}
+BENCHMARK(BM_PlantTickRosenbrockSubsteps)->Arg(2)->Arg(4)->Arg(8)->Arg(16)->Arg(32);
 
 // One ehb-pedal run (4.5 s simulated = 4500 ticks); the real-time factor is simulated
 // time over wall time, reported as a counter.
