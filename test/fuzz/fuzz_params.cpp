@@ -1,6 +1,6 @@
 // libFuzzer harness: the YAML parameter loader with --set, as a command calls it
 // (load_parameters of src/parameters.hpp). Input layout: byte 0 picks the parameter
-// set (friction, ehb, ehs); the rest, split at NUL bytes, is the --params file
+// set (friction, ehb, ehs, dcm); the rest, split at NUL bytes, is the --params file
 // followed by one --set KEY=VALUE per part. Only InputError may come out.
 #include <cstddef>
 #include <cstdint>
@@ -14,8 +14,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static ehctl::fuzz::InputFile file;
   if (size == 0) return 0;
-  static const char* const kSets[] = {"friction", "ehb", "ehs"};
-  const char* set = kSets[data[0] % 3];
+  static const char* const kSets[] = {"friction", "ehb", "ehs", "dcm"};
+  const char* set = kSets[data[0] % 4];
   std::vector<std::string> parts(1);
   for (std::size_t i = 1; i < size; ++i) {
     if (data[i] == 0)
