@@ -59,6 +59,9 @@ def decode(cls, data):
 
 
 def watch(lc, seconds, plant, signer):
+    """Records the plant's status and sensor times for `seconds` from its first status
+    (the nodes take seconds to start on a loaded host: a window from the watcher's own
+    start ended before a kill at 0.8 s of the run in 2 of 9 runs)."""
     status, sensors = [], []
     def on_status(_, data):
         s = plant["status_type"].decode(data)
@@ -67,6 +70,9 @@ def watch(lc, seconds, plant, signer):
     lc.subscribe(plant["status"], on_status)
     lc.subscribe(plant["sensors"], lambda _, d: sensors.append(time.monotonic()))
     ready()
+    give_up = time.monotonic() + 60
+    while not status and time.monotonic() < give_up:
+        lc.handle_timeout(20)
     pump(lc, seconds)
     return {"status": status, "sensor_times": sensors}
 

@@ -49,7 +49,9 @@ def test_realtime_kill_9_of_the_controller_mid_pedal_gives_backup_and_the_driver
     wait_ready(watcher)
     # No scripted fault: the SIGKILL is the fault.
     common = ("--scenario", "ehb-failsafe", "--set", "scenario.fault=none")
-    controller = netns.node("controller_node", *common)
+    # Both nodes at SCHED_FIFO, as `ehctl hil --rt` runs them (kill_9_and_restart_controller
+    # in conftest.py says why).
+    controller = netns.node("controller_node", *common, "--rt")
     with host_stalls() as stalls:
         plant = netns.node("plant_node", *common, "--mode", "realtime", "--rt", "--progress",
                            "--watchdog-ticks", "5", "--summary", tmp_path / "plant.json")
