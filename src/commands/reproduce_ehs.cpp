@@ -273,8 +273,9 @@ void reproduce_ehs(const ReproduceOptions& opt, const std::filesystem::path& dir
 
   // The ring: before/after.
   md << "\n### The EHS ring (≈ 120 Hz) before and after\n\n"
-     << "Before: the old plant (LuGre truth, no valve land leakage), every controller with the "
-        "ZN gains and the identified compensator. After: rows of the table above.\n\n";
+     << "Before: the old plant (LuGre truth, no valve land leakage), the PID with the ZN "
+        "gains, every compensator paper B's Table 2 (that plant's own friction, as before the "
+        "honest rework). After: rows of the table above.\n\n";
   table(ring_rows, rows.size(), false);
   md << "\nMechanism (`scripts/ehs_ring_analysis.py`, eigenvalues of the linearised loop): the "
         "hydraulic mode (oil column against the 8 kg piston, ≈ 110–145 Hz) has almost no "
