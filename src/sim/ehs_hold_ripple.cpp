@@ -12,6 +12,7 @@ double ehs_hold_ripple_n(const EhsTrace& tr, double area, double half_period_s, 
   // Hold and position in it by sample index, not by fmod of t (k·dt falls either side of
   // a multiple of the half period).
   const double dt = tr.t_s[1] - tr.t_s[0];
+  if (!(dt > 0) || tr.p1_pa.size() < n || tr.p2_pa.size() < n) return std::nan("");
   const auto per_hold = static_cast<std::size_t>(std::llround(half_period_s / dt));
   const auto settle = static_cast<std::size_t>(std::llround(settle_s / dt));
   const auto w = static_cast<std::size_t>(half_window);
