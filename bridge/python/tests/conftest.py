@@ -230,8 +230,11 @@ EHB under the pedal runs brake-by-wire, 1) after the restart."""
                            "--duration", "3", "--watchdog-ticks", "5",
                            "--summary", tmp_path / "plant.json")
         time.sleep(kill_after_s)
-        controller.send_signal(signal.SIGKILL)
+        # The time first: a controller at SCHED_FIFO dies (its locked memory unmapped)
+        # before this normal-class process runs again, and the plant's fail-safe status
+        # was stamped before a t_kill taken after the signal (fresh-clone CI, EHS).
         t_kill = time.monotonic()
+        controller.send_signal(signal.SIGKILL)
         controller.wait()
         time.sleep(0.6)
         t_restart = time.monotonic()

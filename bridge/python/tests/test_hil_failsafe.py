@@ -62,8 +62,11 @@ def test_realtime_kill_9_of_the_controller_mid_pedal_gives_backup_and_the_driver
             line = plant.stderr.readline()
             assert line, "plant_node ended before the kill"
             ticks_seen += line.startswith("[plant] tick")
-        controller.send_signal(signal.SIGKILL)
+        # The time first: a controller at SCHED_FIFO dies (its locked memory unmapped)
+        # before this normal-class process runs again, and the plant's fail-safe status
+        # was stamped before a t_kill taken after the signal (fresh-clone CI, EHS).
         t_kill = time.monotonic()
+        controller.send_signal(signal.SIGKILL)
         controller.wait()
         out, err = plant.communicate(timeout=20)
     assert plant.returncode == 0, err
