@@ -230,11 +230,13 @@ EHB under the pedal runs brake-by-wire, 1) after the restart."""
                            "--duration", "3", "--watchdog-ticks", "5",
                            "--summary", tmp_path / "plant.json")
         time.sleep(kill_after_s)
-        # The time first: a controller at SCHED_FIFO dies (its locked memory unmapped)
-        # before this normal-class process runs again, and the plant's fail-safe status
-        # was stamped before a t_kill taken after the signal (fresh-clone CI, EHS).
+        # The kill happened between these two times: this normal-class process can lose
+        # the CPU to the SCHED_FIFO nodes on either side of the signal (fresh-clone CI:
+        # the fail-safe stamped before a time taken after it; 134 ms between a time
+        # taken before it and the fail-safe).
         t_kill = time.monotonic()
         controller.send_signal(signal.SIGKILL)
+        t_killed = time.monotonic()
         controller.wait()
         time.sleep(0.6)
         t_restart = time.monotonic()
@@ -249,7 +251,7 @@ EHB under the pedal runs brake-by-wire, 1) after the restart."""
     fail_safe = [s for s in status if s["t"] >= t_kill and s["mode"] == fail_safe_mode]
     assert fail_safe, "no fail-safe status after kill -9"
     # the plant kept publishing sensors while the controller was dead
-    dead = [t for t in sensors if t_kill + 0.05 < t < t_restart]
+    dead = [t for t in sensors if t_killed + 0.05 < t < t_restart]
     assert len(dead) > 400
     resumed = [s for s in status if s["t"] > t_restart and s["mode"] == working_mode]
     assert resumed, "not active again after the restart"
@@ -261,5 +263,5 @@ EHB under the pedal runs brake-by-wire, 1) after the restart."""
     assert before[-1]["mode"] == working_mode
     first = fail_safe[0]
     assert first["tripped"] and first["since"] == 5
-    assert first["t"] - t_kill < 0.05, "fail-safe later than the watchdog time (5 ms) + slack"
+    assert first["t"] - t_killed < 0.05, "fail-safe later than the watchdog time (5 ms) + slack"
     return summary
