@@ -312,6 +312,48 @@ TEST(PlantNode, NonFiniteCommandsPutThePlantIntoBackupWithin5Ticks) {
   expect_backup_from_commands(c, 50);
 }
 
+// The plant scores only the ticks whose command it applied. A controller silent over
+// the whole end of a hold leaves that hold with no steady-state error: undefined
+// (steady_scored false, `null` in the summary), not a NaN that the summary takes for a
+// diverged run (fresh-clone CI: plant_node exit 1 beside a stalled Python client).
+TEST(PlantNode, HoldWithNoAppliedTickAtItsEndHasNoSteadyStateErrorOnly) {
+  // Plant and controller on two buses, joined by the test until the controller goes
+  // silent (a node cannot unsubscribe).
+  Lcm plant_bus("memq://"), controller_bus("memq://");
+  bool linked = true;
+  auto forward = [&linked](LcmInterface& from, LcmInterface& to, const char* channel) {
+    from.subscribe(channel, [&linked, &to, channel](const void* d, int n) {
+      if (linked) to.publish(channel, d, n);
+    });
+  };
+  forward(plant_bus, controller_bus, kEhbSensorsChannel);
+  forward(plant_bus, controller_bus, kEhbPlantStatusChannel);
+  forward(controller_bus, plant_bus, kEhbCommandChannel);
+  forward(controller_bus, plant_bus, kControllerStatusChannel);
+  PlantNodeOptions po;
+  po.scenario = rect();
+  po.wait_controller_s = 0;
+  PlantNode plant(plant_bus, po);
+  ControllerNode controller(controller_bus, po.scenario);
+  for (std::int64_t k = 0; k < 1500; ++k) {
+    // The release hold is [1.1, 1.5) s; its last 20 % is [1.42, 1.5) s.
+    if (k == 1400) linked = false;
+    plant.publish_sample(k);
+    pump(plant_bus);
+    pump(controller_bus);
+    pump(plant_bus);
+    plant.finish_tick(k);
+  }
+  const auto& m = plant.metrics();
+  EXPECT_EQ(plant.watchdog().trips(), 1);
+  EXPECT_FALSE(m.steady_scored);
+  EXPECT_TRUE(std::isnan(m.steady_state_error_mpa));
+  EXPECT_TRUE(m.target_reached);
+  EXPECT_TRUE(std::isfinite(m.time_to_target_s));
+  EXPECT_TRUE(std::isfinite(m.rmse_mpa));
+  EXPECT_TRUE(std::isfinite(m.overshoot_mpa));
+}
+
 TEST(Lockstep, BothNodesOverMemqEqualTheOfflineSimulation) {
   Lcm lcm("memq://");
   PlantNodeOptions po;

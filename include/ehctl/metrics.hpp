@@ -30,7 +30,8 @@
 /// - `StepSequenceMetrics<T, MaxSteps>`: several such steps (a staircase, or the rise
 ///   and fall of a pulse) plus the whole-run statistics; `summary()` gives the §8
 ///   keys: worst time to target and rise time, largest overshoot, worst steady-state
-///   error, pooled settled RMSE, total RMSE and max |e|.
+///   error (NaN, with `all_steady_scored` false, if a hold's window had no sample),
+///   pooled settled RMSE, total RMSE and max |e|.
 ///
 /// @code
 ///   ehctl::metrics::StepSequenceMetrics<double, 8> m;
@@ -215,6 +216,9 @@ class StepResponseMetrics {
   T overshoot_fraction() const { return overshoot() / std::abs(delta_); }
   /// Time [s after t_step] of the largest progress u (the overshoot peak).
   T peak_time() const { return samples() == 0 ? not_a_number<T>() : peak_time_ - segment_.t_step; }
+  /// Whether a sample fell in the last steady_state_fraction of the hold (a HIL run
+  /// scores only the ticks whose command arrived, so a window can stay empty).
+  bool steady_state_scored() const { return steady_count_ > 0; }
   /// Mean |y − target| over the last steady_state_fraction of the hold; NaN if no sample there.
   T steady_state_error() const {
     return steady_count_ == 0 ? not_a_number<T>() : T(steady_sum_abs_ / double(steady_count_));
@@ -267,7 +271,8 @@ struct StepSummary {
   T time_to_target = not_a_number<T>();      ///< worst step; NaN if one never arrived
   T rise_time_10_90 = not_a_number<T>();     ///< worst step; NaN if one never reached 90 %
   T overshoot = not_a_number<T>();           ///< largest over steps [signal units]
-  T steady_state_error = not_a_number<T>();  ///< worst step
+  bool all_steady_scored = false;            ///< every step had a sample in its steady window
+  T steady_state_error = not_a_number<T>();  ///< worst step; NaN if a window had no sample
 };
 
 /// A fixed number of steps judged together, plus whole-run error statistics.
@@ -302,7 +307,7 @@ class StepSequenceMetrics {
     s.max_abs_error = total_.max_abs_error();
     if (count_ == 0) return s;
     RmsError<T> settled;
-    bool all_reached = true, all_risen = true;
+    bool all_reached = true, all_risen = true, all_steady = true;
     T worst_ttt = T(0), worst_rise = T(0), worst_over = T(0), worst_sse = T(0);
     for (std::size_t i = 0; i < count_; ++i) {
       const auto& m = steps_[i];
@@ -317,14 +322,18 @@ class StepSequenceMetrics {
       else if (rise > worst_rise)
         worst_rise = rise;
       if (!(m.overshoot() <= worst_over)) worst_over = m.overshoot();
-      if (!(m.steady_state_error() <= worst_sse)) worst_sse = m.steady_state_error();
+      if (!m.steady_state_scored())
+        all_steady = false;
+      else if (!(m.steady_state_error() <= worst_sse))  // NaN is reported, not skipped
+        worst_sse = m.steady_state_error();
     }
     s.all_reached = all_reached;
     s.rmse_settled = settled.value();
     s.time_to_target = all_reached ? worst_ttt : not_a_number<T>();
     s.rise_time_10_90 = all_risen ? worst_rise : not_a_number<T>();
     s.overshoot = worst_over;
-    s.steady_state_error = worst_sse;
+    s.all_steady_scored = all_steady;
+    s.steady_state_error = all_steady ? worst_sse : not_a_number<T>();
     return s;
   }
 

@@ -29,7 +29,7 @@ nlohmann::json ehb_metrics_json(const sim::EhbMetrics& m) {
           {"time_to_target_s", metric("time_to_target_s", m.time_to_target_s, na || !m.target_reached)},
           {"rise_time_10_90_s", metric("rise_time_10_90_s", m.rise_time_10_90_s, na || !m.risen)},
           {"overshoot_mpa", metric("overshoot_mpa", m.overshoot_mpa, na)},
-          {"steady_state_error_mpa", metric("steady_state_error_mpa", m.steady_state_error_mpa, na)},
+          {"steady_state_error_mpa", metric("steady_state_error_mpa", m.steady_state_error_mpa, na || !m.steady_scored)},
           {"rmse_measured_mpa", metric("rmse_measured_mpa", m.rmse_measured_mpa, !m.target_reached)},
           {"rmse_total_measured_mpa",
            metric("rmse_total_measured_mpa", m.rmse_total_measured_mpa, false)},
@@ -89,7 +89,7 @@ nlohmann::json dcm_metrics_json(const sim::DcmMetrics& m) {
           {"rise_time_10_90_s", metric("rise_time_10_90_s", m.rise_time_10_90_s, !m.risen)},
           {"overshoot_rad", metric("overshoot_rad", m.overshoot_rad, na)},
           {"steady_state_error_rad",
-           metric("steady_state_error_rad", m.steady_state_error_rad, na)}};
+           metric("steady_state_error_rad", m.steady_state_error_rad, na || !m.steady_scored)}};
 }
 
 void write_dcm_trace_csv(const std::string& path, const sim::DcmTrace& tr) {

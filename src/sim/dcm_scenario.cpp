@@ -91,10 +91,11 @@ DcmMetrics DcmMetricsAccumulator::metrics() const {
                s.rise_time_10_90, s.overshoot, s.steady_state_error};
   m.target_reached = s.all_reached;
   m.risen = !std::isnan(s.rise_time_10_90);
+  m.steady_scored = s.all_steady_scored;
   // A run cut short (HIL --duration) before a step began has no step figures.
   for (std::size_t i = 0; i < steps_.step_count(); ++i) {
     if (steps_.step(i).samples() == 0) {
-      m.step_figures = m.target_reached = m.risen = false;
+      m.step_figures = m.target_reached = m.risen = m.steady_scored = false;
       m.rmse_rad = m.time_to_target_s = m.rise_time_10_90_s = kNaN;
       m.overshoot_rad = m.steady_state_error_rad = kNaN;
     }

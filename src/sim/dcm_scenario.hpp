@@ -46,6 +46,7 @@ struct DcmMetrics {
   double rmse_rad, rmse_total_rad, max_abs_error_rad, time_to_target_s, rise_time_10_90_s,
       overshoot_rad, steady_state_error_rad;
   bool target_reached = true, risen = true, step_figures = true;
+  bool steady_scored = true;  ///< every hold's last 20 % had a scored tick
 };
 
 struct DcmRunResult {

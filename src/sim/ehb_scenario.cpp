@@ -185,6 +185,7 @@ EhbMetrics EhbMetricsAccumulator::metrics() const {
     mx.steady_state_error_mpa = s.steady_state_error * 1e-6;
     mx.target_reached = s.all_reached;
     mx.risen = !std::isnan(s.rise_time_10_90);
+    mx.steady_scored = s.all_steady_scored;
   }
   rmse_pair(measured_, mx.rmse_measured_mpa, mx.rmse_total_measured_mpa);
   mx.rmse_settled_mpa = pedal ? kNaN : mx.rmse_mpa;
@@ -193,7 +194,7 @@ EhbMetrics EhbMetricsAccumulator::metrics() const {
     // A run cut short (HIL --duration) before a step began has no step figures.
     for (std::size_t i = 0; i < truth_.steps.step_count(); ++i) {
       if (truth_.steps.step(i).samples() == 0) {
-        mx.step_figures = mx.target_reached = mx.risen = false;
+        mx.step_figures = mx.target_reached = mx.risen = mx.steady_scored = false;
         mx.rmse_mpa = mx.rmse_measured_mpa = mx.rmse_settled_mpa = kNaN;
         mx.rmse_settled_measured_mpa = kNaN;
       }

@@ -119,6 +119,7 @@ struct EhbMetrics {
   bool step_figures = true;    ///< false: time_to_target .. steady_state_error do not apply
   bool target_reached = true;  ///< every step entered its band (else no time to target)
   bool risen = true;           ///< every step reached 90 % (else no rise time)
+  bool steady_scored = true;   ///< every hold's last 20 % had a scored tick (else no steady-state error)
   std::vector<EhbNamedMetric> mode{};  ///< ehb-boost / ehb-regen / ehb-failsafe figures
 };
 

@@ -179,6 +179,39 @@ TEST(MetricsTest, StaircaseSummaryFollowsDesignSection8) {
   EXPECT_EQ(std::string(one.add_step({1.0, 0.0, 1.0, 0.5}).field()), "t_end");
 }
 
+// A HIL run scores only the ticks whose command arrived: when none arrived in a hold's
+// last 20 %, its steady-state error is undefined (flagged), not a NaN of divergence,
+// and the other holds' figures stand.
+TEST(MetricsTest, EmptySteadyWindowIsFlaggedNotPropagated) {
+  // Two holds, [0, 1) and [1, 2); their steady windows are [0.8, 1) and [1.8, 2).
+  // The output sits 0.01 above the reference (inside the 2 % band), so |e| = 0.01.
+  auto run = [](double skip_from, double skip_to) {
+    StepSequenceMetrics<double, 2> m;
+    EXPECT_TRUE(m.add_step({0.0, 0.0, 1.0, 1.0}));
+    EXPECT_TRUE(m.add_step({1.0, 1.0, 0.0, 2.0}));
+    for (int k = 0; k < 2000; ++k) {
+      const double t = k * kDt;
+      if (t >= skip_from && t < skip_to) continue;  // ticks not scored
+      const double ref = t < 1.0 ? 1.0 : 0.0;
+      m.add(t, ref, ref + 0.01);
+    }
+    return m;
+  };
+  const auto all = run(0.0, 0.0);
+  EXPECT_TRUE(all.summary().all_steady_scored);
+  EXPECT_NEAR(all.summary().steady_state_error, 0.01, 1e-12);
+
+  const auto gap = run(1.7, 2.0);  // the second hold's end is never scored
+  EXPECT_TRUE(gap.step(0).steady_state_scored());
+  EXPECT_NEAR(gap.step(0).steady_state_error(), 0.01, 1e-12);
+  EXPECT_FALSE(gap.step(1).steady_state_scored());
+  const auto s = gap.summary();
+  EXPECT_FALSE(s.all_steady_scored);
+  EXPECT_TRUE(std::isnan(s.steady_state_error));
+  EXPECT_TRUE(s.all_reached);  // the other figures stand
+  EXPECT_NEAR(s.rmse_total, 0.01, 1e-12);
+}
+
 TYPED_TEST(MetricsTest, AddAllocatesNothing) {
   using T = TypeParam;
   StepSequenceMetrics<T, 6> m;

@@ -11,6 +11,7 @@ trusts); without, its messages carry no valid MAC (a stranger on the bus).
   client SECONDS             play the controller: answer each sample with a command
   hostile SECONDS --attack A the hostile-process suite's attacks (see hostile())
 
+watch, inject and client count their SECONDS from the plant's first messages.
 --plant ehb|ehs picks the channels (EHB by default). Prints 'ready' once subscribed,
 then one JSON document at the end."""
 import argparse
@@ -51,6 +52,15 @@ def pump(lc, seconds):
         lc.handle_timeout(max(1, int((end - time.monotonic()) * 1000)))
 
 
+def wait_for(lc, condition, give_up_s=60):
+    """Handle messages until `condition()` holds. The agents' windows start at the
+    plant's first messages, not at their own start: a plant node that first identifies
+    its compensator (cold cache) starts seconds after them."""
+    give_up = time.monotonic() + give_up_s
+    while not condition() and time.monotonic() < give_up:
+        lc.handle_timeout(20)
+
+
 def decode(cls, data):
     try:
         return cls.decode(data)
@@ -60,8 +70,8 @@ def decode(cls, data):
 
 def watch(lc, seconds, plant, signer):
     """Records the plant's status and sensor times for `seconds` from its first status
-    (the nodes take seconds to start on a loaded host: a window from the watcher's own
-    start ended before a kill at 0.8 s of the run in 2 of 9 runs)."""
+    (a window from the watcher's own start ended before a kill at 0.8 s of the run in 2
+    of 9 runs)."""
     status, sensors = [], []
     def on_status(_, data):
         s = plant["status_type"].decode(data)
@@ -70,9 +80,7 @@ def watch(lc, seconds, plant, signer):
     lc.subscribe(plant["status"], on_status)
     lc.subscribe(plant["sensors"], lambda _, d: sensors.append(time.monotonic()))
     ready()
-    give_up = time.monotonic() + 60
-    while not status and time.monotonic() < give_up:
-        lc.handle_timeout(20)
+    wait_for(lc, lambda: status)
     pump(lc, seconds)
     return {"status": status, "sensor_times": sensors}
 
@@ -89,6 +97,7 @@ def inject(lc, seconds, plant, signer):
     rng = random.Random(5)
     sent = {"command": {"garbage": 0, "stale": 0, "out_of_order": 0},
             "sensors": {"garbage": 0, "stale": 0}}
+    wait_for(lc, lambda: latest["seq"] is not None and latest["seq"] >= 10)
     end = time.monotonic() + seconds
     while time.monotonic() < end:
         lc.handle_timeout(20)
@@ -173,6 +182,7 @@ def client(lc, seconds, plant, signer):
         lc.publish(plant["command"], signer.encode(c))
     lc.subscribe(plant["sensors"], on_sensors)
     ready()
+    wait_for(lc, lambda: got["sensors"])
     pump(lc, seconds)
     return got
 

@@ -78,7 +78,9 @@ def test_kill_9_controller_gives_backup_within_watchdog_and_restart_gives_active
 
 
 def test_hostile_traffic_is_counted_and_ignored(netns, tmp_path, host_stalls):
-    controller = netns.node("controller_node", "--scenario", "ehb-rect",
+    # Both nodes at SCHED_FIFO, as a HIL run has them (test_hil_hostile.py too): the
+    # injector and the test itself then cannot take the controller's CPU.
+    controller = netns.node("controller_node", "--scenario", "ehb-rect", "--rt",
                             "--summary", tmp_path / "controller.json")
     injector = netns.agent("inject", 1.0)
     wait_ready(injector)
