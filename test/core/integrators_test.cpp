@@ -145,6 +145,34 @@ TEST(IntegrationStepTest, DispatchesOnTheMethod) {
   EXPECT_NE(ros, rk4);
 }
 
+// A block fixed at compile time takes the very step of the same runtime block, on
+// the pressure-block problem above (every block size and place of a 3-state vector).
+TEST(RosenbrockTest, FixedBlockStepEqualsTheRuntimeBlockBitForBit) {
+  auto f = [](double, const V3& x) {
+    return V3(-x(0), 3e4 * (x(0) * 1e6 - x(1)), 1e3 * (x(1) - x(2)) - 50.0 * x(2));
+  };
+  const V3 x(1.0, 2e5, -3e4);
+  const double h = 2.5e-4;
+  EXPECT_EQ(ehctl::rosenbrock_step(f, 0.0, x, h, ehctl::FixedStiffBlock<1, 2>{}),
+            ehctl::rosenbrock_step(f, 0.0, x, h, {1, 2}));
+  EXPECT_EQ(ehctl::rosenbrock_step(f, 0.0, x, h, ehctl::FixedStiffBlock<0, 3>{}),
+            ehctl::rosenbrock_step(f, 0.0, x, h, {0, 3}));
+  EXPECT_EQ(ehctl::rosenbrock_step(f, 0.0, x, h, ehctl::FixedStiffBlock<2, 1>{}),
+            ehctl::rosenbrock_step(f, 0.0, x, h, {2, 1}));
+  EXPECT_EQ(ehctl::rosenbrock_step(f, 0.0, x, h, ehctl::FixedStiffBlock<0, 0>{}),
+            ehctl::rosenbrock_step(f, 0.0, x, h, {0, 0}));
+  // and the blocks differ from each other (the comparison can fail)
+  EXPECT_NE(ehctl::rosenbrock_step(f, 0.0, x, h, ehctl::FixedStiffBlock<1, 2>{}),
+            ehctl::rosenbrock_step(f, 0.0, x, h, {0, 0}));
+  ehctl::IntegrationParams p;
+  p.method = ehctl::IntegrationMethod::kRosenbrock;
+  EXPECT_EQ(ehctl::integration_step(p, f, 0.0, x, h, ehctl::FixedStiffBlock<1, 2>{}),
+            ehctl::rosenbrock_step(f, 0.0, x, h, {1, 2}));
+  p.method = ehctl::IntegrationMethod::kRk4;
+  EXPECT_EQ(ehctl::integration_step(p, f, 0.0, x, h, ehctl::FixedStiffBlock<1, 2>{}),
+            ehctl::rk4_step(f, 0.0, x, h));
+}
+
 TEST(IntegrationStepTest, ValidateBoundsTheSubSteps) {
   ehctl::IntegrationParams p;
   EXPECT_TRUE(p.validate());

@@ -170,6 +170,25 @@ X rosenbrock_step(F&& f, T t, const X& x, T h, StiffBlock stiff) {
   return integrators_detail::rosenbrock_dispatch<kTop>(f, t, x, h, stiff);
 }
 
+/// A stiff block known at compile time: x(First) .. x(First + Count − 1).
+template <int First, int Count>
+struct FixedStiffBlock {
+  static constexpr StiffBlock block{First, Count};
+};
+
+/// `rosenbrock_step` for a block fixed at compile time: the same arithmetic as the
+/// StiffBlock{First, Count} call, but only this block size's step is compiled, not one
+/// per size up to kMaxStiffBlock (each is a few seconds of compile time per plant
+/// and scalar).
+template <typename F, typename T, typename X, int First, int Count>
+X rosenbrock_step(F&& f, T t, const X& x, T h, FixedStiffBlock<First, Count>) {
+  static_assert(X::RowsAtCompileTime > 0, "rosenbrock_step needs a fixed-size vector state");
+  static_assert(First >= 0 && Count >= 0 && First + Count <= X::RowsAtCompileTime,
+                "the stiff block must lie inside the state");
+  static_assert(Count <= kMaxStiffBlock, "stiff block larger than kMaxStiffBlock");
+  return integrators_detail::rosenbrock_block<Count>(f, t, x, h, First);
+}
+
 /// A Jacobian held over several `rosenbrock_held_step`s, with `W = I − γ·h·J`
 /// factored for the step it was last used with. ROS2 is a W-method, so any J keeps it
 /// second order and one J may serve many steps; what J must carry is every coupling
@@ -260,6 +279,14 @@ struct IntegrationParams {
 template <typename F, typename T, typename X>
 X integration_step(const IntegrationParams& params, F&& f, T t, const X& x, T h,
                    StiffBlock stiff) {
+  if (params.method == IntegrationMethod::kRosenbrock) return rosenbrock_step(f, t, x, h, stiff);
+  return rk4_step(f, t, x, h);
+}
+
+/// The same with a block fixed at compile time (`FixedStiffBlock`).
+template <typename F, typename T, typename X, int First, int Count>
+X integration_step(const IntegrationParams& params, F&& f, T t, const X& x, T h,
+                   FixedStiffBlock<First, Count> stiff) {
   if (params.method == IntegrationMethod::kRosenbrock) return rosenbrock_step(f, t, x, h, stiff);
   return rk4_step(f, t, x, h);
 }

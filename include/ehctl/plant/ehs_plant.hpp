@@ -31,7 +31,7 @@
 /// regularisation (1.25·K/√Δp_lin·β/V ≈ 20 1/s). h·|λ| ≤ 0.26 throughout, far inside
 /// RK4's real-axis bound 2.78; the split coupling z ↔ ẏ is explicit at h·500 = 0.025.
 /// With `integration.method = rosenbrock` the same derivative goes through
-/// `rosenbrock_step` with [ẏ, p1, p2, p_s] implicit (kStiffBlock), so the supply line
+/// `rosenbrock_step` with [ẏ, p1, p2, p_s] implicit (StiffStates), so the supply line
 /// and the hydraulic spring–mass no longer bound the sub-step; the friction split
 /// and the spool lag (τ_v = 10 ms) then set how many sub-steps accuracy needs.
 /// Pressures are clamped at 0 Pa gauge (no tension in the oil) and the piston stops
@@ -69,7 +69,7 @@ class EhsPlant {
   using Vector = Eigen::Matrix<T, 6, 1>;
   /// What a Rosenbrock sub-step takes implicitly: ẏ, p1, p2, p_s (the supply line and
   /// the hydraulic spring–mass with the piston's friction damping).
-  static constexpr StiffBlock kStiffBlock{1, 4};
+  using StiffStates = FixedStiffBlock<1, 4>;
 
   struct State {
     T position = T(0);         ///< y [m], 0 = mid-stroke, + compresses the spring
@@ -199,7 +199,7 @@ class EhsPlant {
     x << s.position, s.velocity, s.p1, s.p2, s.supply_pressure, s.spool;
     const T v_before = s.velocity;
     auto f = [&](T /*t*/, const Vector& y) { return derivative(s, u, y); };
-    Vector next = integration_step(params_.integration, f, s.time, x, h, kStiffBlock);
+    Vector next = integration_step(params_.integration, f, s.time, x, h, StiffStates{});
     s.friction_force = true_friction(s.friction, v_before, s.p1, s.p2, s.position);
     friction_.step(s.friction, v_before, h);
 
