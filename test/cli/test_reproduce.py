@@ -7,15 +7,16 @@ import sys
 import pytest
 
 
-SWEEP_SEEDS = 6
+SWEEP_SEEDS = 3
 
 
 @pytest.fixture(scope="module")
 def ehb_report(ehctl_bin, tmp_path_factory):
-    """One `reproduce ehb --seeds 1-2 --sweep-seeds 6` run (with plots) for every test of
+    """One `reproduce ehb --seeds 1-2 --sweep-seeds 3` run (with plots) for every test of
     this file: the run takes minutes, so the tests read the same output folder. Two seeds
-    give every mean its standard error; the seed sweep is checked on 6 seeds (the default
-    20 is the same code over more seeds)."""
+    give every mean its standard error; the seed sweep is checked on 3 seeds (the default
+    20 is the same code over more seeds; each sweep seed costs two rig identifications:
+    6 seeds were 125 s of CPU for the run, 3 are 70 s)."""
     import subprocess
     out = tmp_path_factory.mktemp("reproduce-ehb") / "rep"
     env = dict(os.environ)
