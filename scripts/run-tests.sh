@@ -139,12 +139,15 @@ if [ "$sanitize" = 1 ]; then
   log "sanitizers (ASan + UBSan): build"
   if bash scripts/run-sanitizers.sh build; then
     log "sanitizers: fuzz lane at the idle CPU class beside the bridge suite"
-    # its own session, so that its processes can be found and raised afterwards
-    setsid "${idle[@]+"${idle[@]}"}" bash scripts/run-sanitizers.sh fuzz &
+    # Its own session, so that its processes can be found and raised afterwards. With
+    # the kernel's session autogroups a class or nice value only ranks tasks within
+    # their session, so the session itself is lowered too, from inside it once setsid
+    # has made it: an `echo 19 >/proc/$!/autogroup` from here ran before the child's
+    # setsid() in 20 of 20 tries, lowering this script's session (the test suites)
+    # instead, and the fuzz lane, at nice 0, then took a CPU from the bridge suite.
+    setsid bash -c 'echo 19 >/proc/self/autogroup 2>/dev/null; exec "$@"' fuzz-lane \
+      "${idle[@]+"${idle[@]}"}" bash scripts/run-sanitizers.sh fuzz &
     fuzz_pid=$!
-    # With the kernel's session autogroups, a class or nice value only ranks tasks
-    # within their session: the session itself is lowered too.
-    echo 19 >"/proc/$fuzz_pid/autogroup" 2>/dev/null || true
   else
     sanitize_rc=1
   fi
