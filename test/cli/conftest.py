@@ -54,19 +54,24 @@ def ehctl(ehctl_bin, tmp_path):
     """run(*args) -> CompletedProcess with text stdout/stderr; cwd is tmp_path."""
 
     def run(*args, stdin=None, timeout=60):
-        # a sanitizer build runs several times slower (scripts/run-sanitizers.sh sets it)
-        timeout *= float(os.environ.get("EHCTL_TIMEOUT_SCALE", "1"))
-        return subprocess.run(
-            [str(ehctl_bin), *map(str, args)],
-            cwd=tmp_path,
-            input=stdin,
-            capture_output=True,
-            text=True,
-            encoding="utf-8",
-            timeout=timeout,
-        )
+        return run_ehctl(ehctl_bin, tmp_path, *args, stdin=stdin, timeout=timeout)
 
     return run
+
+
+def run_ehctl(ehctl_bin, cwd, *args, stdin=None, timeout=60):
+    """One ehctl run in `cwd` (for fixtures wider than a test, which have no tmp_path)."""
+    # a sanitizer build runs several times slower (scripts/run-sanitizers.sh sets it)
+    timeout *= float(os.environ.get("EHCTL_TIMEOUT_SCALE", "1"))
+    return subprocess.run(
+        [str(ehctl_bin), *map(str, args)],
+        cwd=cwd,
+        input=stdin,
+        capture_output=True,
+        text=True,
+        encoding="utf-8",
+        timeout=timeout,
+    )
 
 
 def write_csv(path, header, rows):

@@ -2,10 +2,10 @@
 figure; a target never reached keeps its own representation (null in JSON, "n/a" in
 text, exit 0). HIL durations shorter than one tick are bad usage (issue 13, item 8)."""
 import json
-import os
-import subprocess
 
 import pytest
+
+from conftest import run_ehctl
 
 
 @pytest.fixture(scope="module")
@@ -15,9 +15,7 @@ def given(ehctl_bin, tmp_path_factory):
     Under the sanitizer build an identification takes about a minute of CPU, a run
     of these scenarios about a second."""
     path = tmp_path_factory.mktemp("compensator") / "c.yaml"
-    timeout = 600 * float(os.environ.get("EHCTL_TIMEOUT_SCALE", "1"))
-    r = subprocess.run([str(ehctl_bin), "identify", "rig", "ehb", "--out", str(path)],
-                       capture_output=True, text=True, timeout=timeout)
+    r = run_ehctl(ehctl_bin, path.parent, "identify", "rig", "ehb", "--out", path, timeout=600)
     assert r.returncode == 0, r.stderr
     return ["--compensator", path, "--set", "controller.identify_map=false"]
 

@@ -172,9 +172,7 @@ X rosenbrock_step(F&& f, T t, const X& x, T h, StiffBlock stiff) {
 
 /// A stiff block known at compile time: x(First) .. x(First + Count − 1).
 template <int First, int Count>
-struct FixedStiffBlock {
-  static constexpr StiffBlock block{First, Count};
-};
+struct FixedStiffBlock {};
 
 /// `rosenbrock_step` for a block fixed at compile time: the same arithmetic as the
 /// StiffBlock{First, Count} call, but only this block size's step is compiled, not one
@@ -275,18 +273,10 @@ struct IntegrationParams {
 };
 
 /// One sub-step of `dx/dt = f(t, x)` by the method of `params`; `stiff` is the block
-/// a Rosenbrock step takes implicitly (RK4 ignores it).
-template <typename F, typename T, typename X>
-X integration_step(const IntegrationParams& params, F&& f, T t, const X& x, T h,
-                   StiffBlock stiff) {
-  if (params.method == IntegrationMethod::kRosenbrock) return rosenbrock_step(f, t, x, h, stiff);
-  return rk4_step(f, t, x, h);
-}
-
-/// The same with a block fixed at compile time (`FixedStiffBlock`).
-template <typename F, typename T, typename X, int First, int Count>
-X integration_step(const IntegrationParams& params, F&& f, T t, const X& x, T h,
-                   FixedStiffBlock<First, Count> stiff) {
+/// a Rosenbrock step takes implicitly (RK4 ignores it): a `StiffBlock` (a braced
+/// `{first, count}` is one) or a `FixedStiffBlock`.
+template <typename F, typename T, typename X, typename Block = StiffBlock>
+X integration_step(const IntegrationParams& params, F&& f, T t, const X& x, T h, Block stiff) {
   if (params.method == IntegrationMethod::kRosenbrock) return rosenbrock_step(f, t, x, h, stiff);
   return rk4_step(f, t, x, h);
 }
